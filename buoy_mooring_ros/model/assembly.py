@@ -90,7 +90,7 @@ class MooringModel:
         self.buoy_rotational_drag = (0.5 * rho * buoy.surface_area
                                      * buoy.rotational_drag_coefficient * buoy.radius**3)
         self.buoy_isotropic_drag = buoy.drag_model == 'isotropic'
-        self.segment_rows = np.flatnonzero(layout.is_segment)
+        self.mass_blocks = fluid_inertia.mass_blocks(layout)
         self.mass_attachment = layout.attachment_index[layout.mass_line]
         self.fluid = FluidField.calm(water.depth, water.gravity)
         self.set_fluid(_fluid_from_config(config))
@@ -211,13 +211,14 @@ class MooringModel:
         c = self.rotation_matrix(y)
         orientation, og, q_lines, u_b, u_lines = self.split(y)
         omega, v = u_b[:3], u_b[3:]
+        turn = vector.cross_matrix(omega)       # r @ turn = omega x r
         up = c[2]
 
         # Positions (2.12)-(2.13) and velocities (7.1)-(7.3) of all points, buoy frame.
         end_positions, end_velocities = self.end_points(t)
         points = self.positions(og, q_lines, end_positions, c)
         velocities = np.empty_like(points)
-        velocities[layout.attachment_index] = v + vector.cross(omega, layout.attachment)
+        velocities[layout.attachment_index] = v + layout.attachment @ turn
         velocities[layout.mass_index] = u_lines
         velocities[layout.end_index] = end_velocities @ c
 
@@ -225,22 +226,20 @@ class MooringModel:
         tensions, _, on_start = tension.axial_forces(layout, length, tangent, velocities)
 
         # Fluid velocity and acceleration at the segment midpoints and at G (7.23)-(7.28),
-        # (8.9), (8.18): evaluated in the world frame, used in the buoy frame.
+        # (8.9), (8.18): evaluated in the world frame, used in the buoy frame.  (Rows that
+        # are not segments get them too; their coefficients are zero.)
         relative = 0.5 * (velocities[1:] + velocities[:-1])
-        distributed = np.zeros_like(relative)
-        fluid_g = np.zeros(3)
-        accel_g = np.zeros(3)
-        rho = self.config.water.density
-        if not self._calm:
-            rows = self.segment_rows
-            world = np.vstack([(0.5 * (points[rows] + points[rows + 1])), og]) @ c.T
+        fluid_g = accel_g = np.zeros(3)
+        if self._calm:
+            distributed = np.zeros_like(relative)
+        else:
+            world = np.vstack([0.5 * (points[1:] + points[:-1]), og]) @ c.T
             u_world, a_world = self.fluid.kinematics(world, t)
             u_body, a_body = u_world @ c, a_world @ c
-            relative[rows] -= u_body[:-1]
+            relative -= u_body[:-1]
             fluid_g, accel_g = u_body[-1], a_body[-1]
-            accel_mid = np.zeros_like(relative)
-            accel_mid[rows] = a_body[:-1]
-            distributed = fluid_inertia.segment_fluid_inertia(layout, rho, tangent, accel_mid)
+            distributed = fluid_inertia.segment_fluid_inertia(
+                layout, self.config.water.density, tangent, a_body[:-1])
         distributed += drag.segment_drag(layout, tangent, relative)
 
         # Line loads on every point: axial (6.4), (7.7); lumped distributed loads (7.17),
@@ -252,9 +251,10 @@ class MooringModel:
         # Lumped masses: (m_j [I] + [Q]) (du/dt + omega x u) = F, (4.6), (8.41), (9.25).
         # omega x (OG, q_j) and omega x (v, u_j), one product each: these are contiguous
         # in the state (see :meth:`split`).
-        turning_q = vector.cross(omega, y[self.n_orientation:self.n_q].reshape(-1, 3))
-        turning_u = vector.cross(omega, y[self.n_q + 3:].reshape(-1, 3))
-        u_lines_dot = (fluid_inertia.solve_masses(layout, tangent, forces[layout.mass_index])
+        turning_q = y[self.n_orientation:self.n_q].reshape(-1, 3) @ turn
+        turning_u = y[self.n_q + 3:].reshape(-1, 3) @ turn
+        u_lines_dot = (fluid_inertia.solve_masses(self.mass_blocks, tangent,
+                                                  forces[layout.mass_index])
                        - turning_u[1:])
 
         # Buoy: line loads at P_0 (6.2), (7.6); (5.1); (7.12); (8.10); (8.45).

@@ -81,8 +81,7 @@ def _residual(model: MooringModel, x: np.ndarray, reference: np.ndarray, t: floa
     still = np.zeros_like(points)
     _, _, on_start = tension.axial_forces(layout, length, tangent, still)
     current = model.config.current
-    relative = np.zeros_like(tangent)
-    relative[model.segment_rows] = -current
+    relative = np.broadcast_to(-current, tangent.shape)   # zero drag on non-segment rows
     distributed = drag.segment_drag(layout, tangent, relative)
     forces = gravity.point_forces(layout, points, up, model.config.seabed_stiffness)
     forces[:-1] += on_start + layout.to_left[:, None] * distributed

@@ -13,6 +13,8 @@ like the drag (8.19)-(8.22); the segment added mass ``[A^S] = rho_f V^S (C_a,n (
 ``[Q^{P_k}]`` of the block-diagonal added-mass matrix (8.36).
 """
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from buoy_mooring_ros.model.layout import LineLayout
@@ -31,67 +33,65 @@ def segment_fluid_inertia(layout: LineLayout, fluid_density: float, tangent: np.
             + (layout.inertia_tangential - layout.inertia_normal)[:, None] * along)
 
 
-def mass_matrices(layout: LineLayout, tangent: np.ndarray) -> np.ndarray:
+@dataclass(frozen=True)
+class MassBlocks:
+    """
+    The 3x3 mass blocks ``m_j [I] + [Q^{P_j}]`` of the lumped masses, (4.6), (8.25), (8.36).
+
+    Each is ``a [I] + b_1 t_1 t_1^T + b_2 t_2 t_2^T`` with t_1, t_2 the tangents of the
+    segments before and after P_j (rows ``before`` and ``after``); a, b_1, b_2 (M, 1), kg,
+    depend on the layout only and are computed once by :func:`mass_blocks`.
+    """
+
+    before: np.ndarray      # (M,) row of S_j
+    after: np.ndarray       # (M,) row of S_{j+1}
+    a: np.ndarray           # (M, 1) m_j + the lumped normal added masses, kg
+    b1: np.ndarray          # (M, 1) lumped (C_a,t - C_a,n) rho_f V of S_j, kg
+    b2: np.ndarray          # (M, 1) the same of S_{j+1}, kg
+
+
+def mass_blocks(layout: LineLayout) -> MassBlocks:
+    """Return the tangent-independent coefficients of the lumped masses' blocks."""
+    mass = layout.mass_index
+    before, after = mass - 1, mass
+    w_before, w_after = layout.to_right[before], layout.to_left[after]
+    axial = layout.inertia_tangential - layout.inertia_normal
+    return MassBlocks(
+        before=before, after=after,
+        a=(layout.point_mass[mass] + w_before * layout.inertia_normal[before]
+           + w_after * layout.inertia_normal[after])[:, None],
+        b1=(w_before * axial[before])[:, None], b2=(w_after * axial[after])[:, None])
+
+
+def mass_matrices(blocks: MassBlocks, tangent: np.ndarray) -> np.ndarray:
     """
     Return the 3x3 mass blocks ``m_j [I] + [Q^{P_j}]`` of every lumped mass, (M, 3, 3), kg.
 
-    The blocks of [A^S] = [V^S] + [M^A] (9.21) for the lines: (4.6) and (8.25), (8.36).
+    The blocks of [A^S] = [V^S] + [M^A] (9.21) for the lines: (4.6) and (8.25), (8.36);
+    ``tangent`` (P - 1, 3) unit tangents of all rows.
     """
-    mass = layout.mass_index
-    left, right = mass - 1, mass          # rows of the segments before and after P_j
-    w_left, w_right = layout.to_right[left], layout.to_left[right]
-    isotropic = (layout.point_mass[mass] + w_left * layout.inertia_normal[left]
-                 + w_right * layout.inertia_normal[right])
-    axial = layout.inertia_tangential - layout.inertia_normal
-    t_left, t_right = tangent[left], tangent[right]
-    blocks = ((w_left * axial[left])[:, None, None] * t_left[:, :, None] * t_left[:, None, :]
-              + (w_right * axial[right])[:, None, None]
-              * t_right[:, :, None] * t_right[:, None, :])
-    blocks[:, [0, 1, 2], [0, 1, 2]] += isotropic[:, None]
-    return blocks
+    t1, t2 = tangent[blocks.before], tangent[blocks.after]
+    out = (blocks.b1[:, :, None] * t1[:, :, None] * t1[:, None, :]
+           + blocks.b2[:, :, None] * t2[:, :, None] * t2[:, None, :])
+    out[:, [0, 1, 2], [0, 1, 2]] += blocks.a
+    return out
 
 
-def solve_masses(layout: LineLayout, tangent: np.ndarray, force: np.ndarray) -> np.ndarray:
+def solve_masses(blocks: MassBlocks, tangent: np.ndarray, force: np.ndarray) -> np.ndarray:
     """
     Return ``(m_j [I] + [Q^{P_j}])^-1 F_j`` for every lumped mass, (M, 3): (9.25).
 
-    The same blocks as :func:`mass_matrices`, solved without forming them: each is a
-    multiple of the identity plus one rank-one term per adjacent segment,
-    ``a [I] + b_1 t_1 t_1^T + b_2 t_2 t_2^T``, so two Sherman-Morrison updates give the
-    solution (``force`` (M, 3) in N, ``tangent`` (P - 1, 3) unit tangents).
+    The blocks of :func:`mass_matrices`, solved without forming them: two Sherman-Morrison
+    updates of ``a [I]`` (``force`` (M, 3) in N, ``tangent`` (P - 1, 3) unit tangents).
     """
-    mass = layout.mass_index
-    left, right = mass - 1, mass
-    w_left, w_right = layout.to_right[left], layout.to_left[right]
-    a = (layout.point_mass[mass] + w_left * layout.inertia_normal[left]
-         + w_right * layout.inertia_normal[right])[:, None]
-    axial = layout.inertia_tangential - layout.inertia_normal
-    b1 = (w_left * axial[left])[:, None]
-    b2 = (w_right * axial[right])[:, None]
-    t1, t2 = tangent[left], tangent[right]
+    a, b1, b2 = blocks.a, blocks.b1, blocks.b2
+    t1, t2 = tangent[blocks.before], tangent[blocks.after]
+    shrink = b1 / (a + b1)
 
     def first(x):
         """Apply (a I + b1 t1 t1^T)^-1 to x (M, 3)."""
-        return (x - (b1 / (a + b1)) * np.einsum('ij,ij->i', t1, x)[:, None] * t1) / a
+        return (x - shrink * np.einsum('ij,ij->i', t1, x)[:, None] * t1) / a
 
     x, z = first(force), first(t2)
     return x - (b2 * np.einsum('ij,ij->i', t2, x)[:, None]
                 / (1.0 + b2 * np.einsum('ij,ij->i', t2, z)[:, None])) * z
-
-
-def solve_blocks(blocks: np.ndarray, rhs: np.ndarray) -> np.ndarray:
-    """
-    Solve the symmetric 3x3 systems ``blocks[j] x[j] = rhs[j]`` by Cramer's rule.
-
-    ``blocks`` (M, 3, 3), ``rhs`` (M, 3); returns (M, 3).  This is the block-by-block
-    solve of (9.25): [A^S] is block diagonal, so no m x m matrix is ever formed.
-    """
-    a, b, c = blocks[:, 0, 0], blocks[:, 0, 1], blocks[:, 0, 2]
-    d, e, f = blocks[:, 1, 1], blocks[:, 1, 2], blocks[:, 2, 2]
-    co_a, co_b, co_c = d * f - e * e, c * e - b * f, b * e - c * d
-    co_d, co_e, co_f = a * f - c * c, b * c - a * e, a * d - b * b
-    inverse_det = 1.0 / (a * co_a + b * co_b + c * co_c)
-    x, y, z = rhs[:, 0], rhs[:, 1], rhs[:, 2]
-    return np.stack([co_a * x + co_b * y + co_c * z,
-                     co_b * x + co_d * y + co_e * z,
-                     co_c * x + co_e * y + co_f * z], axis=1) * inverse_det[:, None]

@@ -155,7 +155,7 @@ class StiffJacobian:
         stiff = (np.where(taut, layout.stiffness, 0.0)[:, None, None]
                  * ((1.0 - ratio)[:, None, None] * EYE + ratio[:, None, None] * outer))
         damp = np.where(taut, layout.damping, 0.0)[:, None, None] * outer
-        inverse = inverse_blocks(fluid_inertia.mass_matrices(layout, tangent))
+        inverse = inverse_blocks(fluid_inertia.mass_matrices(model.mass_blocks, tangent))
         blocks = Linearization(self)
         blocks.og, blocks.omega = og, omega
         blocks.arms = layout.attachment[layout.mass_line] + q_lines

@@ -23,11 +23,11 @@ second on the §11 case", by measuring what a compiled ``MooringModel.rhs`` give
   throughput of ``integrate.Stepper(model, y0, 'ROS34PW2', rtol=r, atol=r)`` advanced in
   0.01 s ticks over 1 s of warm-up and 5 s timed, for r = 1e-5 and 1e-4, with the numpy
   and with the compiled rhs (:class:`SwappedRhs`: assigned to ``model.rhs`` on the
-  instance, which the Stepper hands to its solver, and to ``SlackTautSwitching.rhs``
-  where an integrator has one; the Jacobian (:class:`jacobian.StiffJacobian`) never calls
-  the rhs; the count of compiled calls is checked against nfev), with the RMS of the
-  buoy-end tensions against the DOP853 reference of ``compare_moordyn.reference``; the
-  cProfile of the compiled run on §11 at 1e-4.
+  instance, which the Stepper hands to its solver; the Jacobian
+  (:class:`jacobian.StiffJacobian`) never calls the rhs; the count of compiled calls is
+  checked against nfev), with the RMS of the buoy-end tensions against the DOP853
+  reference of ``compare_moordyn.reference``; the cProfile of the compiled run on §11
+  at 1e-4.
 
 Run from the repository root::
 
@@ -40,11 +40,13 @@ time is printed on its own and no timing includes it.
 Measurements
 ------------
 
-Measured on this repository's tree at ff22c2f (with a step-size controller change to
-``rosenbrock.py`` in progress in the working tree), 2 cores shared with other jobs, load
-average 1.5-1.8 during the runs; two full runs, ranges are over both (numba 0.68.1, numpy
-2.4.6, OpenBLAS 0.3.31).  Compile time of the kernel (first call, no cache): 6.0 s; from
-numba's cache: 0.25 s.
+Measured on this repository's tree at ff22c2f with the PI step controller of
+``rosenbrock.py`` (``PI_GAIN = (0.7, 0.4)``), then an uncommitted change in the working
+tree: it is not in 2710a4b either, but 2710a4b plus it reproduces the §11 step counts
+below exactly, and 2710a4b's own controller does not (404 / 168 steps with the numpy
+rhs).  2 cores shared with other jobs, load average 1.5-1.8 during the runs; two full
+runs, ranges are over both (numba 0.68.1, numpy 2.4.6, OpenBLAS 0.3.31).  Compile time
+of the kernel (first call, no cache): 6.0 s; from numba's cache: 0.25 s.
 
 Check: max |compiled - numpy| / max |numpy| = 0 on the §11 states (bit for bit: the
 compiled sums follow numpy's order, OpenBLAS's fused chains where numpy uses ``@``) and
@@ -88,7 +90,6 @@ compiling the rhs alone cannot get there.
 """
 import argparse
 import cProfile
-import inspect
 import io
 import math
 import os
@@ -244,17 +245,16 @@ def _kinematics(x: np.ndarray, t: float, terms: np.ndarray, current: np.ndarray,
 @numba.njit(cache=True)
 def _rhs(t: float, y: np.ndarray, rows: np.ndarray, point_mass: np.ndarray,
          point_weight: np.ndarray, lines: np.ndarray, attachment: np.ndarray,
-         ends: np.ndarray, buoy: np.ndarray, terms: np.ndarray, taut: np.ndarray
-         ) -> np.ndarray:
+         ends: np.ndarray, buoy: np.ndarray, terms: np.ndarray) -> np.ndarray:
     """
     Return dy/dt of MooringModel.evaluate at ``t`` (s), state ``y``, in one pass.
 
     ``rows`` (P - 1, 11) per-row properties (see R_*); ``point_mass`` (P,) kg,
     ``point_weight`` (P,) N; ``lines`` (nu, 2) first point and number of masses of each
     line; ``attachment`` (nu, 3) m, buoy frame; ``ends`` (nu, 6) end point position (m)
-    and velocity (m/s), world frame; ``buoy`` (33,) see B_*; ``terms`` the wave terms;
-    ``taut`` (P - 1,) bool, the segments that carry load (``evaluate``'s ``taut``), or
-    empty for the law (6.1): those longer than unstretched.
+    and velocity (m/s), world frame; ``buoy`` (33,) see B_*; ``terms`` the wave terms.
+    Tension and damping as tension.py: k max(|chord| - l, 0) (6.1), damping only in the
+    segments longer than unstretched.
     """
     n_rows = rows.shape[0]
     n_points = n_rows + 1
@@ -337,13 +337,12 @@ def _rhs(t: float, y: np.ndarray, rows: np.ndarray, point_mass: np.ndarray,
         scale = length if length > 0.0 else 1.0
         t0, t1, t2 = ch0 / scale, ch1 / scale, ch2 / scale
         tangent[r, 0], tangent[r, 1], tangent[r, 2] = t0, t1, t2
-        elongation = length - rows[r, R_LENGTH]
-        is_taut = taut[r] if taut.size else elongation > 0.0
-        tension = rows[r, R_STIFFNESS] * elongation if is_taut else 0.0
+        elongation = max(length - rows[r, R_LENGTH], 0.0)
+        tension = rows[r, R_STIFFNESS] * elongation
         rate = (((velocities[r + 1, 0] - velocities[r, 0]) * t0
                  + (velocities[r + 1, 2] - velocities[r, 2]) * t2)
                 + (velocities[r + 1, 1] - velocities[r, 1]) * t1)
-        damping = -rows[r, R_DAMPING] * rate if is_taut else 0.0
+        damping = -rows[r, R_DAMPING] * rate if elongation > 0.0 else 0.0
         axial = tension - damping
         on_start[r, 0], on_start[r, 1], on_start[r, 2] = axial * t0, axial * t1, axial * t2
         for d in range(3):
@@ -597,16 +596,12 @@ def _inputs(model: MooringModel) -> tuple:
             ends, buoy, np.ascontiguousarray(terms))
 
 
-NO_MASK = np.zeros(0, dtype=np.bool_)
-
-
 class CompiledRhs:
     """
-    ``rhs(t, y, taut=None) -> dy/dt`` of a model, compiled; equal to ``model.rhs``.
+    ``rhs(t, y) -> dy/dt`` of a model, compiled; equal to ``model.rhs``.
 
-    ``t`` in s, ``y`` the SI state (size,); ``taut`` as ``MooringModel.evaluate``'s (the
-    segments that carry load; default: the law (6.1)).  The layout and buoy constants are
-    read from the model when built; the fluid field and the external load again whenever
+    ``t`` in s, ``y`` the SI state (size,).  The layout and buoy constants are read from
+    the model when built; the fluid field and the external load again whenever
     ``model.fluid`` or the model's external-load tuple is replaced (one identity test per
     call).  ``calls`` counts the evaluations.
     """
@@ -617,14 +612,14 @@ class CompiledRhs:
         self._fluid, self._external = model.fluid, model._external
         self._inputs = _inputs(model)
 
-    def __call__(self, t: float, y: np.ndarray, taut: np.ndarray = None) -> np.ndarray:
+    def __call__(self, t: float, y: np.ndarray) -> np.ndarray:
         """Return dy/dt (size,) at ``t`` (s) for state ``y``."""
         model = self.model
         if model.fluid is not self._fluid or model._external is not self._external:
             self._fluid, self._external = model.fluid, model._external
             self._inputs = _inputs(model)
         self.calls += 1
-        return _rhs(float(t), y, *self._inputs, NO_MASK if taut is None else taut)
+        return _rhs(float(t), y, *self._inputs)
 
 
 def compile_rhs(model: MooringModel) -> CompiledRhs:
@@ -650,18 +645,10 @@ VARIANTS = {
 
 
 def relative_difference(compiled: CompiledRhs, model: MooringModel, t: float,
-                        y: np.ndarray, taut: np.ndarray = None) -> float:
-    """
-    Return max |compiled - numpy| / max |numpy| at (``t`` s, ``y``).
-
-    numpy is ``MooringModel.rhs``, or ``MooringModel.evaluate(t, y, taut)`` with a
-    ``taut`` set (bool (P - 1,)).
-    """
-    if taut is None:
-        expected = MooringModel.rhs(model, t, y)
-    else:
-        expected = MooringModel.evaluate(model, t, y, taut)[0]
-    return float(np.max(np.abs(compiled(t, y, taut) - expected)) / np.max(np.abs(expected)))
+                        y: np.ndarray) -> float:
+    """Return max |compiled - numpy| / max |numpy| at (``t`` s, ``y``); numpy: model.rhs."""
+    expected = MooringModel.rhs(model, t, y)
+    return float(np.max(np.abs(compiled(t, y) - expected)) / np.max(np.abs(expected)))
 
 
 def rounding_floor(model: MooringModel, t: float, y: np.ndarray) -> float:
@@ -677,23 +664,6 @@ def rounding_floor(model: MooringModel, t: float, y: np.ndarray) -> float:
     expected = MooringModel.rhs(model, t, y)
     return float(np.max(np.abs(MooringModel.rhs(model, t, y * (1.0 + noise)) - expected))
                  / np.max(np.abs(expected)))
-
-
-def flipped_taut_set(model: MooringModel, t: float, y: np.ndarray) -> np.ndarray:
-    """
-    Return the taut set of (``t``, ``y``) with every third segment switched, or None.
-
-    None when ``MooringModel.evaluate`` takes no ``taut`` argument (older models).
-    """
-    if 'taut' not in inspect.signature(MooringModel.evaluate).parameters:
-        return None
-    _, points, _ = (model.point_motion(t, y) if hasattr(model, 'point_motion')
-                    else (None, model.evaluate(t, y)[1].points, None))
-    length = np.linalg.norm(points[1:] - points[:-1], axis=1)
-    taut = length > model.layout.length
-    segments = np.flatnonzero(model.layout.is_segment)
-    taut[segments[::3]] = ~taut[segments[::3]]
-    return taut
 
 
 def check_states(model: MooringModel, y0: np.ndarray, times: tuple) -> list:
@@ -732,9 +702,6 @@ def check(verbose: bool = True) -> float:
         for t, y in check_states(model, y0, times):
             errors.append(relative_difference(compiled, model, t, y))
             floors.append(rounding_floor(model, t, y))
-            taut = flipped_taut_set(model, t, y)
-            if taut is not None:
-                errors.append(relative_difference(compiled, model, t, y, taut))
         worst = max(worst, max(errors))
         if verbose:
             print(f'check {name}: max |compiled - numpy| / max |numpy| over {len(errors)} '
@@ -786,38 +753,23 @@ class SwappedRhs:
     """
     Context manager: the integrator evaluates ``compiled`` instead of the numpy rhs.
 
-    ``model.rhs`` is set on the instance (what the Stepper hands to its solver); where
-    the Stepper goes through ``integrate.SlackTautSwitching`` (the slack/taut switches as
-    events, which calls ``model.evaluate(t, y, mode)``), its ``rhs`` is patched for this
-    model too.  Both are restored on exit.  :meth:`verify` raises RuntimeError if the
-    compiled rhs was not what the integrator called.
+    ``model.rhs`` is set on the instance (what the Stepper hands to its solver) and
+    removed again on exit.  :meth:`verify` raises RuntimeError if the compiled rhs was not
+    what the integrator called.
     """
 
     def __init__(self, model: MooringModel, compiled: CompiledRhs) -> None:
         self.model = model
         self.compiled = compiled
-        self._switching = getattr(integrate, 'SlackTautSwitching', None)
-        self._original = None if self._switching is None else self._switching.rhs
         self._calls = 0
 
     def __enter__(self) -> 'SwappedRhs':
-        model, compiled, original = self.model, self.compiled, self._original
-        model.rhs = compiled
-        if self._switching is not None:
-            def rhs(switching, t: float, y: np.ndarray) -> np.ndarray:
-                """Return dy/dt with the taut set ``mode``: compiled for this model."""
-                if switching.model is model:
-                    return compiled(t, y, switching.mode)
-                return original(switching, t, y)
-
-            self._switching.rhs = rhs
-        self._calls = compiled.calls
+        self.model.rhs = self.compiled
+        self._calls = self.compiled.calls
         return self
 
     def __exit__(self, *exc) -> None:
         del self.model.rhs
-        if self._switching is not None:
-            self._switching.rhs = self._original
 
     def verify(self, nfev: int) -> None:
         """Raise RuntimeError unless the compiled rhs made the ``nfev`` evaluations."""

@@ -159,17 +159,18 @@ def test_banded_solve_of_w_equals_the_sparse_lu(coordinates, masses):
 
 
 @pytest.mark.parametrize('method, bound, evaluations',
-                         [('auto', 3e-4, 1000), ('ROS2', 1e-3, 3000)])
+                         [('auto', 3e-4, 1000), ('ROS2', 2.5e-3, 2000)])
 def test_rosenbrock_on_the_sphere_in_waves_against_a_tight_reference(
         method, bound, evaluations):
     """
     The default integrator and ROS2 follow a tight reference on §10.3.
 
-    From equilibrium over 10 s at the default rtol = atol = 1e-5, RMS error of the
+    From equilibrium over 10 s at the default rtol = atol = 5e-5, RMS error of the
     tension at the buoy against DOP853 at 1e-9, as a share of its 1236 N range: `auto`
-    (ROS34PW2 here) 0.12 N, 0.010 %, with 472 rhs evaluations; ROS2 0.44-0.48 N, 0.04 %,
-    with 1537; RK45 at 1e-6 needs 22700, held by stability.  The bounds are three and two
-    and a half times the measured errors, and about twice the measured evaluations.
+    (ROS34PW2 here) 0.091 N, 0.007 %, with 404 rhs evaluations; ROS2 0.92 N, 0.07 %, with
+    946; RK45 at 1e-6 needs 22700, held by stability.  The bounds are four and three and a
+    half times the measured errors, and two and a half and two times the measured
+    evaluations.
     """
     model = build('paper_10_3_sphere_in_waves')
     y0 = equilibrium.solve(model).state

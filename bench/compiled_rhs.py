@@ -40,13 +40,11 @@ time is printed on its own and no timing includes it.
 Measurements
 ------------
 
-Measured on this repository's tree at ff22c2f with the PI step controller of
-``rosenbrock.py`` (``PI_GAIN = (0.7, 0.4)``), then an uncommitted change in the working
-tree: it is not in 2710a4b either, but 2710a4b plus it reproduces the §11 step counts
-below exactly, and 2710a4b's own controller does not (404 / 168 steps with the numpy
-rhs).  2 cores shared with other jobs, load average 1.5-1.8 during the runs; two full
-runs, ranges are over both (numba 0.68.1, numpy 2.4.6, OpenBLAS 0.3.31).  Compile time
-of the kernel (first call, no cache): 6.0 s; from numba's cache: 0.25 s.
+Measured with the PI step controller of commit 2ac5e7c (``rosenbrock.PI_GAIN``; the
+model's code as in ff22c2f).  2 cores shared with other jobs, load average 1.5-1.8
+during the runs; two full runs, ranges are over both (numba 0.68.1, numpy 2.4.6,
+OpenBLAS 0.3.31).  Compile time of the kernel (first call, no cache): 6.0 s; from
+numba's cache: 0.25 s.
 
 Check: max |compiled - numpy| / max |numpy| = 0 on the §11 states (bit for bit: the
 compiled sums follow numpy's order, OpenBLAS's fused chains where numpy uses ``@``) and

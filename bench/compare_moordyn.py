@@ -4,11 +4,13 @@ Side-by-side benchmark of our model against MoorDyn v2 on the same problems (iss
 For each case of :data:`moordyn_cases.CASES` both codes start from the same static
 equilibrium (ours, :func:`moordyn_cases.start_state`; MoorDyn's own static solve from our
 buoy position, which lands within 1e-4 N of our tension) with the waves on at t = 0, and
-run ``--warmup`` + ``--seconds`` simulated seconds driven at a ``--tick`` of 0.01 s from
-Python.  Only the ticks after the warm-up are timed and compared:
+run ``--warmup`` + the case's window (:data:`WINDOW`: 20 s on the paper's cases, 5 s on
+the scaling series, or ``--seconds``) driven at a ``--tick`` of 0.01 s from Python.  Only
+the ticks after the warm-up are timed and compared:
 
-* ours: an ``integrate.Stepper`` per ``integrator.method`` (``--methods``), advanced tick
-  by tick as the node does; throughput = simulated s / wall s of the ``advance_to``
+* ours: an ``integrate.Stepper`` per ``integrator.method`` (``--methods``) and tolerance
+  (``--rtols``, rtol = atol; the first is the default of the parameter schema), advanced
+  tick by tick as the node does; throughput = simulated s / wall s of the ``advance_to``
   calls, best of ``--repeats`` runs (a run that passes ``--limit`` wall seconds stops
   there and counts what it reached);
 * MoorDyn: ``moordyn.Step`` by one tick, then the buoy state and every fairlead tension
@@ -21,7 +23,10 @@ Python.  Only the ticks after the warm-up are timed and compared:
   at dtM / 4 (its discretisation error alone: against our model its figure includes the
   differences of physics listed in moordyn_cases.py, linear waves first).
 
-Also printed: the cost per lumped mass of one ``MooringModel.rhs`` evaluation, the median
+The second table gives, per case, MoorDyn's fastest stable scheme and our fastest run at
+an equal or smaller RMS error (:func:`equal_accuracy`), and their ratio: the figure the
+issue's targets are about.  Also printed: the cost per lumped mass of one
+``MooringModel.rhs`` evaluation, the median
 and 90th percentile of our wall time per tick, and (``--plot``) a log-log plot of wall time
 per simulated second against the number of masses with the slopes over the scaling
 series; ``--profile CASE`` prints the cProfile of our default integrator on that case.
@@ -57,6 +62,12 @@ STABILITY_SECONDS = 2.0     # s simulated per bisection trial
 # A MoorDyn run that leaves our reference tension by more than this fraction of the static
 # tension is unstable.
 DEVIATION = 0.05
+WINDOW = {'paper_10_3': 20.0, 'paper_11': 20.0}
+"""Timed simulated seconds per case unless ``--seconds`` is given; other cases 5 s.  On §11
+the slack episodes of line a1 (one per wave period or two, growing with the period
+doubling) cost most of the steps of an adaptive method, and a 5 s window holds only the
+first and mildest: measured over 5 s ROS34PW2 at rtol 1e-4 ran 10 sim-s/s, over 20 s 2.2."""
+DEFAULT_WINDOW = 5.0        # s: taut lines in steady waves (the scaling series)
 RETRIES = 3                 # times dtM is cut by --safety when the full run is unstable
 
 
@@ -91,14 +102,15 @@ def reference(name: str, model: MooringModel, y0: np.ndarray, times: np.ndarray)
 
 
 def run_ours(model: MooringModel, y0: np.ndarray, method: str, ticks: np.ndarray,
-             warmup: int, limit: float) -> dict:
+             warmup: int, limit: float, rtol: float = None) -> dict:
     """
     Advance a Stepper through ``ticks`` (s); time the ticks after index ``warmup``.
 
-    Stops once the timed part passes ``limit`` wall seconds.  Returns wall time (s),
+    ``rtol`` (= atol) defaults to the model's.  Stops once the timed part passes ``limit``
+    wall seconds.  Returns wall time (s),
     simulated seconds timed, the per-tick wall times (s), the states reached, nfev, steps.
     """
-    stepper = integrate.Stepper(model, y0, method=method)
+    stepper = integrate.Stepper(model, y0, method=method, rtol=rtol, atol=rtol)
     states, tick_walls = [y0], []
     wall = 0.0
     for k, t in enumerate(ticks[1:], start=1):
@@ -230,36 +242,48 @@ def stable_dt(model, position, scheme, name, ticks, reference, tolerance, state)
     raise RuntimeError(f'{name}: MoorDyn {scheme} unstable down to 1e-7 s')
 
 
+def window(name: str, args) -> float:
+    """Return the timed simulated seconds of case ``name``."""
+    return args.seconds if args.seconds is not None else WINDOW.get(name, DEFAULT_WINDOW)
+
+
 def bench_case(name: str, args) -> dict:
     """Measure one case: our methods, MoorDyn's schemes, accuracy; return the results."""
     model = moordyn_cases.load_case(name)
     y0 = moordyn_cases.start_state(name, model)
     position = outputs.snapshot(model, 0.0, y0).position
-    ticks = np.round(np.arange(0.0, args.warmup + args.seconds + 0.5 * args.tick, args.tick),
-                     9)
+    seconds = window(name, args)
+    ticks = np.round(np.arange(0.0, args.warmup + seconds + 0.5 * args.tick, args.tick), 9)
     warmup = int(round(args.warmup / args.tick))
     full_ref = reference(name, model, y0, ticks)
     ref = full_ref[warmup:]
     static = float(np.max(full_ref[0]))
-    result = {'case': name, 'masses': model.n_masses, 'lines': len(model.config.lines),
+    result = {'case': name, 'seconds': seconds, 'masses': model.n_masses,
+              'lines': len(model.config.lines),
               'rhs_per_mass': rhs_cost(model, y0) / model.n_masses, 'ours': {}, 'moordyn': {}}
     for method in args.methods:
-        best = None
-        for _ in range(args.repeats):
-            run = run_ours(model, y0, method, ticks, warmup, args.limit)
-            if best is None or run['simulated'] / run['wall'] > best['simulated'] / best['wall']:
-                best = run
-            if run['simulated'] < args.seconds - 1e-9:
-                break
-        n = len(best['states'])
-        tensions = buoy_tensions(model, ticks[warmup:n], best['states'][warmup:])
-        walls = np.array(best['tick_walls'])
-        result['ours'][method] = {
-            'throughput': best['simulated'] / best['wall'], 'simulated': best['simulated'],
-            'rms': rms(tensions, ref), 'nfev': best['nfev'], 'steps': best['steps'],
-            'tick_median': float(np.median(walls)), 'tick_p90': float(np.percentile(walls, 90))}
-        print(f'# {name} ours {method}: {result["ours"][method]["throughput"]:.3g} s/s, '
-              f'rms {result["ours"][method]["rms"]:.3g} N', flush=True)
+        for rtol in args.rtols:
+            best = None
+            for _ in range(args.repeats):
+                run = run_ours(model, y0, method, ticks, warmup, args.limit, rtol)
+                if best is None or (run['simulated'] / run['wall']
+                                    > best['simulated'] / best['wall']):
+                    best = run
+                if run['simulated'] < seconds - 1e-9:
+                    break
+            n = len(best['states'])
+            tensions = buoy_tensions(model, ticks[warmup:n], best['states'][warmup:])
+            walls = np.array(best['tick_walls'])
+            figures = {
+                'method': method, 'rtol': rtol,
+                'throughput': best['simulated'] / best['wall'],
+                'simulated': best['simulated'], 'rms': rms(tensions, ref),
+                'nfev': best['nfev'], 'steps': best['steps'],
+                'tick_median': float(np.median(walls)),
+                'tick_p90': float(np.percentile(walls, 90))}
+            result['ours'][f'{method} {rtol:g}'] = figures
+            print(f'# {name} ours {method} rtol {rtol:g}: {figures["throughput"]:.3g} s/s, '
+                  f'rms {figures["rms"]:.3g} N', flush=True)
     tolerance = DEVIATION * static
     trial_ticks = ticks[:int(round(STABILITY_SECONDS / args.tick)) + 1]
     # MoorDyn's static solve once (at a small dtM); every MoorDyn run starts from it.
@@ -282,7 +306,7 @@ def bench_case(name: str, args) -> dict:
                 if best is None or (run['simulated'] / max(run['wall'], 1e-12)
                                     > best['simulated'] / max(best['wall'], 1e-12)):
                     best = run
-                if not run['stable'] or run['simulated'] < args.seconds - 1e-9:
+                if not run['stable'] or run['simulated'] < seconds - 1e-9:
                     break
             if best['stable']:
                 break
@@ -310,32 +334,55 @@ def fastest_moordyn(result: dict) -> tuple:
     return max(runs, key=lambda item: item[1]['throughput']) if runs else (None, None)
 
 
-def table(results: list, seconds: float) -> str:
-    """Return the results as a Markdown table."""
-    head = ('| case | masses | code | integrator | dt (s) | sim s / wall s | ours / MoorDyn '
-            '| RMS vs reference (N) | RMS vs self at dt/4 (N) | tick median / p90 (ms) |')
+def equal_accuracy(result: dict) -> tuple:
+    """
+    Return (key, figures) of our fastest run at least as accurate as MoorDyn's fastest.
+
+    Accuracy is the RMS tension error against our reference; (None, None) when no run of
+    ours is that accurate or MoorDyn has no stable run.
+    """
+    _, md = fastest_moordyn(result)
+    if md is None:
+        return None, None
+    runs = [(k, r) for k, r in result['ours'].items()
+            if r['rms'] <= md['rms'] and r['simulated'] >= 0.999 * result['seconds']]
+    return max(runs, key=lambda item: item[1]['throughput']) if runs else (None, None)
+
+
+def table(results: list) -> str:
+    """Return the results as Markdown tables."""
+    head = ('| case | masses | code | integrator | rtol or dt (s) | sim s / wall s '
+            '| ours / MoorDyn | RMS vs reference (N) | RMS vs self at dt/4 (N) '
+            '| tick median / p90 (ms) |')
     rows = [head, '|' + '---|' * 10]
     for res in results:
         scheme, md = fastest_moordyn(res)
-        for method, ours in res['ours'].items():
+        for ours in res['ours'].values():
             ratio = ours['throughput'] / md['throughput'] if md else math.nan
-            partial = '' if ours['simulated'] >= 0.999 * seconds else \
+            partial = '' if ours['simulated'] >= 0.999 * res['seconds'] else \
                 f' ({ours["simulated"]:.2g} s)'
-            rows.append(f'| {res["case"]} | {res["masses"]} | ours | {method} | adaptive '
-                        f'| {ours["throughput"]:.3g}{partial} | {ratio:.2f} '
-                        f'| {ours["rms"]:.3g} | | {1e3 * ours["tick_median"]:.2f} / '
-                        f'{1e3 * ours["tick_p90"]:.2f} |')
+            rows.append(f'| {res["case"]} | {res["masses"]} | ours | {ours["method"]} '
+                        f'| {ours["rtol"]:g} | {ours["throughput"]:.3g}{partial} '
+                        f'| {ratio:.2f} | {ours["rms"]:.3g} | '
+                        f'| {1e3 * ours["tick_median"]:.2f} / {1e3 * ours["tick_p90"]:.2f} |')
         for name, run in res['moordyn'].items():
             mark = ' (fastest)' if name == scheme else ''
             rows.append(f'| {res["case"]} | {res["masses"]} | MoorDyn | {name}{mark} '
                         f'| {run["dt"]:.3g} (limit {run["dt_limit"]:.3g}) '
                         f'| {run["throughput"]:.3g} | | {run["rms"]:.3g} '
                         f'| {run["rms_self"]:.3g} | |')
-    rows.append('')
-    rows.append('| case | masses | rhs per lumped mass (µs) |')
-    rows.append('|---|---|---|')
+    rows += ['', '| case | timed s | MoorDyn fastest: sim s / wall s, RMS (N) '
+                 '| ours fastest at equal or better RMS | sim s / wall s, RMS (N) '
+                 '| ours / MoorDyn | rhs per lumped mass (µs) |',
+             '|' + '---|' * 7]
     for res in results:
-        rows.append(f'| {res["case"]} | {res["masses"]} | {1e6 * res["rhs_per_mass"]:.2f} |')
+        scheme, md = fastest_moordyn(res)
+        key, ours = equal_accuracy(res)
+        theirs = f'{scheme} {md["throughput"]:.3g}, {md["rms"]:.3g}' if md else 'none stable'
+        mine = (f'| {key} | {ours["throughput"]:.3g}, {ours["rms"]:.3g} '
+                f'| {ours["throughput"] / md["throughput"]:.2f}' if ours else '| none | | ')
+        rows.append(f'| {res["case"]} | {res["seconds"]:g} | {theirs} {mine} '
+                    f'| {1e6 * res["rhs_per_mass"]:.2f} |')
     return '\n'.join(rows)
 
 
@@ -350,7 +397,7 @@ def slope(results: list, figure) -> float:
 
 
 def plot(results: list, path: Path, method: str) -> str:
-    """Write the log-log scaling plot; return a line with the slopes."""
+    """Write the log-log scaling plot of our run ``method`` ('ROS34PW2 5e-05'); return slopes."""
     import matplotlib
     matplotlib.use('Agg')
     from matplotlib import pyplot
@@ -404,10 +451,13 @@ def parse(argv=None):
     parser.add_argument('--schemes', nargs='+', default=['Euler', 'RK4'],
                         help='MoorDyn time schemes (tScheme)')
     parser.add_argument('--warmup', type=float, default=1.0, help='untimed seconds first')
-    parser.add_argument('--seconds', type=float, default=5.0, help='timed simulated seconds')
+    parser.add_argument('--rtols', nargs='+', type=float, default=[5e-5, 5e-4],
+                        help='our rtol (= atol) values; the first one is plotted')
+    parser.add_argument('--seconds', type=float, default=None,
+                        help='timed simulated seconds (default: 20 on the paper cases, 5)')
     parser.add_argument('--tick', type=float, default=0.01, help='coupling step (s)')
     parser.add_argument('--repeats', type=int, default=3)
-    parser.add_argument('--limit', type=float, default=8.0, help='wall seconds per run')
+    parser.add_argument('--limit', type=float, default=15.0, help='wall seconds per run')
     parser.add_argument('--safety', type=float, default=0.8, help='dtM / stable limit')
     parser.add_argument('--plot', type=Path, default=None, help='PNG of the scaling')
     parser.add_argument('--json', type=Path, default=moordyn_cases.CACHE / 'compare.json')
@@ -423,9 +473,9 @@ def main(argv=None) -> None:
     results = [bench_case(name, args) for name in args.cases]
     args.json.parent.mkdir(parents=True, exist_ok=True)
     args.json.write_text(json.dumps(results, indent=1, default=float))
-    print(table(results, args.seconds))
+    print(table(results))
     if args.plot:
-        print(plot(results, args.plot, args.methods[0]))
+        print(plot(results, args.plot, f'{args.methods[0]} {args.rtols[0]:g}'))
     if args.profile:
         profile(args.profile, args.methods[0], 1.0, args.tick)
 

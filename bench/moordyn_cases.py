@@ -5,8 +5,7 @@ Cases are parameter files (:data:`CASES`): the paper's §10.3 and §11 files in 
 and the scaling series in ``bench/cases/`` ("fine": the 20 m §11 lines cut into 3 x 50 and
 8 x 100 masses; "long": the paper's 1.82 m segments on proportionally longer lines, anchor
 radius and height scaled).  Every run starts from our static equilibrium
-(:func:`start_state`, cached in ``build/bench/`` because the static solve of hundreds of
-masses takes minutes) with the waves on at t = 0.
+(:func:`start_state`) with the waves on at t = 0.
 
 :func:`write_moordyn_input` writes the MoorDyn v2 input file of a case and its
 ``wave_frequencies.txt``.  The mapping of our parameters, with the units checked:
@@ -50,12 +49,10 @@ its structural damping also acts on slack segments (ours only while taut: no dif
 on these taut lines).
 """
 import contextlib
-import hashlib
 import math
 import os
 from pathlib import Path
 import sys
-import tempfile
 import time
 
 import numpy as np
@@ -76,7 +73,6 @@ CASES = {
     'long_8x100': ROOT / 'bench' / 'cases' / 'long_8x100.yaml',
 }
 CACHE = ROOT / 'build' / 'bench'
-SOLVE_LIMIT = 100    # masses: above this the start is MoorDyn's static solve (ours takes minutes)
 ROD_LENGTH = 0.2     # m, the buoy's volume-carrying Rods (short: little rotational inertia)
 ROD_SEGMENTS = 1
 
@@ -88,31 +84,18 @@ def load_case(name: str) -> MooringModel:
 
 def start_state(name: str, model: MooringModel) -> np.ndarray:
     """
-    Return the static equilibrium state of case ``name``, cached in ``build/bench/``.
+    Return our static equilibrium of case ``name`` (:func:`equilibrium.solve`).
 
-    Up to :data:`SOLVE_LIMIT` masses it is our :func:`equilibrium.solve`.  Above, where
-    that solve takes many minutes (20 min and more for 8 x 100 masses on this machine),
-    it is MoorDyn's static solve of the same system (:func:`moordyn_static_state`; our
-    and MoorDyn's statics agree to 1e-5 of the tension where both are run), checked to
-    be at rest in our model: the largest acceleration of our rhs there is printed.
+    Prints the solve's wall time (0.1-0.3 s on these cases) and the largest entry of our
+    rhs there at t = 0 (with the waves on: their loads, not a residual of the solve).
     """
-    text = CASES[name].read_bytes()
-    path = CACHE / f'equilibrium_{name}_{hashlib.sha256(text).hexdigest()[:12]}.npy'
-    if path.exists():
-        state = np.load(path)
-        if state.shape == (model.size,):
-            return state
     start = time.perf_counter()
-    if model.n_masses <= SOLVE_LIMIT:
-        state, how = equilibrium.solve(model).state, 'our static solve'
-    else:
-        state, how = moordyn_static_state(model, name), 'MoorDyn static solve'
-    residual = np.max(np.abs(model.rhs(0.0, state)))
-    CACHE.mkdir(parents=True, exist_ok=True)
-    np.save(path, state)
-    print(f'# {name}: {how} {time.perf_counter() - start:.1f} s, largest |dy/dt| of our '
-          f'rhs there {residual:.2g} (SI), cached in {path}', flush=True)
-    return state
+    result = equilibrium.solve(model)      # raises EquilibriumError if it fails
+    rate = np.max(np.abs(model.rhs(0.0, result.state)))
+    print(f'# {name}: static solve {time.perf_counter() - start:.2f} s (force residual '
+          f'{result.residual:.2g} N), largest |dy/dt| at t = 0 with the waves on '
+          f'{rate:.2g} (SI)', flush=True)
+    return result.state
 
 
 @contextlib.contextmanager
@@ -127,58 +110,6 @@ def quiet_stdout():
     finally:
         os.dup2(saved, 1)
         os.close(saved)
-
-
-def taut_position(model: MooringModel) -> np.ndarray:
-    """
-    Return the buoy centre G (3,), world frame, m, of straight taut lines in equilibrium.
-
-    The buoy's net buoyancy (rho V0 - M0) g is carried by the vertical components of
-    straight elastic lines from their anchors to G (weightless lines, attachments at G,
-    anchors symmetric about the vertical through the configured position): the start
-    that MoorDyn's static solve polishes for the many-mass cases.
-    """
-    from scipy import optimize
-    cfg = model.config
-    net = (cfg.water.density * cfg.buoy.volume - cfg.buoy.mass) * cfg.water.gravity
-    x0 = np.asarray(cfg.buoy.position, dtype=float)
-
-    def excess(height):
-        force = 0.0
-        for line in cfg.lines:
-            span = np.asarray(line.end_point, dtype=float) - [x0[0], x0[1], height]
-            length = float(np.linalg.norm(span))
-            unstretched = float(line.segment_length.sum())
-            ea = float(line.youngs_modulus[0]) * math.pi * float(line.diameter[0])**2 / 4.0
-            force += ea * max(length / unstretched - 1.0, 0.0) * (-span[2]) / length
-        return force - net
-
-    return np.array([x0[0], x0[1], optimize.brentq(excess, x0[2], cfg.water.depth)])
-
-
-def moordyn_static_state(model: MooringModel, title: str = '') -> np.ndarray:
-    """
-    Return MoorDyn's static equilibrium of ``model`` as our state (at rest, unrotated).
-
-    MoorDyn starts from :func:`taut_position`; line node i of MoorDyn (0 at the anchor)
-    is our lumped mass n + 1 - i.
-    """
-    import moordyn
-    depth = model.config.water.depth
-    with tempfile.TemporaryDirectory(prefix='moordyn_') as folder, quiet_stdout():
-        path = write_moordyn_input(model, taut_position(model), Path(folder), 1e-4,
-                                   'Euler', title)
-        system = moordyn.Create(str(path))
-        moordyn.Init(system, [], [])
-        position = np.array(moordyn.GetBodyState(moordyn.GetBody(system, 1))[0][:3])
-        points = []
-        for k, line in enumerate(model.config.lines, start=1):
-            handle = moordyn.GetLine(system, k)
-            points += [moordyn.GetLineNodePos(handle, line.masses + 1 - j)
-                       for j in range(1, line.masses + 1)]
-        moordyn.Close(system)
-    shift = np.array([0.0, 0.0, depth])
-    return model.pack(np.eye(3), position + shift, np.array(points) + shift)
 
 
 def _table(rows: list) -> str:

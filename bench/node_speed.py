@@ -1,0 +1,298 @@
+"""
+Speed of the node at ``real_time_factor`` 0 and of the bare Stepper, per parameter file.
+
+For each parameter file (default: the five of config/) it measures:
+
+* the node: starts the installed ``mooring_node`` as a process of its own
+  (``mooring_node --ros-args --params-file FILE -p real_time_factor:=0.0``: as fast as
+  possible), subscribes to ``/diagnostics`` with rclpy and, ``--seconds`` wall seconds
+  after the node's first ``/buoy_mooring: simulation`` status, takes the last values of
+  ``real-time factor measured`` (the node's own measure over its last 1 s diagnostics
+  window) and ``publishing wall time per tick (ms)``, and ``simulated time (s)`` (the
+  simulated time reached; the node's stamps are wall time, no ``/clock``, by default).
+  Then it sends SIGINT and checks that the node exits with status 0.  The node runs with
+  ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` and ``ROS_DOMAIN_ID`` ``--domain`` (87), as
+  this process does, in a minimal environment (the rclpy wheels set their libraries at
+  start-up again);
+* the bare ``integrate.Stepper``, without ROS: built from the same model and initial state
+  as the node's (``Simulation``: ``initial_state`` equilibrium or as_given), advanced in
+  ``--tick`` (0.02 s) ticks over the first ``--simulated`` simulated seconds; simulated
+  seconds per wall second (the start-up, e.g. the static solve, not counted).
+
+It prints the load average first, a line per file as it goes, then a Markdown table
+(degrees of freedom: 6 + 3 sum of masses; integrator: what ``auto`` resolves to).
+
+Run from the repository root after ``make test`` (which installs the node in .venv):
+``.venv/bin/python bench/node_speed.py`` (``--help`` for options; about 35 s per file).
+
+Measured with the defaults on the 2-core development machine (load average
+LOAD, right after another benchmark ended):
+
+TABLE
+"""
+import argparse
+import os
+from pathlib import Path
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from typing import Dict, List, Optional
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from buoy_mooring_ros.model import assembly  # noqa: E402
+from buoy_mooring_ros.model import config  # noqa: E402
+from buoy_mooring_ros.model import integrate  # noqa: E402
+from buoy_mooring_ros.ros import parameters  # noqa: E402
+from buoy_mooring_ros.ros.simulation import Simulation  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[1]
+CONFIGS = ('default.yaml', 'paper_10_1_catenary.yaml', 'paper_10_2_three_lines.yaml',
+           'paper_10_3_sphere_in_waves.yaml', 'paper_11_three_lines_in_waves.yaml')
+NODE_NAME = 'buoy_mooring'      # buoy_mooring_ros.node.NODE_NAME
+STATUS_NAME = f'/{NODE_NAME}: simulation'
+RTF_KEY = 'real-time factor measured'
+PUBLISHING_KEY = 'publishing wall time per tick (ms)'
+SIM_TIME_KEY = 'simulated time (s)'
+# Environment of the node, as test/conftest.py's clean_env builds it.
+PASSED_THROUGH = ('PATH', 'HOME', 'USER', 'LANG', 'LC_ALL', 'TMPDIR', 'RMW_IMPLEMENTATION')
+ROS_SOURCED = ('AMENT_PREFIX_PATH', 'COLCON_PREFIX_PATH', 'LD_LIBRARY_PATH', 'PYTHONPATH',
+               'ROS_DISTRO', 'ROS_PYTHON_VERSION', 'ROS_VERSION')
+WHEELS_BOOTSTRAP = '_ROS_WHEELS_BOOTSTRAP_COMPLETE'
+
+
+def node_env(domain: int) -> Dict[str, str]:
+    """
+    Return the node's environment: minimal, localhost discovery, ROS_DOMAIN_ID ``domain``.
+
+    Under the ros-jazzy-* wheels (this process was re-executed by their start-up, which
+    sets ``_ROS_WHEELS_BOOTSTRAP_COMPLETE`` and ``LD_LIBRARY_PATH``) the variables of a
+    ROS installation are dropped, so that the node's own start-up sets them again; under
+    a sourced ROS 2 they are kept.
+    """
+    keep = PASSED_THROUGH
+    if WHEELS_BOOTSTRAP not in os.environ:
+        keep = keep + ROS_SOURCED
+    env = {name: os.environ[name] for name in keep if name in os.environ}
+    env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    env['ROS_DOMAIN_ID'] = str(domain)
+    return env
+
+
+def node_executable() -> Path:
+    """Return the installed ``mooring_node``: the venv's bin/, else its lib/ copy."""
+    venv = Path(sys.executable).parent
+    for path in (venv / 'mooring_node', venv.parent / 'lib' / 'buoy_mooring_ros' /
+                 'mooring_node'):
+        if path.exists():
+            return path
+    raise SystemExit(f'no installed mooring_node next to {sys.executable}: run `make test`')
+
+
+def values_of(message) -> Optional[Dict[str, str]]:
+    """Return the key/values of the node's simulation status in ``message``, if any."""
+    for status in message.status:
+        if status.name == STATUS_NAME:
+            return {item.key: item.value for item in status.values}
+    return None
+
+
+def stop(process: subprocess.Popen, timeout: float) -> int:
+    """Send SIGINT, wait up to ``timeout`` (s), then kill; return the exit status."""
+    if process.poll() is None:
+        process.send_signal(signal.SIGINT)
+        try:
+            process.wait(timeout)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            process.wait()
+    return process.returncode
+
+
+def measure_node(path: Path, probe, args: argparse.Namespace) -> dict:
+    """
+    Run the node on ``path`` at real_time_factor 0 and return its last diagnostics.
+
+    Keys: ``rtf``, ``publishing`` and ``sim_time`` (strings as the node sends them, or
+    None without diagnostics), ``sim_first`` (simulated time of the first message),
+    ``rtf_range`` (min, max of the measured factor after the
+    first message), ``messages``, ``exit`` (exit status) and ``note`` (what went wrong).
+    """
+    from diagnostic_msgs.msg import DiagnosticArray
+    from rclpy.executors import SingleThreadedExecutor
+
+    received: List[tuple] = []
+
+    def on_diagnostics(message) -> None:
+        values = values_of(message)
+        if values is not None:
+            received.append((time.monotonic(), values))
+
+    subscription = probe.create_subscription(DiagnosticArray, '/diagnostics',
+                                             on_diagnostics, 10)
+    executor = SingleThreadedExecutor(context=probe.context)
+    executor.add_node(probe)
+    command = [str(node_executable()), '--ros-args', '--params-file', str(path),
+               '-p', 'real_time_factor:=0.0']
+    result = {'rtf': None, 'publishing': None, 'sim_time': None, 'sim_first': None,
+              'rtf_range': None, 'messages': 0, 'exit': None, 'note': ''}
+    with tempfile.TemporaryDirectory(prefix='node_speed_') as tmp:
+        log_path = Path(tmp) / 'output.log'
+        with open(log_path, 'w') as log:
+            process = subprocess.Popen(command, env=node_env(args.domain),
+                                       stdin=subprocess.DEVNULL, stdout=log,
+                                       stderr=subprocess.STDOUT)
+        try:
+            start = time.monotonic()
+            end = start + args.startup_timeout
+            while time.monotonic() < end and process.poll() is None:
+                executor.spin_once(timeout_sec=0.1)
+                if received and end > received[0][0] + args.seconds:
+                    end = received[0][0] + args.seconds
+            if process.poll() is not None:
+                result['note'] = f'exited early with status {process.returncode}'
+            elif not received:
+                result['note'] = f'no diagnostics within {args.startup_timeout:g} s'
+        finally:
+            result['exit'] = stop(process, args.stop_timeout)
+            executor.remove_node(probe)
+            executor.shutdown()
+            probe.destroy_subscription(subscription)
+        output = log_path.read_text(errors='replace')
+    if result['note'] or result['exit'] != 0:
+        print(f'--- node log ({path.name}, exit status {result["exit"]}) ---\n{output}'
+              f'--- end of node log ---', flush=True)
+    if received:
+        last = received[-1][1]
+        result.update(rtf=last.get(RTF_KEY), publishing=last.get(PUBLISHING_KEY),
+                      sim_time=last.get(SIM_TIME_KEY), messages=len(received),
+                      sim_first=received[0][1].get(SIM_TIME_KEY))
+        factors = [float(values[RTF_KEY]) for _, values in received[1:] if RTF_KEY in values]
+        if factors:
+            result['rtf_range'] = (min(factors), max(factors))
+    return result
+
+
+def measure_stepper(path: Path, args: argparse.Namespace) -> dict:
+    """
+    Advance a bare Stepper from the node's initial state over ``--simulated`` seconds.
+
+    The flat parameters are read as the node reads them (with ``real_time_factor`` 0);
+    ``Simulation`` builds the model and the initial state (``initial_state``), and a new
+    ``integrate.Stepper`` of that model is advanced in ``--tick`` ticks.  Returns ``dof``,
+    ``method`` (what ``auto`` resolves to), ``rate`` (simulated s per wall s), ``steps``
+    and ``note`` (a failure and the simulated time it reached, or why it did not start).
+    """
+    flat = parameters.from_files([str(path)], NODE_NAME)
+    flat['real_time_factor'] = 0.0
+    try:
+        sim = Simulation(config.from_params(flat))
+    except config.ConfigError as error:     # bad parameters, or no static solution
+        return {'dof': 'n/a', 'method': 'n/a', 'rate': float('nan'), 'steps': 0,
+                'note': f'not started: {error}'}
+    model = sim.model
+    stepper = integrate.Stepper(model, sim.y0)
+    ticks = max(1, round(args.simulated / args.tick))
+    result = {'dof': assembly.degrees_of_freedom(model),
+              'method': integrate.resolve_method(model), 'note': ''}
+    start = time.perf_counter()
+    try:
+        for k in range(1, ticks + 1):
+            stepper.advance_to(k * args.tick)
+    except RuntimeError as error:
+        result['note'] = f'failed at t = {stepper.t:.3f} s: {error}'
+    wall = time.perf_counter() - start
+    result['rate'] = stepper.t / wall if wall > 0.0 else float('nan')
+    result['steps'] = stepper.n_steps
+    return result
+
+
+def table(rows: List[tuple]) -> str:
+    """Return the Markdown table of (file name, node result, Stepper result) rows."""
+    lines = ['| parameter file | degrees of freedom | integrator (auto) | node, r = 0 '
+             '| node publishing ms/tick | Stepper alone | node simulated time (s) '
+             '| node exit |',
+             '|---|---|---|---|---|---|---|---|']
+    for name, node, stepper in rows:
+        rtf = node['rtf'] if node['rtf'] is not None else 'n/a'
+        publishing = node['publishing'] if node['publishing'] is not None else 'n/a'
+        sim_time = f'{float(node["sim_time"]):.1f}' if node['sim_time'] is not None else 'n/a'
+        rate = ('n/a' if stepper['dof'] == 'n/a' else
+                f'{stepper["rate"]:.3g}' + (' (failed)' if stepper['note'] else ''))
+        lines.append(f'| `{name}` | {stepper["dof"]} | {stepper["method"]} | {rtf} '
+                     f'| {publishing} | {rate} | {sim_time} | {node["exit"]} |')
+    return '\n'.join(lines)
+
+
+def parse_args(argv=None) -> argparse.Namespace:
+    """Return the command-line options."""
+    parser = argparse.ArgumentParser(
+        description='Real-time factor of the installed node at real_time_factor 0 and '
+                    'simulated seconds per wall second of the bare Stepper, per '
+                    'parameter file.')
+    parser.add_argument('--files', nargs='+', type=Path,
+                        default=[REPO / 'config' / name for name in CONFIGS],
+                        help='parameter files (default: the five of config/)')
+    parser.add_argument('--seconds', type=float, default=25.0,
+                        help='wall seconds of the node after its first /diagnostics '
+                             '(default 25)')
+    parser.add_argument('--simulated', type=float, default=20.0,
+                        help='simulated seconds of the Stepper run (default 20)')
+    parser.add_argument('--tick', type=float, default=0.02,
+                        help='simulated time per Stepper.advance_to, s (default 0.02, 50 Hz)')
+    parser.add_argument('--domain', type=int, default=87,
+                        help='ROS_DOMAIN_ID of this process and the node (default 87)')
+    parser.add_argument('--startup-timeout', type=float, default=120.0,
+                        help='wall seconds to wait for the first /diagnostics (default 120)')
+    parser.add_argument('--stop-timeout', type=float, default=15.0,
+                        help='wall seconds to wait for the node after SIGINT before '
+                             'killing it (default 15)')
+    return parser.parse_args(argv)
+
+
+def main(argv=None) -> int:
+    """Run the measurements and print the table; return 1 if a node did not exit 0."""
+    args = parse_args(argv)
+    load = ', '.join(f'{value:.2f}' for value in os.getloadavg())
+    print(f'load average {load} ({os.cpu_count()} CPUs)')
+    print(f'node: {args.seconds:g} s wall after its first /diagnostics, real_time_factor 0, '
+          f'ROS_DOMAIN_ID {args.domain}; Stepper: {args.simulated:g} s simulated in '
+          f'{args.tick:g} s ticks', flush=True)
+
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.signals import SignalHandlerOptions
+
+    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    os.environ['ROS_DOMAIN_ID'] = str(args.domain)
+    context = Context()
+    rclpy.init(context=context, domain_id=args.domain,
+               signal_handler_options=SignalHandlerOptions.NO)
+    probe = rclpy.create_node('node_speed_probe', context=context)
+    rows = []
+    try:
+        for path in args.files:
+            node = measure_node(path, probe, args)
+            spread = ('' if node['rtf_range'] is None else
+                      f', range {node["rtf_range"][0]:.3g}-{node["rtf_range"][1]:.3g}')
+            print(f'{path.name}: node r = {node["rtf"]}{spread} over {node["messages"]} '
+                  f'diagnostics, publishing {node["publishing"]} ms/tick, simulated time '
+                  f'{node["sim_first"]} -> {node["sim_time"]} s, exit status {node["exit"]}'
+                  + (f' ({node["note"]})' if node['note'] else ''), flush=True)
+            stepper = measure_stepper(path, args)
+            print(f'{path.name}: Stepper {stepper["method"]} {stepper["rate"]:.3g} sim s/wall '
+                  f's, {stepper["steps"]} steps'
+                  + (f' ({stepper["note"]})' if stepper['note'] else ''), flush=True)
+            rows.append((path.name, node, stepper))
+    finally:
+        probe.destroy_node()
+        context.try_shutdown()
+    print()
+    print(table(rows))
+    return 0 if all(node['exit'] == 0 for _, node, _ in rows) else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -36,6 +36,7 @@ Run from the repository root with ``moordyn`` installed: ``make bench``, or
 """
 import argparse
 import cProfile
+import hashlib
 import json
 import math
 import os
@@ -84,10 +85,15 @@ def rms(a: np.ndarray, b: np.ndarray) -> float:
 
 
 def reference(name: str, model: MooringModel, y0: np.ndarray, times: np.ndarray) -> np.ndarray:
-    """Return the reference tensions at ``times`` (DOP853, rtol 1e-9), cached in build/bench."""
-    key = moordyn_cases.CASES[name].stat()
-    path = moordyn_cases.CACHE / (f'reference_{name}_{int(key.st_mtime)}_{times[-1]:g}_'
-                                  f'{len(times)}.npy')
+    """
+    Return the reference tensions at ``times`` (DOP853, rtol 1e-9), cached in build/bench.
+
+    The cache is keyed by the case file's text, the start state and the times.
+    """
+    digest = hashlib.sha256(moordyn_cases.CASES[name].read_bytes())
+    digest.update(np.ascontiguousarray(y0, dtype=float).tobytes())
+    digest.update(np.ascontiguousarray(times, dtype=float).tobytes())
+    path = moordyn_cases.CACHE / f'reference_{name}_{digest.hexdigest()[:16]}.npy'
     if path.exists():
         return np.load(path)
     start = time.perf_counter()

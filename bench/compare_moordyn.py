@@ -17,7 +17,9 @@ the ticks after the warm-up are timed and compared:
   read back, as a node driving it would; per time scheme (``--schemes``) the largest
   stable ``dtM`` is searched on 2 s runs (from twice a linear estimate down by 2^(1/4),
   stable = within 5 % of the static tension of our reference) and the run made at
-  ``--safety`` (0.8) times it, best of ``--repeats``;
+  ``--safety`` (0.8) times it, best of ``--repeats`` (cut by 0.8 again, up to RETRIES
+  times, if it leaves the reference by more than DIVERGENCE = 50 % of the static
+  tension);
 * accuracy: the RMS over ticks and lines of the tension at the buoy against a reference
   run of our model (DOP853, rtol = atol = 1e-9); for MoorDyn also against MoorDyn itself
   at dtM / 4 (its discretisation error alone: against our model its figure includes the
@@ -60,9 +62,15 @@ from buoy_mooring_ros.model.assembly import MooringModel  # noqa: E402
 REFERENCE = {'method': 'DOP853', 'rtol': 1e-9, 'atol': 1e-9}
 SCALING = ('fine_3x50', 'fine_8x100', 'long_3x50', 'long_8x100')
 STABILITY_SECONDS = 2.0     # s simulated per bisection trial
-# A MoorDyn run that leaves our reference tension by more than this fraction of the static
-# tension is unstable.
+# A MoorDyn trial of the dtM search that leaves our reference tension by more than this
+# fraction of the static tension is unstable.
 DEVIATION = 0.05
+DIVERGENCE = 0.5
+"""Over a timed run, MoorDyn is unstable where a tension leaves our reference by more than
+this fraction of the static tension: looser than the search's DEVIATION because over
+§11's 20 s the slack episodes part two stable codes by 5-10 % at the snap peaks (as
+they part two tight runs of our own, see WINDOW), while an explicit step past its limit
+rings at the order of the tension itself."""
 WINDOW = {'paper_10_3': 20.0, 'paper_11': 20.0}
 """Timed simulated seconds per case unless ``--seconds`` is given; other cases 5 s.  On §11
 the slack episodes of line a1 (one per wave period or two, growing with the period
@@ -307,7 +315,7 @@ def bench_case(name: str, args) -> dict:
             best = None
             for _ in range(args.repeats):
                 md = MoorDynRun(model, position, dt, scheme, name, state)
-                run = md.run(ticks, warmup, args.limit, full_ref, tolerance)
+                run = md.run(ticks, warmup, args.limit, full_ref, DIVERGENCE * static)
                 md.close()
                 if best is None or (run['simulated'] / max(run['wall'], 1e-12)
                                     > best['simulated'] / max(best['wall'], 1e-12)):
@@ -457,7 +465,7 @@ def parse(argv=None):
     parser.add_argument('--schemes', nargs='+', default=['Euler', 'RK4'],
                         help='MoorDyn time schemes (tScheme)')
     parser.add_argument('--warmup', type=float, default=1.0, help='untimed seconds first')
-    parser.add_argument('--rtols', nargs='+', type=float, default=[5e-5, 5e-4],
+    parser.add_argument('--rtols', nargs='+', type=float, default=[5e-5, 1e-5, 5e-4],
                         help='our rtol (= atol) values; the first one is plotted')
     parser.add_argument('--seconds', type=float, default=None,
                         help='timed simulated seconds (default: 20 on the paper cases, 5)')

@@ -25,11 +25,23 @@ It prints the load average first, a line per file as it goes, then a Markdown ta
 Run from the repository root after ``make test`` (which installs the node in .venv):
 ``.venv/bin/python bench/node_speed.py`` (``--help`` for options; about 35 s per file).
 
-Measured with the defaults on the 2-core development machine (load average
-LOAD, right after another benchmark ended):
+Measured once with the defaults on the 2-core development machine, right after another
+long benchmark had ended (load average 0.78, 0.95, 1.03 at the start; r is the node's last
+1 s window, so late in the run, whereas the Stepper runs the first 20 s, the hard part of
+§11's release from unstretched lines):
 
-TABLE
-"""
+| parameter file | degrees of freedom | integrator (auto) | node, r = 0 | node publishing ms/tick | Stepper alone | node simulated time (s) | node exit |
+|---|---|---|---|---|---|---|---|
+| `default.yaml` | 96 | ROS34PW2 | 7.112 | 1.45 | 24.7 | 173.2 | 0 |
+| `paper_10_1_catenary.yaml` | 36 | RK45 | 6.037 | 1.04 | 16.9 | 187.2 | 0 |
+| `paper_10_2_three_lines.yaml` | 96 | RK45 | 11.36 | 1.08 | 40.7 | 265.6 | 0 |
+| `paper_10_3_sphere_in_waves.yaml` | 36 | ROS34PW2 | 14.97 | 0.582 | 65 | 359.5 | 0 |
+| `paper_11_three_lines_in_waves.yaml` | 96 | ROS34PW2 | 5.964 | 1.47 | 3.67 | 106.4 | 0 |
+
+The measured r of every 1 s window after the first (the per-file lines) ranged over
+4.46-8.57 (default), 5.88-9.42 (§10.1), 6-12.9 (§10.2), 12.6-16.4 (§10.3) and 0.469-9.01
+(§11, slow during the release, then faster than the Stepper over its first 20 s).
+"""  # noqa: E501 (the table's header row)
 import argparse
 import os
 from pathlib import Path

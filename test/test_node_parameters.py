@@ -80,15 +80,15 @@ def test_unparsable_file_exits_nonzero_with_one_message(tmp_path):
     assert len(output.splitlines()) == 1 and 'Traceback' not in output, output
 
 
-def test_every_schema_parameter_is_in_the_readme():
-    from buoy_mooring_ros.model import config
+def test_the_readme_parameter_table_is_the_schema():
+    """The README's table is what ``markdown_table()`` makes of the schema, row by row."""
+    from buoy_mooring_ros.ros.parameters import markdown_table
 
     readme = (REPO / 'README.md').read_text()
-    section = readme[readme.index('## The node'):]
-    for spec in config.GLOBAL_PARAMETERS:
-        assert f'`{spec.name}`' in section, f'{spec.name} missing in README "## The node"'
-    for spec in config.LINE_PARAMETERS:
-        assert f'`line.<name>.{spec.name}`' in section, f'line.<name>.{spec.name} missing'
+    begin, end = '<!-- parameter table: begin -->\n', '<!-- parameter table: end -->'
+    table = readme[readme.index(begin) + len(begin):readme.index(end)].strip()
+    assert table.splitlines() == markdown_table().strip().splitlines(), (
+        'README parameter table is out of date: regenerate it with markdown_table()')
 
 
 # ------------------------------------------------------------------ one running node

@@ -476,7 +476,8 @@ def parse(argv=None):
     parser.add_argument('--plot', type=Path, default=None, help='PNG of the scaling')
     parser.add_argument('--json', type=Path, default=moordyn_cases.CACHE / 'compare.json')
     parser.add_argument('--profile', default=None, choices=list(moordyn_cases.CASES),
-                        help='print the cProfile of the first method on this case')
+                        help='print the cProfile of the first method on this case, over '
+                             'its whole window')
     return parser.parse_args(argv)
 
 
@@ -491,7 +492,8 @@ def main(argv=None) -> None:
     if args.plot:
         print(plot(results, args.plot, f'{args.methods[0]} {args.rtols[0]:g}'))
     if args.profile:
-        profile(args.profile, args.methods[0], 1.0, args.tick)
+        profile(args.profile, args.methods[0], args.warmup + window(args.profile, args),
+                args.tick)
 
 
 if __name__ == '__main__':

@@ -33,6 +33,7 @@ The classes are :class:`scipy.integrate.OdeSolver` s, so they work with
 """
 
 import numpy as np
+from scipy import linalg
 from scipy.integrate import DenseOutput
 from scipy.integrate import OdeSolver
 from scipy.sparse import identity
@@ -44,6 +45,7 @@ MIN_FACTOR = 0.2        # smallest step reduction after a rejected step
 MAX_FACTOR = 5.0        # largest step increase after an accepted step
 MIN_STEP = 1e-10        # s: a step rejected below this fails (a blown-up state crawls)
 JACOBIAN_AGE = 4        # steps a Jacobian is kept (a W-method allows an old one)
+DENSE_SIZE = 160        # unknowns up to which W is factored dense (see _factor)
 KEEP_STEP = 1.3         # the step is kept while the controller asks for 1x to 1.3x it
 
 
@@ -75,7 +77,8 @@ class RosenbrockW(OdeSolver):
 
     Parameters are those of scipy's OdeSolver plus ``jac``: a callable ``jac(t, y)``
     returning a sparse (n, n) matrix, or an object whose ``factor(c)`` returns a
-    factorization of ``I - c J`` with ``solve(b)`` (scipy's splu is used for a matrix);
+    factorization of ``I - c J`` with ``solve(b)`` (for a matrix: LAPACK's dense LU up
+    to DENSE_SIZE unknowns, scipy's splu above);
     ``rtol``, ``atol``, ``max_step`` and ``first_step`` as in scipy.  Counters: ``nfev``,
     ``njev``, ``nlu``.
     """
@@ -127,9 +130,7 @@ class RosenbrockW(OdeSolver):
         exponent = -1.0 / self.ORDER
         while True:
             if self._lu is None or h != self._lu_h:
-                c_gamma = self.GAMMA * h
-                self._lu = (self._jac.factor(c_gamma) if hasattr(self._jac, 'factor')
-                            else splu((self._eye - c_gamma * self._jac).tocsc()))
+                self._lu = self._factor(self.GAMMA * h)
                 self._lu_h = h
                 self.nlu += 1
             y_new, error_vector = self._stages(t, y, f, h)
@@ -158,8 +159,24 @@ class RosenbrockW(OdeSolver):
         self.h = h if 1.0 <= factor <= KEEP_STEP else h * factor
         return True, None
 
+    def _factor(self, c: float):
+        """
+        Return a factorization of ``I - c J`` with a ``solve(b)`` method.
+
+        A dense LU beats SuperLU's overhead on small systems (measured on §10.3's system
+        with 10 to 30 masses: 43 against 128 us at 73 unknowns, 275 against 305 us at 163,
+        equal at 193; W built included); the Jacobian is then held dense.
+        """
+        if hasattr(self._jac, 'factor'):
+            return self._jac.factor(c)
+        if isinstance(self._jac, np.ndarray):
+            return DenseLU(np.eye(self.n) - c * self._jac)
+        return splu((self._eye - c * self._jac).tocsc())
+
     def _update_jacobian(self, t: float, y: np.ndarray) -> None:
         self._jac = self.jac_function(t, y)
+        if self.n <= DENSE_SIZE and hasattr(self._jac, 'toarray'):
+            self._jac = self._jac.toarray()
         self.njev += 1
         self._age = 0
         self._lu = None
@@ -201,6 +218,17 @@ class ROS34PW2(RosenbrockW):
                   4.3586652150845900e-01]),
         np.array([3.7810903145819369e-01, -9.6042292212423178e-02, 5.0e-01,
                   2.1793326075422950e-01]))
+
+
+class DenseLU:
+    """LU factorization of a dense matrix (LAPACK getrf) with ``solve(b)`` like splu's."""
+
+    def __init__(self, matrix: np.ndarray) -> None:
+        self._factors = linalg.lu_factor(matrix, check_finite=False)
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        """Return x with A x = b."""
+        return linalg.lu_solve(self._factors, b, check_finite=False)
 
 
 class HermiteOutput(DenseOutput):

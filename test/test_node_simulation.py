@@ -91,3 +91,20 @@ def test_settle_reaches_rest_and_reports(sim):
     np.testing.assert_allclose(snap.velocity, 0.0, atol=1e-12)
     later = sim.advance(3.0)
     np.testing.assert_allclose(later.position, snap.position, atol=1e-4)
+
+
+def test_settle_holds_a_current_set_at_run_time(sim):
+    """
+    Settle solves under the present current, not the parameter file's.
+
+    A 0.3 m/s current from the waves topic (calm file otherwise): after settle the state
+    stays put as in test_settle_reaches_rest_and_reports (1e-4 m over 3 s); solved under
+    the file's current of zero it drifts downstream by centimetres.
+    """
+    sim.set_sea(current=[0.3, 0.0, 0.0], ramp_time=0.0)
+    sim.advance(1.0)
+    ok, message = sim.settle()
+    assert ok, message
+    snap = sim.snapshot()
+    later = sim.advance(3.0)
+    np.testing.assert_allclose(later.position, snap.position, atol=1e-4)

@@ -80,7 +80,7 @@ def _residual(model: MooringModel, x: np.ndarray, reference: np.ndarray, t: floa
     _, length, tangent = tension.segment_geometry(points)
     still = np.zeros_like(points)
     _, _, on_start = tension.axial_forces(layout, length, tangent, still)
-    current = model.config.current
+    current = model.fluid.current_at(t)     # the present current, set at run time too
     relative = np.broadcast_to(-current, tangent.shape)   # zero drag on non-segment rows
     distributed = drag.segment_drag(layout, tangent, relative)
     forces = gravity.point_forces(layout, points, up, model.config.seabed_stiffness)
@@ -176,7 +176,7 @@ def catenary_pose(model: MooringModel, position: np.ndarray, c: np.ndarray, scal
         g_pos = x[:3]
         rot = rotation.rotation_vector_matrix(x[3:]) @ c if turns else c
         external_force, external_torque = model.external_load(rot)
-        current = model.config.current
+        current = model.fluid.current_at(t)
         _, drag_force = drag.buoy_drag(-current @ rot, np.zeros(3),
                                        model.buoy_drag_coefficient, 0.0,
                                        model.buoy_isotropic_drag)

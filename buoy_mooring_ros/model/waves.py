@@ -154,6 +154,9 @@ class Field(Protocol):
     def is_calm(self) -> bool:
         """Return True when the field is zero everywhere (evaluation can be skipped)."""
 
+    def current_at(self, t: float) -> np.ndarray:
+        """Return the uniform current [m/s], shape (3,), world frame, at time t [s]."""
+
     def elevation(self, xy: np.ndarray, t: float) -> np.ndarray:
         """Return the free-surface elevation above the SWL [m], shape (n,)."""
 
@@ -370,6 +373,10 @@ class FluidField:
         """Uniform current [m/s], shape (3,), world frame (read-only)."""
         return self._current
 
+    def current_at(self, t: float) -> np.ndarray:
+        """Return :attr:`current` [m/s] (it does not change with time t [s])."""
+        return self._current
+
     @property
     def wave_numbers(self) -> np.ndarray:
         """Wave number k of each component [rad/m], shape (n_components,), from (W1)."""
@@ -582,6 +589,11 @@ class RampedField:
     def is_calm(self) -> bool:
         """Return True when both fields are calm."""
         return self._old.is_calm and self._new.is_calm
+
+    def current_at(self, t: float) -> np.ndarray:
+        """Return the blended current (1 - r) U_old + r U_new [m/s], shape (3,), at t [s]."""
+        r, _ = self.weight(t)
+        return (1.0 - r) * self._old.current_at(t) + r * self._new.current_at(t)
 
     def weight(self, t: float) -> Tuple[float, float]:
         """Return the blend weight r(t) [-] of ``new`` and its rate dr/dt [1/s]."""

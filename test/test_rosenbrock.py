@@ -188,3 +188,24 @@ def test_rosenbrock_on_the_sphere_in_waves_against_a_tight_reference(
     rms = np.sqrt(np.mean((computed - expected) ** 2))
     assert rms < bound * np.ptp(expected), (rms, np.ptp(expected))
     assert result.nfev < evaluations
+
+
+def test_dense_and_sparse_factorizations_take_the_same_steps(monkeypatch):
+    """
+    W factored dense (LAPACK, up to DENSE_SIZE unknowns) or by splu gives the same run.
+
+    §10.3 (73 unknowns) over 2 s in waves from equilibrium: the two LUs differ in
+    round-off only, so the step sequence is the same and the end states agree to 1e-9 of
+    their scale (measured 3.5e-14).
+    """
+    from buoy_mooring_ros.model import rosenbrock
+
+    model = build('paper_10_3_sphere_in_waves')
+    y0 = equilibrium.solve(model).state
+    assert model.size <= rosenbrock.DENSE_SIZE
+    dense = integrate.simulate(model, 2.0, y0, method='ROS34PW2')
+    monkeypatch.setattr(rosenbrock, 'DENSE_SIZE', 0)
+    sparse_run = integrate.simulate(model, 2.0, y0, method='ROS34PW2')
+    assert dense.nfev == sparse_run.nfev
+    np.testing.assert_allclose(dense.y[:, -1], sparse_run.y[:, -1], rtol=0,
+                               atol=1e-9 * np.abs(dense.y[:, -1]).max())

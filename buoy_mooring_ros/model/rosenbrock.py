@@ -41,6 +41,7 @@ from scipy.sparse.linalg import splu
 
 SAFETY = 0.9            # scipy's safety factor on the optimal step
 PI_GAIN = (0.7, 0.4)    # exponents (x 1/k) of the present and the previous error
+PREVIOUS_ERROR_FLOOR = 1e-4     # the previous error in the PI controller is at least this
 MIN_FACTOR = 0.2        # smallest step reduction after a rejected step
 MAX_FACTOR = 5.0        # largest step increase after an accepted step
 MIN_STEP = 1e-10        # s: a step rejected below this fails (a blown-up state crawls)
@@ -128,6 +129,7 @@ class RosenbrockW(OdeSolver):
         if self._age >= JACOBIAN_AGE:
             self._update_jacobian(t, y)
         exponent = -1.0 / self.ORDER
+        rejected = False
         while True:
             if self._lu is None or h != self._lu_h:
                 self._lu = self._factor(self.GAMMA * h)
@@ -141,7 +143,10 @@ class RosenbrockW(OdeSolver):
                 error = max(error, 1e-10)
                 factor = min(MAX_FACTOR, SAFETY * error ** (PI_GAIN[0] * exponent)
                              * self._error_previous ** (-PI_GAIN[1] * exponent))
-                self._error_previous = error
+                # As in DOPRI5 (Hairer et al.): the previous error is floored, so that a
+                # tiny one does not shrink the next step; no growth right after a rejection.
+                factor = max(MIN_FACTOR, min(1.0, factor) if rejected else factor)
+                self._error_previous = max(error, PREVIOUS_ERROR_FLOOR)
                 break
             if self._age > 0:
                 # An old Jacobian may be what failed: renew it before shortening the step.
@@ -150,6 +155,7 @@ class RosenbrockW(OdeSolver):
             if h <= max(MIN_STEP, 10.0 * np.abs(np.nextafter(t, np.inf) - t)):
                 return False, self.TOO_SMALL_STEP
             h *= max(MIN_FACTOR, SAFETY * error ** exponent) if finite else MIN_FACTOR
+            rejected = True
         f_new = self.fun(t + h, y_new)
         self._previous = (t, y, f)
         self.t, self.y, self.f = t + h, y_new, f_new

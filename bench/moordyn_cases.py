@@ -45,8 +45,9 @@ kinematics at the nodes once per coupling step (held for the step); its line dra
 fluid inertia act at the nodes with the node's velocity (ours at the segment midpoints,
 lumped half and half); the Rods put their added mass and fluid forces at their two end
 nodes, a rotational added inertia that our buoy does not have (made small by short Rods);
-its structural damping also acts on slack segments (ours only while taut: no difference
-on these taut lines).
+its structural damping also acts on slack segments (ours only while taut, as the paper's
+(7.5): no difference on the taut scaling series, a difference on §11, whose line a1
+goes slack).
 """
 import contextlib
 import math

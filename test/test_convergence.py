@@ -174,7 +174,7 @@ def test_stepper_ticks_give_the_states_of_simulate(method, tolerance):
     Both drive the same solver from the same state, so they take the same steps and read
     the ticks off the same dense output: identical states up to the start of solve_ivp's
     last step, which it shortens to end at t_end; ticks inside that step may differ by
-    the tolerance.  ROS2 at the default rtol = atol = 1e-4 (15 steps), DOP853 at 1e-6.
+    the tolerance.  ROS2 at rtol = atol = 1e-4 (15 steps), DOP853 at 1e-6.
     Checked: at every tick the RMS over the state of |difference| / (rtol |y| + atol) is
     at most 3 (the solvers control the local error in that RMS norm, so one component
     alone may reach sqrt(n) times it; measured: at most 0.85, DOP853, last tick), and the

@@ -20,10 +20,12 @@ read as what that start makes of a linear heave oscillator driven above its reso
 Measured (10 masses, RK45 at rtol 1e-6): T / B between 0.644 (t = 12.5 s) and 1.340
 (t = 9.75 s) over 60 s, the same extremes as over 120 s (the free part decays with
 sigma = 0.011 1/s); fitted periods 5.02 s and 6.29 s over 25 s, where a 120 s FFT showed
-peaks at 5.00 s and 6.32 s.  The run here uses the configured method (ROS2) at rtol =
-atol = 1e-5: its tension is within 0.07 % rms of RK45's at 1e-6 and every fitted number
-below agrees with RK45's to 0.2 %.  At the default 1e-4 the error is 0.6 % rms; it moves
-the fitted forced amplitude by 1.8 %, to 3.8 % above the linear one (bound: 5 %).
+peaks at 5.00 s and 6.32 s.  The run here uses the configured method (auto: ROS34PW2)
+at rtol = atol = 1e-5, tighter than the default 5e-5.  The figures below were measured
+with ROS2 at 1e-5, whose tension is within 0.07 % rms of RK45's at 1e-6 and whose every
+fitted number agrees with RK45's to 0.2 %; ROS34PW2 is closer to RK45 still
+(test_rosenbrock.py).  ROS2 at 1e-4 errs by 0.6 % rms, which moves the fitted forced
+amplitude by 1.8 %, to 3.8 % above the linear one (bound: 5 %).
 """
 import math
 from pathlib import Path

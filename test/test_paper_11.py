@@ -50,7 +50,7 @@ def run() -> dict:
     """
     Release the sphere from the file's start and sample the run every SAMPLE s.
 
-    With the file's integrator settings (auto: ROS34PW2, rtol 1e-5, about 10 s wall); the
+    With the file's integrator settings (auto: ROS34PW2, rtol 5e-5, about 10 s wall); the
     statistics below were measured with ROS2 at rtol 1e-4 and RK45 at 1e-6, which agree
     to 0.5 %.  Returns
     ``t`` (K,), ``tensions`` (K, 3, n + 1) N, ``nodes`` (K, 3, n + 2, 3) m, ``position``

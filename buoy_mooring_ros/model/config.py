@@ -157,7 +157,8 @@ GLOBAL_PARAMETERS: tuple = (
           choices=('auto', 'ROS2', 'ROS34PW2', 'RK45', 'RK23', 'DOP853', 'Radau', 'BDF',
                    'LSODA')),
     _spec('integrator.rtol', 'double', 5.0e-5, '',
-          'relative tolerance (ROS34PW2 at 5e-5: 0.007 % RMS error of the §10.3 tension)',
+          'relative tolerance (ROS34PW2 at 5e-5: 0.007 % RMS error of the §10.3 tension over '
+          '10 s)',
           minimum=0.0, exclusive_minimum=True),
     _spec('integrator.atol', 'double', 5.0e-5, '', 'absolute tolerance (m, m/s, rad)',
           minimum=0.0, exclusive_minimum=True),

@@ -4,8 +4,9 @@ Linearly implicit Rosenbrock-W integrators with step control: ROS2 and ROS34PW2.
 The axial springs of the lines make the equations stiff: explicit Runge-Kutta steps are
 limited to a few milliseconds by stability, while the motion that matters moves at the
 wave period.  A Rosenbrock-W method takes steps at the time scale of accuracy with one
-LU factorization per step (dense up to DENSE_SIZE unknowns, sparse or banded above).  In the transformed form of Hairer & Wanner (1996,
-Sec. IV.7, eqs. (7.25)-(7.26)), with W = I/(gamma h) - J::
+LU factorization per step (dense up to DENSE_SIZE unknowns, sparse or banded above).
+In the transformed form of Hairer & Wanner (1996, Sec. IV.7, eqs. (7.25)-(7.26)), with
+W = I/(gamma h) - J::
 
     W u_i = f(t + alpha_i h, y + sum_j a_ij u_j) + sum_j (c_ij / h) u_j,   i = 1..s
     y_new = y + sum_i m_i u_i,        error estimate  sum_i (m_i - mhat_i) u_i

@@ -166,7 +166,7 @@ def _blas3(a0: float, a1: float, a2: float, b0: float, b1: float, b2: float) -> 
 @numba.njit(cache=True, inline='always')
 def _turn(turn: np.ndarray, r0: float, r1: float, r2: float, d: int) -> float:
     """
-    Return component ``d`` of omega x r as numpy's ``r @ vector.cross_matrix(omega)``.
+    Return component ``d`` of omega x r as numpy's ``r @ vector.skew(omega).T``.
 
     ``turn`` (3, 3) is that matrix, ``[[0, w2, -w1], [-w2, 0, w0], [w1, -w0, 0]]``; the
     zeros take part in the fused chain as they do in OpenBLAS.

@@ -211,7 +211,7 @@ class MooringModel:
         c = self.rotation_matrix(y)
         orientation, og, q_lines, u_b, u_lines = self.split(y)
         omega, v = u_b[:3], u_b[3:]
-        turn = vector.cross_matrix(omega)       # r @ turn = omega x r
+        turn = vector.skew(omega).T             # r @ turn = omega x r
         up = c[2]
 
         # Positions (2.12)-(2.13) and velocities (7.1)-(7.3) of all points, buoy frame.

@@ -48,6 +48,7 @@ class MassBlocks:
     a: np.ndarray           # (M, 1) m_j + the lumped normal added masses, kg
     b1: np.ndarray          # (M, 1) lumped (C_a,t - C_a,n) rho_f V of S_j, kg
     b2: np.ndarray          # (M, 1) the same of S_{j+1}, kg
+    shrink: np.ndarray      # (M, 1) b_1 / (a + b_1), of the first Sherman-Morrison update
 
 
 def mass_blocks(layout: LineLayout) -> MassBlocks:
@@ -56,11 +57,11 @@ def mass_blocks(layout: LineLayout) -> MassBlocks:
     before, after = mass - 1, mass
     w_before, w_after = layout.to_right[before], layout.to_left[after]
     axial = layout.inertia_tangential - layout.inertia_normal
-    return MassBlocks(
-        before=before, after=after,
-        a=(layout.point_mass[mass] + w_before * layout.inertia_normal[before]
-           + w_after * layout.inertia_normal[after])[:, None],
-        b1=(w_before * axial[before])[:, None], b2=(w_after * axial[after])[:, None])
+    a = (layout.point_mass[mass] + w_before * layout.inertia_normal[before]
+         + w_after * layout.inertia_normal[after])[:, None]
+    b1 = (w_before * axial[before])[:, None]
+    return MassBlocks(before=before, after=after, a=a, b1=b1,
+                      b2=(w_after * axial[after])[:, None], shrink=b1 / (a + b1))
 
 
 def mass_matrices(blocks: MassBlocks, tangent: np.ndarray) -> np.ndarray:
@@ -84,9 +85,8 @@ def solve_masses(blocks: MassBlocks, tangent: np.ndarray, force: np.ndarray) -> 
     The blocks of :func:`mass_matrices`, solved without forming them: two Sherman-Morrison
     updates of ``a [I]`` (``force`` (M, 3) in N, ``tangent`` (P - 1, 3) unit tangents).
     """
-    a, b1, b2 = blocks.a, blocks.b1, blocks.b2
+    a, b2, shrink = blocks.a, blocks.b2, blocks.shrink
     t1, t2 = tangent[blocks.before], tangent[blocks.after]
-    shrink = b1 / (a + b1)
 
     def first(x):
         """Apply (a I + b1 t1 t1^T)^-1 to x (M, 3)."""

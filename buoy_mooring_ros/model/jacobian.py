@@ -36,19 +36,11 @@ from scipy.linalg import lapack
 from buoy_mooring_ros.model import fluid_inertia
 from buoy_mooring_ros.model import tension
 from buoy_mooring_ros.model.assembly import MooringModel
+from buoy_mooring_ros.model.vector import skew
 
 EYE = np.eye(3)
 BAND = 5
 """Half bandwidth of the masses' speed system: a mass's 3 speeds and its neighbours'."""
-
-
-def skew(r: np.ndarray) -> np.ndarray:
-    """Return the cross-product matrices (..., 3, 3) of vectors r (..., 3), [r]x w = r x w."""
-    out = np.zeros(r.shape[:-1] + (3, 3))
-    out[..., 0, 1], out[..., 0, 2] = -r[..., 2], r[..., 1]
-    out[..., 1, 0], out[..., 1, 2] = r[..., 2], -r[..., 0]
-    out[..., 2, 0], out[..., 2, 1] = -r[..., 1], r[..., 0]
-    return out
 
 
 def inverse_blocks(blocks: np.ndarray) -> np.ndarray:
@@ -90,9 +82,9 @@ class StiffJacobian:
         self.last = np.flatnonzero(~self.has_next)        # mass n of each line
         self.first_row = layout.attachment_index          # S_1 of each line
         self.end_row = layout.end_index - 1               # S_{n+1} of each line
-        self.arm = layout.attachment
+        self.arm_skew = skew(layout.attachment)                  # [p]x of each line
         self.buoy_translation = 1.0 / model.buoy_translational_mass
-        self.buoy_rotation = skew(layout.attachment) / model.buoy_inertia[None, :, None]
+        self.buoy_rotation = self.arm_skew / model.buoy_inertia[None, :, None]
         self._layout_blocks()
 
     def _layout_blocks(self) -> None:
@@ -200,7 +192,7 @@ class Linearization:
         k_before, k_after, d_before, d_after = (self.k_before, self.k_after, self.d_before,
                                                 self.d_after)
         prev, nxt, first, last = jac.has_previous, jac.has_next, jac.first, jac.last
-        arm_skew = skew(jac.arm)
+        arm_skew = jac.arm_skew
         blocks = [
             EYE[None], skew(self.og)[None], -skew(self.omega)[None],
             eye, -eye, skew(self.arms), np.broadcast_to(-skew(self.omega), (n, 3, 3)),
@@ -267,7 +259,7 @@ class BandedFactorization:
         coupling[prev] += lin.k_before[prev] @ rs[np.flatnonzero(prev) - 1]
         coupling[nxt] += lin.k_after[nxt] @ rs[np.flatnonzero(nxt) + 1]
         border[:, :, :3] = -c2 * coupling
-        arm_skew = skew(jac.arm)
+        arm_skew = jac.arm_skew
         border[first, :, :3] += -c * (lin.d_before[first] @ -arm_skew)
         border[first, :, 3:] += -c * lin.d_before[first] - c2 * lin.k_before[first] @ r
         g = skew(lin.og)

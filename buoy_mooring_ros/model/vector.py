@@ -14,12 +14,14 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return out
 
 
-def cross_matrix(a: np.ndarray) -> np.ndarray:
+def skew(r: np.ndarray) -> np.ndarray:
     """
-    Return the transposed cross-product matrix of one vector ``a`` (3,).
+    Return the cross-product matrices (..., 3, 3) of vectors r (..., 3): [r]x w = r x w.
 
-    ``r @ cross_matrix(a)`` is ``a x r`` for every row of ``r`` (n, 3): one matrix product
-    instead of six elementwise ones.
+    For rows ``w`` (n, 3), ``w @ skew(r).T`` is ``r x w`` in one matrix product.
     """
-    a0, a1, a2 = a
-    return np.array([[0.0, a2, -a1], [-a2, 0.0, a0], [a1, -a0, 0.0]])
+    out = np.zeros(r.shape[:-1] + (3, 3))
+    out[..., 0, 1], out[..., 0, 2] = -r[..., 2], r[..., 1]
+    out[..., 1, 0], out[..., 1, 2] = r[..., 2], -r[..., 0]
+    out[..., 2, 0], out[..., 2, 1] = -r[..., 1], r[..., 0]
+    return out

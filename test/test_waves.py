@@ -8,9 +8,11 @@ is used.
 
 import math
 
+import numba
 import numpy as np
 import pytest
 
+from buoy_mooring_ros.model import waves
 from buoy_mooring_ros.model.waves import FluidField
 from buoy_mooring_ros.model.waves import material_acceleration
 from buoy_mooring_ros.model.waves import RampedField
@@ -430,3 +432,96 @@ def test_bad_input_raises_naming_the_field(make, field):
     with pytest.raises(ValueError) as error:
         make()
     assert str(error.value).startswith(field + ': '), str(error.value)
+
+
+def nested_ramp():
+    """Return fields A, B, C and the ramps A -> B over [2, 7) s and (A -> B) -> C over [4, 7) s."""
+    a = stokes(1.0, direction=0.2, current=(0.1, 0.2, 0.0))
+    b = sea_state(current=(0.3, -0.2, 0.0))
+    c = FluidField((), 'airy', SHALLOW_DEPTH, G, (0.0, 0.5, 0.0))
+    first = RampedField(a, b, 2.0, 5.0)
+    return a, b, c, first, RampedField(first, c, 4.0, 3.0)
+
+
+def test_nested_ramp_matches_the_composition_of_the_ramps():
+    a, b, c, first, ramp = nested_ramp()
+    # Three fields, two blends: (1 - r1)(1 - r2), r1 (1 - r2) and r2, (W6).
+    np.testing.assert_array_equal(ramp.sea.field_start, [0, 2, 5, 5])
+    np.testing.assert_array_equal(ramp.sea.factors, [[-1, -1], [1, -1], [0, 1]])
+    np.testing.assert_array_equal(ramp.sea.ramps, [[2.0, 5.0], [4.0, 3.0]])
+    # Submerged points and points within 1.5 m of the SWL, wet for some fields only.
+    rng = np.random.default_rng(8)
+    near_swl = np.column_stack([rng.uniform(-60.0, 60.0, size=(100, 2)),
+                                rng.uniform(SHALLOW_DEPTH - 1.5, SHALLOW_DEPTH + 1.5, 100)])
+    x = np.vstack([submerged_points(100, SHALLOW_DEPTH, 1.3, seed=7), near_swl])
+    for t in (3.0, 4.0, 5.3, 6.9):
+        u, a_kernel = ramp.kinematics(x, t)
+        u_check, du_dt, grad_u = ramp.velocity_derivatives(x, t)
+        a_check = material_acceleration(u_check, du_dt, grad_u)
+        # Same products summed in another order, with the weights multiplied out rather
+        # than nested: every entry is a sum of < 20 products, each rounded to eps of its
+        # size (<= the largest value; the phases, ~10 rad, carry 10 eps more).  That is
+        # ~1e-14 of the largest value (measured <= 5e-16); 1e-12 leaves room for other
+        # libm / BLAS and is still 1e10 below the scale.
+        assert np.max(np.abs(u - u_check)) <= 1e-12 * np.max(np.abs(u_check)), t
+        assert np.max(np.abs(a_kernel - a_check)) <= 1e-12 * np.max(np.abs(a_check)), t
+        np.testing.assert_allclose(ramp.elevation(x, t),
+                                   (1.0 - ramp.weight(t)[0]) * first.elevation(x, t),
+                                   rtol=0, atol=1e-12 * np.max(np.abs(a.elevation(x, t))))
+        assert np.any(np.all(u == 0.0, axis=1)) and not np.all(u == 0.0)
+    # Inside both blends the rate terms dr/dt (u_new - u_old) of both are large, and
+    # some points are below the surface of A only or of B only.
+    assert first.weight(5.3)[1] > 0.1 and ramp.weight(5.3)[1] > 0.1
+    dry_a, dry_b = (np.all(field.kinematics(x, 5.3)[0] == 0.0, axis=1) for field in (a, b))
+    assert np.any(dry_a & ~dry_b) and np.any(dry_b & ~dry_a)
+    # Before the second blend exactly the first ramp, from its end on exactly C.
+    for t, settled in ((3.9, first), (7.0, c), (12.0, c)):
+        for got, want in zip(ramp.kinematics(x, t), settled.kinematics(x, t)):
+            np.testing.assert_array_equal(got, want)
+    np.testing.assert_array_equal(first.kinematics(x, 7.5)[1], b.kinematics(x, 7.5)[1])
+
+
+def test_sea_of_a_calm_field():
+    calm = FluidField.calm(PAPER_DEPTH, G)
+    sea = calm.sea
+    # One field without terms and without current, no blend.
+    assert sea.calm is True and sea.depth == PAPER_DEPTH
+    assert sea.terms.shape == (0, 14) and sea.terms.dtype == np.float64
+    assert sea.field_start.dtype == np.int64 and sea.factors.dtype == np.int64
+    np.testing.assert_array_equal(sea.field_start, [0, 0])
+    np.testing.assert_array_equal(sea.current, np.zeros((1, 3)))
+    assert sea.ramps.shape == (0, 2) and sea.factors.shape == (1, 0)
+    # The kernels write zeros over whatever the outputs held, wet or dry.
+    x = np.array([[1.0, 2.0, 3.0], [0.0, 0.0, PAPER_DEPTH + 1.0], [5.0, 0.0, -1.0]])
+    u, a, eta = np.full((3, 3), np.nan), np.full((3, 3), np.nan), np.full(3, np.nan)
+    waves.kinematics(sea, x, 0.5, u, a)
+    waves.elevation(sea, x, 0.5, eta)
+    np.testing.assert_array_equal(u, 0.0)
+    np.testing.assert_array_equal(a, 0.0)
+    np.testing.assert_array_equal(eta, 0.0)
+    # Zero wave height is calm too, a current alone is not; a ramp is calm when both are.
+    assert FluidField([WaveComponent(0.0, 5.0)], 'stokes2', PAPER_DEPTH).sea.calm
+    current = FluidField((), 'airy', PAPER_DEPTH, G, (0.0, 0.1, 0.0))
+    assert not current.sea.calm and current.sea.terms.shape == (0, 14)
+    assert RampedField(calm, calm, 1.0, 2.0).sea.calm
+    assert not RampedField(calm, current, 1.0, 2.0).sea.calm
+
+
+def test_every_sea_has_the_same_compiled_type():
+    # numba compiles (and caches) the kernels once per argument type: every Sea must
+    # have the same one, C-contiguous read-only arrays of fixed dtypes.
+    _, _, _, first, ramp = nested_ramp()
+    seas = [stokes(1.0).sea, sea_state().sea, FluidField.calm(SHALLOW_DEPTH).sea,
+            first.sea, ramp.sea]
+    types = {numba.typeof(sea) for sea in seas}
+    assert len(types) == 1, types
+    for sea in seas:
+        for array in sea[:5]:
+            assert array.flags.c_contiguous and not array.flags.writeable
+        assert isinstance(sea.depth, float) and isinstance(sea.calm, bool)
+    # The kernel called directly gives what the method returns.
+    x = submerged_points(20, SHALLOW_DEPTH, 1.3, seed=9)
+    u, a = np.empty((20, 3)), np.empty((20, 3))
+    waves.kinematics(ramp.sea, x, 5.0, u, a)
+    for got, want in zip((u, a), ramp.kinematics(x, 5.0)):
+        np.testing.assert_array_equal(got, want)

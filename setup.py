@@ -36,7 +36,7 @@ setup(
     packages=find_packages(exclude=['test', 'test.*']),
     data_files=data_files,
     python_requires='>=3.11',
-    install_requires=['numpy', 'scipy', 'PyYAML'],
+    install_requires=['numpy', 'scipy', 'numba', 'PyYAML'],
     extras_require={'plot': ['matplotlib'], 'test': ['pytest']},
     zip_safe=False,
     maintainer='buoy_mooring_ros maintainers',

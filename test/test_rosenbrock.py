@@ -1,80 +1,81 @@
 """
-The linearly implicit integrator ROS2 and the stiff Jacobian it uses.
+The compiled Rosenbrock-W integrators and the stiff Jacobian they use.
 
-ROS2 must be second order whatever Jacobian it is given (a W-method), L-stable on stiff
-springs, and, with :class:`StiffJacobian`, accurate on the paper's cases at the step
-sizes of the waves.
+ROS2 and ROS34PW2 must keep their order with the approximate Jacobian (W-methods), damp
+what they cannot resolve (L-stable), solve W exactly through its block structure, and,
+with :class:`StiffJacobian`, be accurate on the paper's cases at the step sizes of the
+waves.
 """
 from pathlib import Path
 
 import numpy as np
 import pytest
 from scipy import sparse
-from scipy.integrate import solve_ivp
 from scipy.sparse.linalg import splu
 
 from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import integrate
+from buoy_mooring_ros.model import jacobian
 from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.model.assembly import MooringModel
 from buoy_mooring_ros.model.jacobian import StiffJacobian
-from buoy_mooring_ros.model.rosenbrock import ROS2
-from buoy_mooring_ros.model.rosenbrock import ROS34PW2
+from buoy_mooring_ros.model.rosenbrock import Rosenbrock
 
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
 
 
-def oscillator(t, y):
-    """Return dy/dt of a forced and lightly damped spring, natural frequency 2 rad/s."""
-    return np.array([y[1], -4.0 * y[0] - 0.1 * y[1] + np.cos(t)])
+def fixed_steps(model: MooringModel, y0: np.ndarray, scheme: str, count: int,
+                duration: float, **options) -> Rosenbrock:
+    """Return the integrator after ``count`` equal steps over ``duration`` (s)."""
+    h = duration / count
+    solver = Rosenbrock(model.rhs, 0.0, y0, duration, model=model, scheme=scheme,
+                        first_step=h, max_step=h, **options)
+    while solver.status == 'running':
+        solver.step()
+    assert solver.status == 'finished'
+    return solver
 
 
-@pytest.mark.parametrize('exact', [True, False])
-@pytest.mark.parametrize('solver, order, steps', [(ROS2, 2, (160, 320, 640)),
-                                                  (ROS34PW2, 3, (40, 80, 160))])
-def test_order_with_exact_and_with_wrong_jacobian(solver, order, steps, exact):
+@pytest.mark.parametrize('scheme, order', [('ROS2', 2), ('ROS34PW2', 3)])
+def test_order_with_the_approximate_jacobian(scheme, order):
     """
-    Fixed steps, halved twice: the error falls by 2^order, also with a wrong Jacobian.
+    Fixed steps, halved three times: the error falls by 2^order with the stiff Jacobian.
 
-    The W-method property: the order holds for any matrix in W (here half the true
-    one).  The ratio must lie within 10 % of 2^order (measured: ROS2 3.82 and 3.92 with
-    the exact matrix, 3.89 and 3.95 with the wrong one; ROS34PW2 8.08-8.14 and 7.98-7.99;
-    the next term of the error series is O(h)).
+    The W-method property: the order holds for any matrix in W, here the approximate
+    Jacobian that leaves out drag, fluid inertia, gravity and the turning terms.  §10.2
+    (soft lines) from equilibrium with the buoy pushed, 1 s in 25 to 200 steps, against
+    DOP853 at 1e-12; the ratio must lie within 10 % of 2^order (measured: ROS2 4.01-4.09,
+    ROS34PW2 7.96-7.99; the next term of the error series is O(h)).  Tolerances of 1e3
+    accept every step.
     """
-    matrix = np.array([[0.0, 1.0], [-4.0, -0.1]]) * (1.0 if exact else 0.5)
-    reference = solve_ivp(oscillator, (0.0, 2.0), [1.0, 0.0], method='DOP853',
-                          rtol=1e-12, atol=1e-12).y[:, -1]
-    errors = []
-    for count in steps:
-        h = 2.0 / count
-        integrator = solver(oscillator, 0.0, np.array([1.0, 0.0]), 2.0,
-                            jac=lambda t, y: sparse.csc_matrix(matrix), first_step=h,
-                            rtol=1e3, atol=1e3, max_step=h)
-        while integrator.status == 'running':
-            integrator.step()
-        errors.append(np.abs(integrator.y - reference).max())
+    model = build('paper_10_2_three_lines')
+    y0 = equilibrium.solve(model).state
+    y0[model.n_q + 3:model.n_q + 6] += [0.05, 0.02, 0.1]
+    reference = integrate.simulate(model, 1.0, y0, method='DOP853', rtol=1e-12,
+                                   atol=1e-12).y[:, -1]
+    errors = [np.abs(fixed_steps(model, y0, scheme, count, 1.0, rtol=1e3, atol=1e3).y
+                     - reference).max() for count in (50, 100, 200)]
     for coarse, fine in zip(errors, errors[1:]):
         assert abs(coarse / fine / 2**order - 1.0) < 0.1, errors
 
 
-def test_l_stable_on_a_stiff_spring():
+def test_bounded_cost_steps_are_stable_through_snaps():
     """
-    A spring of 10^6 rad/s stepped at h = 0.1 s is damped out, not amplified.
+    Steps of 50 ms, three times the axial period, damp the lines' axial ringing.
 
-    L-stability: the stiff component decays within a few steps whatever h (|R(inf)| = 0).
+    §11 released from straight unstretched lines (``as_given``): every segment snaps
+    taut in the first step and rings at ~15 ms.  In the bounded-cost mode (``min_step``,
+    slack segments taut in the Jacobian) ROS34PW2 with 20 fixed steps over 1 s stays
+    bounded: every speed below 5 m/s (the buoy rises at ~0.5 m/s, the largest speed at
+    1 s; an undamped ringing would grow by orders of magnitude a step, as it does with a
+    Jacobian without the slack segments: 1e43 after three steps).
     """
-    stiff = np.array([[0.0, 1.0], [-1e12, 0.0]])
-
-    def rate(t, y):
-        return stiff @ y
-
-    solver = ROS2(rate, 0.0, np.array([1.0, 0.0]), 1.0,
-                  jac=lambda t, y: sparse.csc_matrix(stiff), first_step=0.1,
-                  rtol=1e6, atol=1e6, max_step=0.1)
-    for _ in range(5):
-        solver.step()
-    assert np.abs(solver.y[0]) < 1e-3
+    model = build('paper_11_three_lines_in_waves')
+    solver = fixed_steps(model, model.initial_state(), 'ROS34PW2', 20, 1.0,
+                         rtol=1e6, atol=1e6, min_step=0.05)
+    assert np.all(np.isfinite(solver.y))
+    assert np.abs(solver.y[model.n_q:]).max() < 5.0
 
 
 def build(name: str, **overrides) -> MooringModel:
@@ -133,13 +134,13 @@ def test_stiff_jacobian_matches_finite_differences_in_the_stiff_rows():
 
 @pytest.mark.parametrize('coordinates, masses', [('quaternion', 10), ('angles', 10),
                                                  ('quaternion', 1)])
-def test_banded_solve_of_w_equals_the_sparse_lu(coordinates, masses):
+def test_structured_solve_of_w_equals_the_sparse_lu(coordinates, masses):
     """
-    The banded solve of (I - c J) x = b through the masses' speeds equals scipy's splu.
+    The block solve of (I - c J) x = b through the masses' speeds equals scipy's splu.
 
     On a perturbed §11 state with offset attachments, for Euler parameters and angles
     and for lines of one mass (first and last at once): to 1e-10 relative (the two
-    eliminations differ in round-off only; measured 1e-14).
+    eliminations differ in round-off only; measured 3e-12 to 7e-16).
     """
     overrides = {f'line.{name}.masses': masses for name in ('a1', 'a2', 'a3')}
     overrides.update({'line.a1.attachment': [0.3, 0.1, -0.2],
@@ -149,12 +150,13 @@ def test_banded_solve_of_w_equals_the_sparse_lu(coordinates, masses):
     y = model.initial_state() + rng.normal(0.0, 1e-2, model.size)
     if coordinates == 'quaternion':
         y[:4] /= np.linalg.norm(y[:4])
-    linearization = StiffJacobian(model).linearization(0.0, y)
+    stiff = StiffJacobian(model)
+    linearization = stiff.linearization(0.0, y)
     c = 0.04
-    w = sparse.identity(model.size, format='csc') - c * linearization.matrix()
+    w = sparse.identity(model.size, format='csc') - c * jacobian.matrix(model, linearization)
     b = rng.normal(size=model.size)
     expected = splu(w.tocsc()).solve(b)
-    computed = linearization.factor(c).solve(b)
+    computed = stiff.solve(linearization, c, b)
     np.testing.assert_allclose(computed, expected, rtol=0, atol=1e-10 * np.abs(expected).max())
 
 
@@ -190,22 +192,17 @@ def test_rosenbrock_on_the_sphere_in_waves_against_a_tight_reference(
     assert result.nfev < evaluations
 
 
-def test_dense_and_sparse_factorizations_take_the_same_steps(monkeypatch):
+def test_the_stepper_and_solve_ivp_take_the_same_steps():
     """
-    W factored dense (LAPACK, up to DENSE_SIZE unknowns) or by splu gives the same run.
+    The compiled loop of the Stepper and the OdeSolver for solve_ivp are one integrator.
 
-    §10.3 (73 unknowns) over 2 s in waves from equilibrium: the two LUs differ in
-    round-off only, so the step sequence is the same and the end states agree to 1e-9 of
-    their scale (measured 3.5e-14).
+    §10.3 (73 unknowns) in waves from equilibrium, the state at 2 s: solve_ivp runs on
+    to 2.5 s so that its steps are not cut at 2 s; both then interpolate the same step
+    through 2 s, so the states agree to round-off (1e-12 of their scale).
     """
-    from buoy_mooring_ros.model import rosenbrock
-
     model = build('paper_10_3_sphere_in_waves')
     y0 = equilibrium.solve(model).state
-    assert model.size <= rosenbrock.DENSE_SIZE
-    dense = integrate.simulate(model, 2.0, y0, method='ROS34PW2')
-    monkeypatch.setattr(rosenbrock, 'DENSE_SIZE', 0)
-    sparse_run = integrate.simulate(model, 2.0, y0, method='ROS34PW2')
-    assert dense.nfev == sparse_run.nfev
-    np.testing.assert_allclose(dense.y[:, -1], sparse_run.y[:, -1], rtol=0,
-                               atol=1e-9 * np.abs(dense.y[:, -1]).max())
+    run = integrate.simulate(model, 2.5, y0, t_eval=[2.0], method='ROS34PW2')
+    stepper = integrate.Stepper(model, y0, method='ROS34PW2')
+    y = stepper.advance_to(2.0)
+    np.testing.assert_allclose(y, run.y[:, 0], rtol=0, atol=1e-12 * np.abs(y).max())

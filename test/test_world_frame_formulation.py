@@ -37,6 +37,7 @@ from scipy.spatial.transform import Rotation
 
 from buoy_mooring_ros.model import assembly
 from buoy_mooring_ros.model import config
+from buoy_mooring_ros.model import trajectory
 from buoy_mooring_ros.model import waves
 
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
@@ -289,8 +290,9 @@ def _model(cfg: config.SystemConfig, state: dict, t: float) -> assembly.MooringM
     """Return the model of ``cfg`` with end points moving through ``state``'s at ``t``."""
     model = assembly.MooringModel(cfg)
     for i, (position, velocity) in enumerate(zip(state['end'], state['end_v'])):
-        def motion(time, p=position, v=velocity):
-            return p + v * (time - t), v
+        # p + v (time - t): one knot at t, constant velocity before and after it.
+        motion = trajectory.Trajectory(np.array(position, float), np.array([t]),
+                                       np.array([velocity], float))
         model.set_end_point(i, motion=motion)
     return model
 

@@ -13,13 +13,22 @@ State vector ``y = [q, u]`` (9.26) with, in this order,
 Everything is in buoy-frame components, as in the paper; :mod:`outputs` converts to the
 world frame.  The generalized speeds are absolute velocities, so the mass matrix [A^S]
 (9.21) is block diagonal: a diagonal 6x6 block for the buoy (4.3), (8.12) and a 3x3 block
-per lumped mass (4.6), (8.36), and (9.25) is solved block by block.  ``rhs`` is pure:
-inputs (end-point motion, fluid field, external wrench) are set between calls.
+per lumped mass (4.6), (8.36), and (9.25) is solved block by block.
+
+Compiled form.  :func:`evaluate` is the right-hand side, a numba kernel over plain
+arrays: the layout (:class:`~buoy_mooring_ros.model.layout.LineLayout`), the mass blocks
+(:class:`~buoy_mooring_ros.model.fluid_inertia.MassBlocks`), the buoy's constants
+(:class:`BuoyData`), the inputs that change during a run (:class:`Inputs`: external
+wrench, end-point motions, the sea) and a :class:`Workspace` of scratch arrays that it
+overwrites.  :func:`line_loads` is the one place where the line loads on the points and
+their wrench on the buoy are summed; the static solve (:mod:`equilibrium`) calls it too.
+:class:`MooringModel` is the Python face of all this: it builds the arrays from a
+configuration and keeps the inputs; ``rhs`` is pure (inputs are set between calls).
 """
 
-from dataclasses import dataclass
-from typing import Callable, Optional, Sequence
+from typing import NamedTuple, Optional, Sequence
 
+import numba
 import numpy as np
 
 from buoy_mooring_ros.model import drag
@@ -27,21 +36,296 @@ from buoy_mooring_ros.model import fluid_inertia
 from buoy_mooring_ros.model import gravity
 from buoy_mooring_ros.model import rotation
 from buoy_mooring_ros.model import tension
-from buoy_mooring_ros.model import vector
+from buoy_mooring_ros.model import trajectory
+from buoy_mooring_ros.model import waves
 from buoy_mooring_ros.model.config import SystemConfig
+from buoy_mooring_ros.model.fluid_inertia import MassBlocks
 from buoy_mooring_ros.model.layout import build_layout
-from buoy_mooring_ros.model.waves import FluidField, WaveComponent
-
-EndPointMotion = Callable[[float], tuple]
-"""Prescribed motion of an end point: ``t (s) -> (position (3,), velocity (3,))``, world."""
+from buoy_mooring_ros.model.layout import LineLayout
 
 
-@dataclass(frozen=True)
-class LoadState:
+class BuoyData(NamedTuple):
+    """Constants of the buoy B and of the water it moves in (buoy frame, SI units)."""
+
+    translational_mass: np.ndarray  # (3,) M_0 + attached line mass + [A] diagonal, kg (8.11)
+    inertia: np.ndarray             # (3,) principal moments about G with the attachments, kg m^2
+    gyroscopic: np.ndarray          # (3,) I_3 - I_2, I_1 - I_3, I_2 - I_1 of (4.3), kg m^2
+    net_weight: float               # (M_0 - rho_f V_0) g, N (5.1)
+    fluid_inertia: np.ndarray       # (3,) rho_f V_0 + [A] diagonal, kg (8.10)
+    drag_coefficient: np.ndarray    # (3,) 1/2 rho_f A^(i) C_D^(i), kg/m (7.12)
+    rotational_drag: float          # 1/2 rho_f A_B C_omega R_B^3, kg m^2 (7.8)
+    isotropic_drag: bool            # drag on |V| V instead of axis by axis
+    angles: bool                    # orientation by the 1-2-3 angles, else Euler parameters
+    seabed_stiffness: float         # k_E, N/m (5.3)
+    density: float                  # rho_f, kg/m^3
+
+
+class Inputs(NamedTuple):
+    """Inputs of the right-hand side that may change between calls (world frame, SI)."""
+
+    force: np.ndarray           # (3,) external force F^0 at G, N (8.42)
+    torque: np.ndarray          # (3,) external torque T^0, N m (8.45)
+    world_load: bool            # force and torque in world components (else buoy)
+    end_position: np.ndarray    # (nu, 3) end point P_{n+1} at its first knot, m
+    end_times: np.ndarray       # (nu, K) knot times of each end point's motion, s
+    end_velocities: np.ndarray  # (nu, K, 3) knot velocities, m/s
+    end_knots: np.ndarray       # (nu,) number of knots in use (>= 1)
+    sea: waves.Sea              # waves and current
+
+
+class Workspace(NamedTuple):
+    """Scratch arrays of one model's evaluation (overwritten by every call)."""
+
+    points: np.ndarray          # (P, 3) OP . b_i, m (2.12)
+    velocities: np.ndarray      # (P, 3) xi, m/s (7.1)
+    length: np.ndarray          # (P - 1,) Z_4,k, m
+    tangent: np.ndarray         # (P - 1, 3) t_k
+    tension: np.ndarray         # (P - 1,) B_k, N
+    on_start: np.ndarray        # (P - 1, 3) axial force of S_k on P_{k-1}, N
+    fluid_velocity: np.ndarray  # (P - 1, 3) fluid velocity at the row midpoints, m/s
+    fluid_accel: np.ndarray     # (P - 1, 3) fluid acceleration there, m/s^2
+    relative: np.ndarray        # (P - 1, 3) midpoint velocity relative to the fluid, m/s
+    distributed: np.ndarray     # (P - 1, 3) drag and fluid inertia of each row, N
+    forces: np.ndarray          # (P, 3) line loads on every point, N
+    world: np.ndarray           # (P, 3) row midpoints and G in the world frame, m
+    world_velocity: np.ndarray  # (P, 3) fluid velocity there, m/s
+    world_accel: np.ndarray     # (P, 3) fluid acceleration there, m/s^2
+    ends: np.ndarray            # (nu, 6) end-point positions (m) and velocities (m/s), world
+    mass_accel: np.ndarray      # (M, 3) (m_j I + Q_j)^-1 F_j, m/s^2
+    wrench: np.ndarray          # (6,) lines' force and moment about G on the buoy, N, N m
+    buoy: np.ndarray            # (21,) the buoy's loads and fluid at G (see evaluate)
+
+
+@numba.njit(cache=True)
+def line_loads(layout: LineLayout, points: np.ndarray, velocities: np.ndarray,
+               up: np.ndarray, arms: np.ndarray, density: float, seabed_stiffness: float,
+               work: Workspace) -> None:
+    """
+    Sum the line loads on every point and their wrench on the buoy, in any one frame.
+
+    Axial tension and damping (6.4), (7.7) (:func:`tension.axial_forces`); segment drag
+    (7.16) on the midpoint velocity relative to ``work.fluid_velocity`` and fluid inertia
+    (8.16) from ``work.fluid_accel``, lumped by the layout's weights (7.17), (8.19)-(8.21);
+    gravity, buoyancy and seabed (5.3).  Writes ``work.length``, ``tangent``, ``tension``,
+    ``on_start``, ``distributed``, ``forces`` (P, 3) N, and ``work.wrench`` (6,): the sum
+    of the forces at the attachments P_0 (6.2), (7.6) and their moment about G (N m) with
+    lever ``arms`` (nu, 3) m, G to P_0.
+
+    ``points``, ``velocities`` (P, 3), ``up`` (N_3), ``arms`` and the fluid arrays in one
+    frame; ``density`` rho_f kg/m^3, ``seabed_stiffness`` k_E N/m.
+    """
+    tension.segment_geometry(points, work.length, work.tangent)
+    tension.axial_forces(layout, velocities, work.length, work.tangent, work.tension,
+                         work.on_start)
+    distributed = work.distributed
+    for r in range(distributed.shape[0]):
+        for d in range(3):
+            distributed[r, d] = 0.0
+            work.relative[r, d] = (0.5 * (velocities[r + 1, d] + velocities[r, d])
+                                   - work.fluid_velocity[r, d])
+    fluid_inertia.add_segment_fluid_inertia(layout, density, work.tangent, work.fluid_accel,
+                                            distributed)
+    drag.add_segment_drag(layout, work.tangent, work.relative, distributed)
+    forces = work.forces
+    gravity.point_forces(layout, points, up, seabed_stiffness, forces)
+    for r in range(distributed.shape[0]):
+        left, right = layout.to_left[r], layout.to_right[r]
+        for d in range(3):
+            forces[r, d] += work.on_start[r, d] + left * distributed[r, d]
+            forces[r + 1, d] += right * distributed[r, d] - work.on_start[r, d]
+    wrench = work.wrench
+    wrench[:] = 0.0
+    for line in range(arms.shape[0]):
+        f = forces[layout.attachment_index[line]]
+        p = arms[line]
+        for d in range(3):
+            wrench[d] += f[d]
+        wrench[3] += p[1] * f[2] - p[2] * f[1]
+        wrench[4] += p[2] * f[0] - p[0] * f[2]
+        wrench[5] += p[0] * f[1] - p[1] * f[0]
+
+
+@numba.njit(cache=True)
+def buoy_loads(buoy: BuoyData, inputs: Inputs, c: np.ndarray, relative_velocity: np.ndarray,
+               omega: np.ndarray, fluid_accel: np.ndarray, force: np.ndarray,
+               torque: np.ndarray, scratch: np.ndarray) -> None:
+    """
+    Write the buoy's own loads at G, buoy frame: force (3,) N and torque (3,) N m.
+
+    External wrench (8.45)-(8.47), net weight and buoyancy (5.1), drag (7.8)-(7.12) on
+    ``relative_velocity`` v^G - U_F (3,) m/s and ``omega`` (3,) rad/s, fluid inertia
+    ``(rho_f V_0 + [A]) a_F`` (8.10) of ``fluid_accel`` (3,) m/s^2; all in buoy components,
+    ``c`` (3, 3) = [N C B].  ``scratch`` (6,) is overwritten.
+    """
+    drag_torque, drag_force = scratch[:3], scratch[3:6]
+    drag.buoy_drag(relative_velocity, omega, buoy.drag_coefficient, buoy.rotational_drag,
+                   buoy.isotropic_drag, drag_torque, drag_force)
+    for d in range(3):
+        if inputs.world_load:       # (8.46)-(8.47): world components to buoy ones
+            external_force = (inputs.force[0] * c[0, d] + inputs.force[1] * c[1, d]
+                              + inputs.force[2] * c[2, d])
+            external_torque = (inputs.torque[0] * c[0, d] + inputs.torque[1] * c[1, d]
+                               + inputs.torque[2] * c[2, d])
+        else:
+            external_force, external_torque = inputs.force[d], inputs.torque[d]
+        force[d] = (external_force - buoy.net_weight * c[2, d] + drag_force[d]
+                    + buoy.fluid_inertia[d] * fluid_accel[d])
+        torque[d] = external_torque + drag_torque[d]
+
+
+@numba.njit(cache=True)
+def end_points(inputs: Inputs, t: float, ends: np.ndarray) -> None:
+    """Write the end points' positions (m) and velocities (m/s) at ``t`` (s), (nu, 6), world."""
+    for line in range(ends.shape[0]):
+        trajectory.motion_at(inputs.end_position[line], inputs.end_times[line],
+                             inputs.end_velocities[line], inputs.end_knots[line], t,
+                             ends[line])
+
+
+@numba.njit(cache=True)
+def point_positions(y: np.ndarray, layout: LineLayout, c: np.ndarray, k: int,
+                    ends: np.ndarray, points: np.ndarray) -> None:
+    """
+    Write OP . b_i of all points into ``points`` (P, 3), m: eqs. (2.12)-(2.13).
+
+    ``y`` the state (orientation coordinates of length ``k`` first), ``c`` (3, 3) its
+    direction cosines, ``ends`` (nu, >= 3) the end points' world positions, m.
+    """
+    og = y[k:k + 3]
+    j = 0
+    for line in range(layout.attachment_index.size):
+        start = layout.attachment_index[line]
+        p = layout.attachment[line]
+        for d in range(3):
+            points[start, d] = og[d] + p[d]
+        for i in range(layout.masses_per_line[line]):
+            iq = k + 3 + 3 * j
+            for d in range(3):
+                points[start + 1 + i, d] = points[start, d] + y[iq + d]
+            j += 1
+        e = ends[line]
+        end = layout.end_index[line]
+        for d in range(3):          # world to buoy components: C^T x
+            points[end, d] = e[0] * c[0, d] + e[1] * c[1, d] + e[2] * c[2, d]
+
+
+@numba.njit(cache=True)
+def evaluate(t: float, y: np.ndarray, layout: LineLayout, blocks: MassBlocks,
+             buoy: BuoyData, inputs: Inputs, ydot: np.ndarray, work: Workspace) -> None:
+    """
+    Write dy/dt of state ``y`` at time ``t`` (s) into ``ydot``: eqs. (3.1)-(3.3), (9.25).
+
+    Everything else it computes (points, tensions, line loads) is left in ``work``.
+    """
+    k = 3 if buoy.angles else 4
+    n_masses = layout.mass_index.size
+    n_q = k + 3 + 3 * n_masses
+    c = rotation.orientation_matrix(y[:k], buoy.angles)
+    up = c[2]
+    omega, v = y[n_q:n_q + 3], y[n_q + 3:n_q + 6]
+    og = y[k:k + 3]
+    points, velocities = work.points, work.velocities
+
+    # Positions (2.12)-(2.13) and velocities (7.1)-(7.3) of all points, buoy frame.
+    end_points(inputs, t, work.ends)
+    point_positions(y, layout, c, k, work.ends, points)
+    for line in range(layout.attachment_index.size):
+        start = layout.attachment_index[line]
+        p = layout.attachment[line]
+        velocities[start, 0] = v[0] + omega[1] * p[2] - omega[2] * p[1]
+        velocities[start, 1] = v[1] + omega[2] * p[0] - omega[0] * p[2]
+        velocities[start, 2] = v[2] + omega[0] * p[1] - omega[1] * p[0]
+        e = work.ends[line]
+        end = layout.end_index[line]
+        for d in range(3):          # world to buoy components: C^T x
+            velocities[end, d] = e[3] * c[0, d] + e[4] * c[1, d] + e[5] * c[2, d]
+    for j in range(n_masses):
+        iu = n_q + 6 + 3 * j
+        for d in range(3):
+            velocities[layout.mass_index[j], d] = y[iu + d]
+
+    # Fluid velocity and acceleration at the row midpoints and at G (7.23)-(7.28), (8.9),
+    # (8.18): evaluated in the world frame, used in the buoy frame.  (Rows that are not
+    # segments get them too; their coefficients are zero.)
+    n_rows = points.shape[0] - 1
+    fluid_g = work.buoy[6:9]
+    accel_g = work.buoy[9:12]
+    if inputs.sea.calm:
+        work.fluid_velocity[:] = 0.0
+        work.fluid_accel[:] = 0.0
+        fluid_g[:] = 0.0
+        accel_g[:] = 0.0
+    else:
+        world = work.world
+        for r in range(n_rows + 1):
+            for d in range(3):
+                if r < n_rows:
+                    world[r, d] = 0.5 * (c[d, 0] * (points[r, 0] + points[r + 1, 0])
+                                         + c[d, 1] * (points[r, 1] + points[r + 1, 1])
+                                         + c[d, 2] * (points[r, 2] + points[r + 1, 2]))
+                else:
+                    world[r, d] = c[d, 0] * og[0] + c[d, 1] * og[1] + c[d, 2] * og[2]
+        waves.kinematics(inputs.sea, world, t, work.world_velocity, work.world_accel)
+        wu, wa = work.world_velocity, work.world_accel
+        for r in range(n_rows + 1):
+            for d in range(3):
+                u_b = wu[r, 0] * c[0, d] + wu[r, 1] * c[1, d] + wu[r, 2] * c[2, d]
+                a_b = wa[r, 0] * c[0, d] + wa[r, 1] * c[1, d] + wa[r, 2] * c[2, d]
+                if r < n_rows:
+                    work.fluid_velocity[r, d], work.fluid_accel[r, d] = u_b, a_b
+                else:
+                    fluid_g[d], accel_g[d] = u_b, a_b
+
+    # Line loads on every point and on the buoy (6.2)-(8.21), (5.3).
+    line_loads(layout, points, velocities, up, layout.attachment, buoy.density,
+               buoy.seabed_stiffness, work)
+
+    # Lumped masses: (m_j [I] + [Q]) (du/dt + omega x u) = F, (4.6), (8.41), (9.25), and
+    # their kinematics dq_j/dt = u_j - v^{P_0} - omega x q_j (3.3).
+    fluid_inertia.solve_masses(blocks, work.tangent, work.forces, layout.mass_index,
+                               work.mass_accel)
+    for j in range(n_masses):
+        iq, iu = k + 3 + 3 * j, n_q + 6 + 3 * j
+        attach = velocities[layout.attachment_index[layout.mass_line[j]]]
+        q0, q1, q2 = y[iq], y[iq + 1], y[iq + 2]
+        u0, u1, u2 = y[iu], y[iu + 1], y[iu + 2]
+        ydot[iq] = u0 - attach[0] - (omega[1] * q2 - omega[2] * q1)
+        ydot[iq + 1] = u1 - attach[1] - (omega[2] * q0 - omega[0] * q2)
+        ydot[iq + 2] = u2 - attach[2] - (omega[0] * q1 - omega[1] * q0)
+        ydot[iu] = work.mass_accel[j, 0] - (omega[1] * u2 - omega[2] * u1)
+        ydot[iu + 1] = work.mass_accel[j, 1] - (omega[2] * u0 - omega[0] * u2)
+        ydot[iu + 2] = work.mass_accel[j, 2] - (omega[0] * u1 - omega[1] * u0)
+
+    # Buoy: line loads at P_0 (6.2), (7.6); (5.1); (7.12); (8.10); (8.45); Euler's
+    # equations (4.2)-(4.4) and (3.5), (8.11).
+    force, torque, relative = work.buoy[:3], work.buoy[3:6], work.buoy[12:15]
+    for d in range(3):
+        relative[d] = v[d] - fluid_g[d]
+    buoy_loads(buoy, inputs, c, relative, omega, accel_g, force, torque, work.buoy[15:21])
+    gyro = (omega[1] * omega[2], omega[2] * omega[0], omega[0] * omega[1])
+    turning = (omega[1] * v[2] - omega[2] * v[1], omega[2] * v[0] - omega[0] * v[2],
+               omega[0] * v[1] - omega[1] * v[0])
+    for d in range(3):
+        ydot[n_q + d] = ((torque[d] + work.wrench[3 + d] - buoy.gyroscopic[d] * gyro[d])
+                         / buoy.inertia[d])
+        ydot[n_q + 3 + d] = (force[d] + work.wrench[d]) / buoy.translational_mass[d] \
+            - turning[d]
+
+    # Kinematics of the buoy (3.1)-(3.2).
+    if buoy.angles:
+        rotation.angle_rates(y[:3], omega, ydot[:3])
+    else:
+        rotation.quaternion_rate(y[:4], omega, ydot[:4])
+    ydot[k] = v[0] - (omega[1] * og[2] - omega[2] * og[1])
+    ydot[k + 1] = v[1] - (omega[2] * og[0] - omega[0] * og[2])
+    ydot[k + 2] = v[2] - (omega[0] * og[1] - omega[1] * og[0])
+
+
+class LoadState(NamedTuple):
     """
     Intermediate results of one evaluation, in the buoy frame (what outputs need).
 
-    Shapes: P points, P - 1 rows, nu lines.
+    Shapes: P points, P - 1 rows.
     """
 
     rotation: np.ndarray          # (3, 3) C = [N C B]
@@ -53,18 +337,35 @@ class LoadState:
     accelerations: np.ndarray     # (m,) du/dt of all generalized speeds
 
 
+def workspace(layout: LineLayout) -> Workspace:
+    """Return fresh scratch arrays for a model of ``layout``."""
+    n_points, n_lines = layout.n_points, layout.attachment_index.size
+    rows = n_points - 1
+    return Workspace(
+        points=np.zeros((n_points, 3)), velocities=np.zeros((n_points, 3)),
+        length=np.zeros(rows), tangent=np.zeros((rows, 3)), tension=np.zeros(rows),
+        on_start=np.zeros((rows, 3)), fluid_velocity=np.zeros((rows, 3)),
+        fluid_accel=np.zeros((rows, 3)), relative=np.zeros((rows, 3)),
+        distributed=np.zeros((rows, 3)),
+        forces=np.zeros((n_points, 3)), world=np.zeros((n_points, 3)),
+        world_velocity=np.zeros((n_points, 3)), world_accel=np.zeros((n_points, 3)),
+        ends=np.zeros((n_lines, 6)), mass_accel=np.zeros((layout.n_masses, 3)),
+        wrench=np.zeros(6), buoy=np.zeros(21))
+
+
 class MooringModel:
     """
     Buoy B and its lines as a first-order system ``dy/dt = rhs(t, y)``.
 
     Built from a :class:`~buoy_mooring_ros.model.config.SystemConfig`.  Inputs that may
     change during a run: :meth:`set_fluid`, :meth:`set_external_load`,
-    :meth:`set_end_point`.
+    :meth:`set_end_point`; :attr:`inputs` is their compiled form.
     """
 
     def __init__(self, config: SystemConfig) -> None:
         self.config = config
         self.layout = build_layout(config)
+        self.line_names = tuple(line.name for line in config.lines)
         water, buoy = config.water, config.buoy
         layout = self.layout
         self.angles = config.orientation_coordinates == 'angles'
@@ -77,65 +378,109 @@ class MooringModel:
         attachment_mass = layout.point_mass[layout.attachment_index]
         attachment = layout.attachment
         self.buoy_mass = buoy.mass + attachment_mass.sum()
-        self.buoy_inertia = buoy.inertia + (
+        inertia = buoy.inertia + (
             attachment_mass[:, None] * ((attachment**2).sum(1)[:, None] - attachment**2)
         ).sum(0)
-        self.buoy_translational_mass = self.buoy_mass + buoy.added_mass
-        inertia = self.buoy_inertia
-        self.buoy_gyroscopic = np.array([inertia[2] - inertia[1], inertia[0] - inertia[2],
-                                         inertia[1] - inertia[0]])   # W_11..W_33 of (4.3)
-        self.buoy_net_weight = (buoy.mass - rho * buoy.volume) * water.gravity
-        self.buoy_fluid_inertia = rho * buoy.volume + buoy.added_mass
-        self.buoy_drag_coefficient = 0.5 * rho * buoy.drag_area * buoy.drag_coefficient
-        self.buoy_rotational_drag = (0.5 * rho * buoy.surface_area
-                                     * buoy.rotational_drag_coefficient * buoy.radius**3)
-        self.buoy_isotropic_drag = buoy.drag_model == 'isotropic'
+        self.buoy = BuoyData(
+            translational_mass=np.broadcast_to(self.buoy_mass + buoy.added_mass, 3).astype(float),
+            inertia=np.asarray(inertia, float),
+            gyroscopic=np.array([inertia[2] - inertia[1], inertia[0] - inertia[2],
+                                 inertia[1] - inertia[0]]),
+            net_weight=float((buoy.mass - rho * buoy.volume) * water.gravity),
+            fluid_inertia=np.broadcast_to(rho * buoy.volume + buoy.added_mass, 3).astype(float),
+            drag_coefficient=np.broadcast_to(
+                0.5 * rho * buoy.drag_area * buoy.drag_coefficient, 3).astype(float),
+            rotational_drag=float(0.5 * rho * buoy.surface_area
+                                  * buoy.rotational_drag_coefficient * buoy.radius**3),
+            isotropic_drag=buoy.drag_model == 'isotropic', angles=self.angles,
+            seabed_stiffness=float(config.seabed_stiffness), density=float(rho))
         self.mass_blocks = fluid_inertia.mass_blocks(layout)
-        self.mass_attachment = layout.attachment_index[layout.mass_line]
-        self.fluid = FluidField.calm(water.depth, water.gravity)
-        self.set_fluid(_fluid_from_config(config))
+        self.work = workspace(layout)
+        self._inputs: Optional[Inputs] = None
+        self.fluid = None
+        self.set_fluid(waves.FluidField(config.waves.components, config.waves.theory,
+                                        water.depth, water.gravity, config.current))
         self.set_external_load(config.external.force, config.external.torque,
                                config.external.frame)
         self._end_positions = np.array([line.end_point for line in config.lines], float)
-        self._end_velocities = np.zeros_like(self._end_positions)
         self._end_motions: list = [None] * len(config.lines)
+
+    @property
+    def buoy_translational_mass(self) -> np.ndarray:
+        """Return the buoy's translational mass with the added mass (3,), kg (8.11)."""
+        return self.buoy.translational_mass
+
+    @property
+    def buoy_inertia(self) -> np.ndarray:
+        """Return the buoy's principal moments of inertia about G (3,), kg m^2."""
+        return self.buoy.inertia
+
+    @property
+    def buoy_net_weight(self) -> float:
+        """Return the buoy's weight less its buoyancy, N (5.1)."""
+        return self.buoy.net_weight
 
     # ----------------------------------------------------------------- inputs
     def set_fluid(self, fluid) -> None:
-        """Set the fluid field (waves and current), an object like :class:`FluidField`."""
+        """Set the fluid field (waves and current): an object with a ``sea`` (waves.Sea)."""
         self.fluid = fluid
-        self._calm = getattr(fluid, 'is_calm', False)
+        self._inputs = None
 
     def set_external_load(self, force: Sequence[float], torque: Sequence[float],
                           frame: str = 'world') -> None:
         """Set F^0 (N) and T^0 (N m) at G, eqs. (8.42)-(8.47); ``frame`` world or buoy."""
         self._external = (np.array(force, float), np.array(torque, float), frame)
+        self._inputs = None
 
-    def set_end_point(self, line: int, motion: Optional[EndPointMotion] = None,
+    def set_end_point(self, line: int, motion=None,
                       position: Optional[Sequence[float]] = None) -> None:
-        """Prescribe P_{n+1} of ``line``: a fixed ``position`` (m, world) or a ``motion``."""
+        """
+        Prescribe P_{n+1} of ``line``: a fixed ``position`` (m, world) or a ``motion``.
+
+        ``motion`` is a :class:`~buoy_mooring_ros.model.trajectory.Trajectory` or an
+        object with one in its ``trajectory`` attribute (an ``EndPointTracker``, which
+        the model reads again on every call of this method).
+        """
         self._end_motions[line] = motion
         if position is not None:
             self._end_positions[line] = position
-            self._end_velocities[line] = 0.0
+        self._inputs = None
+
+    @property
+    def inputs(self) -> Inputs:
+        """Return the compiled inputs, built again after any of the setters."""
+        if self._inputs is None:
+            self._inputs = self._build_inputs()
+        return self._inputs
+
+    def _build_inputs(self) -> Inputs:
+        motions = [getattr(m, 'trajectory', m) if m is not None
+                   else trajectory.Trajectory.rest(0.0, p)
+                   for m, p in zip(self._end_motions, self._end_positions)]
+        knots = np.array([m.times.size for m in motions], dtype=np.int64)
+        times = np.zeros((len(motions), knots.max()))
+        velocities = np.zeros((len(motions), knots.max(), 3))
+        for i, m in enumerate(motions):
+            times[i, :knots[i]] = m.times
+            times[i, knots[i]:] = m.times[-1]
+            velocities[i, :knots[i]] = m.velocities
+        force, torque, frame = self._external
+        return Inputs(force=force, torque=torque, world_load=frame == 'world',
+                      end_position=np.array([m.position for m in motions], dtype=float),
+                      end_times=times, end_velocities=velocities, end_knots=knots,
+                      sea=self.fluid.sea)
 
     def end_points(self, t: float) -> tuple:
         """Return positions and velocities (nu, 3) of all end points at ``t``, world."""
-        if not any(self._end_motions):
-            return self._end_positions, self._end_velocities
-        positions = self._end_positions.copy()
-        velocities = self._end_velocities.copy()
-        for i, motion in enumerate(self._end_motions):
-            if motion is not None:
-                positions[i], velocities[i] = motion(t)
-        return positions, velocities
+        ends = np.empty((len(self._end_motions), 6))
+        end_points(self.inputs, float(t), ends)
+        return ends[:, :3], ends[:, 3:]
 
     # ------------------------------------------------------------ state layout
     def rotation_matrix(self, y: np.ndarray) -> np.ndarray:
         """Return C = [N C B] (3, 3) of state ``y``."""
-        if self.angles:
-            return rotation.matrix_from_angles(y[:3])
-        return rotation.matrix_from_quaternion(y[:4])
+        return rotation.orientation_matrix(np.ascontiguousarray(y[:self.n_orientation]),
+                                           self.angles)
 
     def split(self, y: np.ndarray) -> tuple:
         """Return views (q_orientation, OG_b (3,), q_lines (M, 3), u_B (6,), u_lines (M, 3))."""
@@ -168,22 +513,6 @@ class MooringModel:
         return np.concatenate([orientation, c.T @ position, relative.ravel(), u_b,
                                u_lines.ravel()])
 
-    def positions(self, og: np.ndarray, q_lines: np.ndarray, end_positions: np.ndarray,
-                  c: np.ndarray) -> np.ndarray:
-        """
-        Return OP . b_i of all points (P, 3), m: eqs. (2.12)-(2.13).
-
-        ``og`` (3,) and ``q_lines`` (M, 3) from :meth:`split`; ``end_positions`` (nu, 3)
-        world frame; ``c`` (3, 3) the direction cosines.
-        """
-        layout = self.layout
-        points = np.empty((layout.n_points, 3))
-        attach = og + layout.attachment
-        points[layout.attachment_index] = attach
-        points[layout.mass_index] = attach[layout.mass_line] + q_lines
-        points[layout.end_index] = end_positions @ c
-        return points
-
     def initial_state(self) -> np.ndarray:
         """
         Return the paper's start: lines straight and unstretched from the buoy pose.
@@ -192,93 +521,31 @@ class MooringModel:
         proportion to the unstretched segment lengths; everything at rest.
         """
         buoy = self.config.buoy
-        c = rotation.matrix_from_quaternion(buoy.orientation)
+        c = rotation.matrix_from_quaternion(np.asarray(buoy.orientation, float))
+        ends = self.end_points(0.0)[0]
         masses = []
         for i, line in enumerate(self.config.lines):
             start = buoy.position + c @ line.attachment
             fraction = np.cumsum(line.segment_length)[:-1] / line.segment_length.sum()
-            masses.append(start + fraction[:, None] * (self._end_positions[i] - start))
+            masses.append(start + fraction[:, None] * (ends[i] - start))
         return self.pack(c, buoy.position, np.concatenate(masses))
 
     # ------------------------------------------------------------ evaluation
     def rhs(self, t: float, y: np.ndarray) -> np.ndarray:
         """Return dy/dt (size,) at time ``t`` (s): eqs. (3.1)-(3.3) and (9.25)."""
-        return self.evaluate(t, y)[0]
+        ydot = np.empty(self.size)
+        evaluate(float(t), np.ascontiguousarray(y, dtype=float), self.layout,
+                 self.mass_blocks, self.buoy, self.inputs, ydot, self.work)
+        return ydot
 
     def evaluate(self, t: float, y: np.ndarray) -> tuple:
         """Return ``(dy/dt, LoadState)`` at time ``t`` (s) for state ``y``."""
-        layout = self.layout
-        c = self.rotation_matrix(y)
-        orientation, og, q_lines, u_b, u_lines = self.split(y)
-        omega, v = u_b[:3], u_b[3:]
-        turn = vector.skew(omega).T             # r @ turn = omega x r
-        up = c[2]
-
-        # Positions (2.12)-(2.13) and velocities (7.1)-(7.3) of all points, buoy frame.
-        end_positions, end_velocities = self.end_points(t)
-        points = self.positions(og, q_lines, end_positions, c)
-        velocities = np.empty_like(points)
-        velocities[layout.attachment_index] = v + layout.attachment @ turn
-        velocities[layout.mass_index] = u_lines
-        velocities[layout.end_index] = end_velocities @ c
-
-        chord, length, tangent = tension.segment_geometry(points)
-        tensions, _, on_start = tension.axial_forces(layout, length, tangent, velocities)
-
-        # Fluid velocity and acceleration at the segment midpoints and at G (7.23)-(7.28),
-        # (8.9), (8.18): evaluated in the world frame, used in the buoy frame.  (Rows that
-        # are not segments get them too; their coefficients are zero.)
-        relative = 0.5 * (velocities[1:] + velocities[:-1])
-        fluid_g = accel_g = np.zeros(3)
-        if self._calm:
-            distributed = np.zeros_like(relative)
-        else:
-            world = np.vstack([0.5 * (points[1:] + points[:-1]), og]) @ c.T
-            u_world, a_world = self.fluid.kinematics(world, t)
-            u_body, a_body = u_world @ c, a_world @ c
-            relative -= u_body[:-1]
-            fluid_g, accel_g = u_body[-1], a_body[-1]
-            distributed = fluid_inertia.segment_fluid_inertia(
-                layout, self.config.water.density, tangent, a_body[:-1])
-        distributed += drag.segment_drag(layout, tangent, relative)
-
-        # Line loads on every point: axial (6.4), (7.7); lumped distributed loads (7.17),
-        # (8.19)-(8.21); gravity, buoyancy and seabed (5.3).
-        forces = gravity.point_forces(layout, points, up, self.config.seabed_stiffness)
-        forces[:-1] += on_start + layout.to_left[:, None] * distributed
-        forces[1:] += layout.to_right[:, None] * distributed - on_start
-
-        # Lumped masses: (m_j [I] + [Q]) (du/dt + omega x u) = F, (4.6), (8.41), (9.25).
-        # omega x (OG, q_j) and omega x (v, u_j), one product each: these are contiguous
-        # in the state (see :meth:`split`).
-        turning_q = y[self.n_orientation:self.n_q].reshape(-1, 3) @ turn
-        turning_u = y[self.n_q + 3:].reshape(-1, 3) @ turn
-        u_lines_dot = (fluid_inertia.solve_masses(self.mass_blocks, tangent,
-                                                  forces[layout.mass_index])
-                       - turning_u[1:])
-
-        # Buoy: line loads at P_0 (6.2), (7.6); (5.1); (7.12); (8.10); (8.45).
-        at_attachment = forces[layout.attachment_index]
-        force, torque = self.external_load(c)
-        drag_torque, drag_force = drag.buoy_drag(
-            v - fluid_g, omega, self.buoy_drag_coefficient, self.buoy_rotational_drag,
-            self.buoy_isotropic_drag)
-        force = (force + at_attachment.sum(0) + gravity.buoy_force(self.buoy_net_weight, up)
-                 + drag_force + self.buoy_fluid_inertia * accel_g)
-        torque = torque + vector.cross(layout.attachment, at_attachment).sum(0) + drag_torque
-        omega_dot = (torque - self.buoy_gyroscopic
-                     * np.array([omega[1] * omega[2], omega[2] * omega[0],
-                                 omega[0] * omega[1]])) / self.buoy_inertia   # (4.2)-(4.4)
-        v_dot = force / self.buoy_translational_mass - turning_u[0]     # (3.5), (8.11)
-
-        # Kinematics (3.1)-(3.3).
-        orientation_dot = (rotation.angle_rates(orientation, omega) if self.angles
-                           else rotation.quaternion_rate(orientation, omega))
-        og_dot = v - turning_q[0]
-        q_lines_dot = u_lines - velocities[self.mass_attachment] - turning_q[1:]
-        accelerations = np.concatenate([omega_dot, v_dot, u_lines_dot.ravel()])
-        ydot = np.concatenate([orientation_dot, og_dot, q_lines_dot.ravel(), accelerations])
-        return ydot, LoadState(c, points, velocities, tensions, length, forces, accelerations)
+        ydot = self.rhs(t, y)
+        work = self.work
+        return ydot, LoadState(self.rotation_matrix(y), work.points.copy(),
+                               work.velocities.copy(), work.tension.copy(),
+                               work.length.copy(), work.forces.copy(),
+                               ydot[self.n_q:].copy())
 
     def external_load(self, c: np.ndarray) -> tuple:
         """Return F^0 and T^0 (3,) in buoy components for orientation ``c`` (8.46)-(8.47)."""
@@ -286,12 +553,6 @@ class MooringModel:
         if frame == 'world':
             return force @ c, torque @ c           # (8.46)-(8.47)
         return force, torque
-
-
-def _fluid_from_config(config: SystemConfig):
-    waves = config.waves
-    return FluidField([WaveComponent(*row) for row in waves.components], waves.theory,
-                      config.water.depth, config.water.gravity, config.current)
 
 
 def degrees_of_freedom(model: MooringModel) -> int:

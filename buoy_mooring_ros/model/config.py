@@ -151,19 +151,26 @@ GLOBAL_PARAMETERS: tuple = (
           'frame of external.force and external.torque', choices=('world', 'buoy'),
           runtime=True),
     _spec('integrator.method', 'string', 'auto', '',
-          'time integrator: auto (ROS34PW2 for stiff lines, whose explicit steps would be '
-          'under 20 ms, else RK45), ROS34PW2 or ROS2 (linearly implicit Rosenbrock-W, '
-          'orders 3 and 2) or a scipy.integrate solver name',
+          'time integrator: auto (ROS34PW2), ROS34PW2 or ROS2 (linearly implicit '
+          'Rosenbrock-W, orders 3 and 2, compiled) or a scipy.integrate solver name',
           choices=('auto', 'ROS2', 'ROS34PW2', 'RK45', 'RK23', 'DOP853', 'Radau', 'BDF',
                    'LSODA')),
-    _spec('integrator.rtol', 'double', 5.0e-5, '',
-          'relative tolerance (ROS34PW2 at 5e-5: 0.007 % RMS error of the §10.3 tension over '
-          '10 s)',
+    _spec('integrator.rtol', 'double', 5.0e-5, '', 'relative tolerance',
           minimum=0.0, exclusive_minimum=True),
     _spec('integrator.atol', 'double', 5.0e-5, '', 'absolute tolerance (m, m/s, rad)',
           minimum=0.0, exclusive_minimum=True),
     _spec('integrator.max_step', 'double', 0.0, 's',
           'largest integrator step; 0 means unlimited', minimum=0.0),
+    _spec('integrator.min_step', 'double', 0.0, 's',
+          'bounded cost (ROS2, ROS34PW2): no step is shorter, and a step at this floor is '
+          'accepted whatever its error estimate; 0 means none (the node then sets the floor '
+          'from integrator.realtime_budget while it paces against the wall clock)',
+          minimum=0.0),
+    _spec('integrator.realtime_budget', 'double', 0.5, '',
+          'share of the wall-clock time that the integrator may take while the node paces '
+          'against the wall clock (real_time_factor > 0): the step floor is set from the '
+          'measured cost of a step so that this share is kept',
+          minimum=0.0, maximum=1.0, exclusive_minimum=True),
 )
 
 LINE_PARAMETERS: tuple = (
@@ -296,6 +303,8 @@ class IntegratorConfig:
     rtol: float
     atol: float
     max_step: float
+    min_step: float          # s, bounded-cost floor; 0: none
+    realtime_budget: float   # share of wall time for integration while paced
 
 
 @dataclass(frozen=True)
@@ -643,7 +652,9 @@ def from_params(params: Mapping[str, Any]) -> SystemConfig:
         external=ExternalLoadConfig(get('external.force'), get('external.torque'),
                                     get('external.frame')),
         integrator=IntegratorConfig(get('integrator.method'), get('integrator.rtol'),
-                                    get('integrator.atol'), get('integrator.max_step')),
+                                    get('integrator.atol'), get('integrator.max_step'),
+                                    get('integrator.min_step'),
+                                    get('integrator.realtime_budget')),
         runtime=runtime, initial_state=get('initial_state'),
         orientation_coordinates=get('orientation_coordinates'), params=dict(params))
 

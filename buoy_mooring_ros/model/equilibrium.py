@@ -19,12 +19,10 @@ from scipy import optimize
 from scipy import sparse
 from scipy.sparse import linalg as sparse_linalg
 
+from buoy_mooring_ros.model import assembly
 from buoy_mooring_ros.model import catenary
 from buoy_mooring_ros.model import config
-from buoy_mooring_ros.model import drag
-from buoy_mooring_ros.model import gravity
 from buoy_mooring_ros.model import rotation
-from buoy_mooring_ros.model import tension
 from buoy_mooring_ros.model.assembly import MooringModel
 
 TOLERANCE = 1e-12
@@ -61,40 +59,44 @@ def _unpack(x: np.ndarray, reference: np.ndarray, turns: bool) -> tuple:
     return x[:3], rotation.rotation_vector_matrix(x[3:6]) @ reference, x[6:].reshape(-1, 3)
 
 
+UP = np.array([0.0, 0.0, 1.0])
+"""N_3, the world's vertical."""
+
+
+def _buoy_loads(model: MooringModel, c: np.ndarray, t: float) -> tuple:
+    """Return the buoy's own force and torque at rest (3,) each, world frame, N and N m."""
+    current = model.fluid.current_at(t)     # the present current, set at run time too
+    scratch = np.zeros(12)
+    force, torque = scratch[:3], scratch[3:6]
+    assembly.buoy_loads(model.buoy, model.inputs, c, -current @ c, np.zeros(3), np.zeros(3),
+                        force, torque, scratch[6:])
+    return c @ force, c @ torque
+
+
 def _residual(model: MooringModel, x: np.ndarray, reference: np.ndarray, t: float,
               turns: bool) -> np.ndarray:
     """
     Return the net forces (3M,) on the masses, force (3,) and moment (3,) on the buoy, N.
 
-    Without ``turns`` the moment is left out (no load can turn the buoy).
+    The line loads of :func:`assembly.line_loads` at rest in the world frame (current
+    drag, no fluid acceleration) and the buoy's own loads.  Without ``turns`` the moment
+    is left out (no load can turn the buoy).
     """
-    layout = model.layout
+    layout, work = model.layout, model.work
     g_pos, c, masses = _unpack(x, reference, turns)
-    end_positions, _ = model.end_points(t)
-    points = np.empty((layout.n_points, 3))
+    points = work.points
     arms = layout.attachment @ c.T
     points[layout.attachment_index] = g_pos + arms
     points[layout.mass_index] = masses
-    points[layout.end_index] = end_positions
-    up = np.array([0.0, 0.0, 1.0])
-    _, length, tangent = tension.segment_geometry(points)
-    still = np.zeros_like(points)
-    _, _, on_start = tension.axial_forces(layout, length, tangent, still)
-    current = model.fluid.current_at(t)     # the present current, set at run time too
-    relative = np.broadcast_to(-current, tangent.shape)   # zero drag on non-segment rows
-    distributed = drag.segment_drag(layout, tangent, relative)
-    forces = gravity.point_forces(layout, points, up, model.config.seabed_stiffness)
-    forces[:-1] += on_start + layout.to_left[:, None] * distributed
-    forces[1:] += layout.to_right[:, None] * distributed - on_start
-    at_attachment = forces[layout.attachment_index]
-    external_force, external_torque = model.external_load(c)
-    _, drag_force = drag.buoy_drag(-current @ c, np.zeros(3), model.buoy_drag_coefficient,
-                                   0.0, model.buoy_isotropic_drag)
-    buoy_force = (at_attachment.sum(0) + gravity.buoy_force(model.buoy_net_weight, up)
-                  + c @ (external_force + drag_force))
-    buoy_moment = np.cross(arms, at_attachment).sum(0) + c @ external_torque
-    return np.concatenate([forces[layout.mass_index].ravel(), buoy_force,
-                           buoy_moment if turns else []])
+    points[layout.end_index] = model.end_points(t)[0]
+    work.velocities[:] = 0.0
+    work.fluid_velocity[:] = model.fluid.current_at(t)
+    work.fluid_accel[:] = 0.0
+    assembly.line_loads(layout, points, work.velocities, UP, arms, model.buoy.density,
+                        model.buoy.seabed_stiffness, work)
+    force, moment = _buoy_loads(model, c, t)
+    return np.concatenate([work.forces[layout.mass_index].ravel(), work.wrench[:3] + force,
+                           work.wrench[3:] + moment if turns else []])
 
 
 def _sparsity(model: MooringModel, turns: bool) -> sparse.csr_matrix:
@@ -168,22 +170,15 @@ def catenary_pose(model: MooringModel, position: np.ndarray, c: np.ndarray, scal
     """
     end_positions, _ = model.end_points(t)
     lines = [config.catenary_properties(line, model.config.water) for line in model.config.lines]
-    up = np.array([0.0, 0.0, 1.0])
 
     turns = _rotates(model)
+    attached_weight = model.layout.point_weight[model.layout.attachment_index].sum()
 
     def fun(x):
         g_pos = x[:3]
         rot = rotation.rotation_vector_matrix(x[3:]) @ c if turns else c
-        external_force, external_torque = model.external_load(rot)
-        current = model.fluid.current_at(t)
-        _, drag_force = drag.buoy_drag(-current @ rot, np.zeros(3),
-                                       model.buoy_drag_coefficient, 0.0,
-                                       model.buoy_isotropic_drag)
-        force = -(model.buoy_net_weight
-                  + model.layout.point_weight[model.layout.attachment_index].sum()) * up
-        force = force + rot @ (external_force + drag_force)
-        moment = rot @ external_torque
+        force, moment = _buoy_loads(model, rot, t)
+        force = force - attached_weight * UP
         for arm, end, (length, ea, w) in zip(model.layout.attachment @ rot.T,
                                              end_positions, lines):
             pull = _catenary_force(g_pos + arm, end, length, ea, w)
@@ -327,4 +322,4 @@ def _force_scale(model: MooringModel) -> float:
     """Return a typical force (N): the largest of net weights and external loads."""
     external = np.linalg.norm(model.external_load(np.eye(3))[0])
     weights = np.abs(model.layout.point_weight).sum()
-    return float(max(abs(model.buoy_net_weight), external, weights, 1.0))
+    return float(max(abs(model.buoy.net_weight), external, weights, 1.0))

@@ -13,42 +13,49 @@ like the drag (8.19)-(8.22); the segment added mass ``[A^S] = rho_f V^S (C_a,n (
 ``[Q^{P_k}]`` of the block-diagonal added-mass matrix (8.36).
 """
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
+import numba
 import numpy as np
 
 from buoy_mooring_ros.model.layout import LineLayout
 
 
-def segment_fluid_inertia(layout: LineLayout, fluid_density: float, tangent: np.ndarray,
-                          fluid_acceleration: np.ndarray) -> np.ndarray:
+@numba.njit(cache=True)
+def add_segment_fluid_inertia(layout: LineLayout, fluid_density: float, tangent: np.ndarray,
+                              fluid_acceleration: np.ndarray, distributed: np.ndarray) -> None:
     """
-    Return ``[E^S] a_F`` of eq. (8.16) on every row, shape (P - 1, 3), N.
+    Add ``[E^S] a_F`` of eq. (8.16) of every row to ``distributed`` (P - 1, 3), N.
 
-    ``tangent`` (P - 1, 3); ``fluid_acceleration`` (P - 1, 3) Du/Dt at the midpoints, m/s^2.
+    ``tangent`` (P - 1, 3); ``fluid_acceleration`` (P - 1, 3) Du/Dt at the midpoints, m/s^2;
+    ``fluid_density`` rho_f, kg/m^3.
     """
-    along = np.einsum('ij,ij->i', fluid_acceleration, tangent)[:, None] * tangent
-    return ((fluid_density * layout.volume + layout.inertia_normal)[:, None]
-            * fluid_acceleration
-            + (layout.inertia_tangential - layout.inertia_normal)[:, None] * along)
+    for r in range(tangent.shape[0]):
+        isotropic = fluid_density * layout.volume[r] + layout.inertia_normal[r]
+        axial = layout.inertia_tangential[r] - layout.inertia_normal[r]
+        along = (fluid_acceleration[r, 0] * tangent[r, 0]
+                 + fluid_acceleration[r, 1] * tangent[r, 1]
+                 + fluid_acceleration[r, 2] * tangent[r, 2])
+        for d in range(3):
+            distributed[r, d] += (isotropic * fluid_acceleration[r, d]
+                                  + axial * along * tangent[r, d])
 
 
-@dataclass(frozen=True)
-class MassBlocks:
+class MassBlocks(NamedTuple):
     """
     The 3x3 mass blocks ``m_j [I] + [Q^{P_j}]`` of the lumped masses, (4.6), (8.25), (8.36).
 
     Each is ``a [I] + b_1 t_1 t_1^T + b_2 t_2 t_2^T`` with t_1, t_2 the tangents of the
-    segments before and after P_j (rows ``before`` and ``after``); a, b_1, b_2 (M, 1), kg,
+    segments before and after P_j (rows ``before`` and ``after``); a, b_1, b_2 (M,), kg,
     depend on the layout only and are computed once by :func:`mass_blocks`.
     """
 
     before: np.ndarray      # (M,) row of S_j
     after: np.ndarray       # (M,) row of S_{j+1}
-    a: np.ndarray           # (M, 1) m_j + the lumped normal added masses, kg
-    b1: np.ndarray          # (M, 1) lumped (C_a,t - C_a,n) rho_f V of S_j, kg
-    b2: np.ndarray          # (M, 1) the same of S_{j+1}, kg
-    shrink: np.ndarray      # (M, 1) b_1 / (a + b_1), of the first Sherman-Morrison update
+    a: np.ndarray           # (M,) m_j + the lumped normal added masses, kg
+    b1: np.ndarray          # (M,) lumped (C_a,t - C_a,n) rho_f V of S_j, kg
+    b2: np.ndarray          # (M,) the same of S_{j+1}, kg
+    shrink: np.ndarray      # (M,) b_1 / (a + b_1), of the first Sherman-Morrison update
 
 
 def mass_blocks(layout: LineLayout) -> MassBlocks:
@@ -58,40 +65,50 @@ def mass_blocks(layout: LineLayout) -> MassBlocks:
     w_before, w_after = layout.to_right[before], layout.to_left[after]
     axial = layout.inertia_tangential - layout.inertia_normal
     a = (layout.point_mass[mass] + w_before * layout.inertia_normal[before]
-         + w_after * layout.inertia_normal[after])[:, None]
-    b1 = (w_before * axial[before])[:, None]
-    return MassBlocks(before=before, after=after, a=a, b1=b1,
-                      b2=(w_after * axial[after])[:, None], shrink=b1 / (a + b1))
+         + w_after * layout.inertia_normal[after])
+    b1 = w_before * axial[before]
+    return MassBlocks(before=before, after=after, a=a, b1=b1, b2=w_after * axial[after],
+                      shrink=b1 / (a + b1))
 
 
-def mass_matrices(blocks: MassBlocks, tangent: np.ndarray) -> np.ndarray:
+@numba.njit(cache=True)
+def mass_matrix(blocks: MassBlocks, tangent: np.ndarray, j: int, out: np.ndarray) -> None:
     """
-    Return the 3x3 mass blocks ``m_j [I] + [Q^{P_j}]`` of every lumped mass, (M, 3, 3), kg.
+    Write the 3x3 mass block ``m_j [I] + [Q^{P_j}]`` of lumped mass ``j`` into ``out``, kg.
 
-    The blocks of [A^S] = [V^S] + [M^A] (9.21) for the lines: (4.6) and (8.25), (8.36);
+    The block of [A^S] = [V^S] + [M^A] (9.21) for the lines: (4.6) and (8.25), (8.36);
     ``tangent`` (P - 1, 3) unit tangents of all rows.
     """
-    t1, t2 = tangent[blocks.before], tangent[blocks.after]
-    out = (blocks.b1[:, :, None] * t1[:, :, None] * t1[:, None, :]
-           + blocks.b2[:, :, None] * t2[:, :, None] * t2[:, None, :])
-    out[:, [0, 1, 2], [0, 1, 2]] += blocks.a
-    return out
+    t1, t2 = tangent[blocks.before[j]], tangent[blocks.after[j]]
+    b1, b2 = blocks.b1[j], blocks.b2[j]
+    for r in range(3):
+        for s in range(3):
+            out[r, s] = b1 * t1[r] * t1[s] + b2 * t2[r] * t2[s]
+        out[r, r] += blocks.a[j]
 
 
-def solve_masses(blocks: MassBlocks, tangent: np.ndarray, force: np.ndarray) -> np.ndarray:
+@numba.njit(cache=True)
+def solve_masses(blocks: MassBlocks, tangent: np.ndarray, forces: np.ndarray,
+                 mass_index: np.ndarray, out: np.ndarray) -> None:
     """
-    Return ``(m_j [I] + [Q^{P_j}])^-1 F_j`` for every lumped mass, (M, 3): (9.25).
+    Write ``(m_j [I] + [Q^{P_j}])^-1 F_j`` of every lumped mass into ``out`` (M, 3): (9.25).
 
-    The blocks of :func:`mass_matrices`, solved without forming them: two Sherman-Morrison
-    updates of ``a [I]`` (``force`` (M, 3) in N, ``tangent`` (P - 1, 3) unit tangents).
+    ``forces`` (P, 3) N on all points, of which rows ``mass_index`` (M,) are the masses';
+    ``tangent`` (P - 1, 3) unit tangents.  The blocks of :func:`mass_matrix`, solved
+    without forming them: two Sherman-Morrison updates of ``a [I]``.
     """
-    a, b2, shrink = blocks.a, blocks.b2, blocks.shrink
-    t1, t2 = tangent[blocks.before], tangent[blocks.after]
-
-    def first(x):
-        """Apply (a I + b1 t1 t1^T)^-1 to x (M, 3)."""
-        return (x - shrink * np.einsum('ij,ij->i', t1, x)[:, None] * t1) / a
-
-    x, z = first(force), first(t2)
-    return x - (b2 * np.einsum('ij,ij->i', t2, x)[:, None]
-                / (1.0 + b2 * np.einsum('ij,ij->i', t2, z)[:, None])) * z
+    for j in range(mass_index.size):
+        t1, t2 = tangent[blocks.before[j]], tangent[blocks.after[j]]
+        f = forces[mass_index[j]]
+        a, b2, shrink = blocks.a[j], blocks.b2[j], blocks.shrink[j]
+        # (a I + b1 t1 t1^T)^-1 applied to F (x) and to t2 (z).
+        tf = shrink * (t1[0] * f[0] + t1[1] * f[1] + t1[2] * f[2])
+        tz = shrink * (t1[0] * t2[0] + t1[1] * t2[1] + t1[2] * t2[2])
+        x0, x1, x2 = (f[0] - tf * t1[0]) / a, (f[1] - tf * t1[1]) / a, (f[2] - tf * t1[2]) / a
+        z0, z1, z2 = ((t2[0] - tz * t1[0]) / a, (t2[1] - tz * t1[1]) / a,
+                      (t2[2] - tz * t1[2]) / a)
+        factor = (b2 * (t2[0] * x0 + t2[1] * x1 + t2[2] * x2)
+                  / (1.0 + b2 * (t2[0] * z0 + t2[1] * z1 + t2[2] * z2)))
+        out[j, 0] = x0 - factor * z0
+        out[j, 1] = x1 - factor * z1
+        out[j, 2] = x2 - factor * z2

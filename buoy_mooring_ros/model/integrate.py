@@ -3,12 +3,14 @@ Time integration of eq. (9.27): an offline run and a stepping interface for the 
 
 * :func:`simulate` integrates over an interval with :func:`scipy.integrate.solve_ivp`
   (the paper used MATLAB's ode45, i.e. the Dormand-Prince pair of ``RK45``).
-* :class:`Stepper` advances the state from its present time to any later time with one
-  of scipy's :class:`~scipy.integrate.OdeSolver` objects.  The solver chooses its own
-  steps; a requested time inside a step is reached by the step's dense output, never by
-  extrapolation, so a published state is always one the integrator has reached.
+* :class:`Stepper` advances the state from its present time to any later time.  With
+  the Rosenbrock-W methods (the default) the whole step loop is compiled
+  (:func:`rosenbrock.advance`) and Python is entered once per call; scipy's own solvers
+  run step by step on the compiled right-hand side.  A requested time inside a step is
+  reached by the step's dense output, never by extrapolation, so a published state is
+  always one the integrator has reached.
 
-Implicit methods (``Radau``, ``BDF``, ``LSODA``) get the Jacobian's sparsity pattern
+Implicit scipy methods (``Radau``, ``BDF``, ``LSODA``) get the Jacobian's sparsity pattern
 (:func:`jacobian_sparsity`): each lumped mass couples to its neighbours, and the buoy's
 coordinates to everything, so finite-difference Jacobians cost a few dozen evaluations.
 """
@@ -20,14 +22,12 @@ import numpy as np
 from scipy import integrate
 from scipy import sparse
 
-from buoy_mooring_ros.model import jacobian
+from buoy_mooring_ros.model import rosenbrock
 from buoy_mooring_ros.model.assembly import MooringModel
-from buoy_mooring_ros.model.rosenbrock import ROS2
-from buoy_mooring_ros.model.rosenbrock import ROS34PW2
 
 SOLVERS = {'RK45': integrate.RK45, 'RK23': integrate.RK23, 'DOP853': integrate.DOP853,
            'Radau': integrate.Radau, 'BDF': integrate.BDF, 'LSODA': integrate.LSODA,
-           'ROS2': ROS2, 'ROS34PW2': ROS34PW2}
+           'ROS2': rosenbrock.Rosenbrock, 'ROS34PW2': rosenbrock.Rosenbrock}
 
 
 def jacobian_sparsity(model: MooringModel) -> sparse.csr_matrix:
@@ -75,54 +75,26 @@ def jacobian_sparsity(model: MooringModel) -> sparse.csr_matrix:
     return pattern
 
 
-BANDED_MASSES = 100
-"""From this many masses on, ROS2 and ROS34PW2 solve W through the banded speed system
-(:class:`jacobian.Linearization`) instead of a general sparse LU (measured: 8 x 25
-masses 0.7 against 0.9 ms, 8 x 100 1.9 against 2.7 ms; 3 x 10 0.4 against 0.2 ms)."""
-
-AUTO_STEP = 0.02
-"""s: ``auto`` picks ROS34PW2 when an explicit step would have to be shorter than this."""
-
-
-def explicit_step_limit(model: MooringModel) -> float:
-    """
-    Return an estimate (s) of the longest stable step of an explicit Runge-Kutta method.
-
-    The fastest motion is the axial vibration of a taut segment between its two end
-    points: omega^2 = k (1/m_a + 1/m_b), with the buoy's and the end points' masses taken
-    as infinite.  Explicit Runge-Kutta methods of order 4-5 are stable up to about
-    ``h omega = 3`` on the imaginary axis.
-    """
-    layout = model.layout
-    inverse_mass = np.zeros(layout.n_points)
-    inverse_mass[layout.mass_index] = 1.0 / layout.point_mass[layout.mass_index]
-    omega_squared = layout.stiffness * (inverse_mass[:-1] + inverse_mass[1:])
-    return float(3.0 / np.sqrt(omega_squared.max()))
-
-
 def resolve_method(model: MooringModel, method: Optional[str] = None) -> str:
     """
     Return the solver name for ``method`` (default: the model's ``integrator.method``).
 
-    ``auto`` is ``ROS34PW2`` for stiff lines (explicit steps under :data:`AUTO_STEP`) and
-    ``RK45`` otherwise, where the fifth-order explicit method takes the longer steps.
+    ``auto`` is ``ROS34PW2``: compiled, L-stable and third order, it takes steps at the
+    time scale of accuracy on stiff and soft lines alike.
     """
     method = method or model.config.integrator.method
-    if method != 'auto':
-        return method
-    return 'ROS34PW2' if explicit_step_limit(model) < AUTO_STEP else 'RK45'
+    return 'ROS34PW2' if method == 'auto' else method
 
 
 def _options(model: MooringModel, method: str, rtol: float, atol: float,
-             max_step: float) -> dict:
+             max_step: float, min_step: float) -> dict:
     options = {'rtol': rtol, 'atol': atol}
     if max_step > 0.0:
         options['max_step'] = max_step
     if method in ('Radau', 'BDF'):
         options['jac_sparsity'] = jacobian_sparsity(model)
-    if method in ('ROS2', 'ROS34PW2'):
-        stiff = jacobian.StiffJacobian(model)
-        options['jac'] = (stiff.linearization if model.n_masses >= BANDED_MASSES else stiff)
+    if method in rosenbrock.METHODS:
+        options.update(model=model, scheme=method, min_step=min_step)
     return options
 
 
@@ -139,7 +111,8 @@ def simulate(model: MooringModel, t_end: float, y0: np.ndarray, t0: float = 0.0,
     settings = model.config.integrator
     method = resolve_method(model, method)
     options = _options(model, method, rtol or settings.rtol, atol or settings.atol,
-                       settings.max_step if max_step is None else max_step)
+                       settings.max_step if max_step is None else max_step,
+                       settings.min_step)
     return integrate.solve_ivp(model.rhs, (t0, t_end), y0, method=SOLVERS[method],
                                t_eval=t_eval, **options)
 
@@ -150,6 +123,9 @@ DIVERGED = 1e9
 MAX_STEPS = 20_000
 """Most integrator steps in one :meth:`Stepper.advance_to` before it gives up."""
 
+CHUNK_STEPS = 500
+"""Steps of one call of the compiled loop (between them the Stepper checks its limits)."""
+
 
 class Stepper:
     """
@@ -157,20 +133,28 @@ class Stepper:
 
     Attributes: ``t`` (s) and ``y``, the last time requested and its state; ``status``
     (``'running'`` or ``'failed'``) and ``message``; counters ``n_steps``, ``nfev`` and
-    ``njev`` since construction, ``last_steps`` (steps of the last :meth:`advance_to`)
-    and ``last_wall_time`` (s).
+    ``njev`` since construction, ``floor_steps`` (steps accepted at ``min_step`` above
+    the tolerance), ``last_floor_error`` (their largest error estimate in the last
+    :meth:`advance_to`, in units of the tolerance), ``last_steps`` (its steps) and
+    ``last_wall_time`` (s).  ``min_step`` (s, default ``integrator.min_step``) > 0 bounds
+    the cost of a simulated second (Rosenbrock-W methods only; see :mod:`rosenbrock`).
     """
 
     def __init__(self, model: MooringModel, y0: np.ndarray, t0: float = 0.0,
                  method: Optional[str] = None, rtol: Optional[float] = None,
-                 atol: Optional[float] = None, max_step: Optional[float] = None) -> None:
+                 atol: Optional[float] = None, max_step: Optional[float] = None,
+                 min_step: Optional[float] = None) -> None:
         settings = model.config.integrator
         self.model = model
         self.method = resolve_method(model, method)
+        self.compiled = self.method in rosenbrock.METHODS
+        self.min_step = float(settings.min_step if min_step is None else min_step)
         self._options = _options(model, self.method, rtol or settings.rtol,
                                  atol or settings.atol,
-                                 settings.max_step if max_step is None else max_step)
-        self.n_steps = self.nfev = self.njev = 0
+                                 settings.max_step if max_step is None else max_step,
+                                 self.min_step)
+        self.n_steps = self.nfev = self.njev = self.floor_steps = 0
+        self.last_floor_error = 0.0
         self.last_steps = 0
         self.last_wall_time = 0.0
         self.reset(y0, t0)
@@ -188,46 +172,109 @@ class Stepper:
         self.message = ''
         self._start_solver()
 
+    def set_min_step(self, min_step: float) -> None:
+        """Set the bounded-cost floor ``min_step`` (s, 0 for none) from the next step on."""
+        self.min_step = float(min_step)
+        if self.compiled:
+            self._controls = self._controls._replace(min_step=self.min_step)
+
     def _start_solver(self) -> None:
-        self._solver = SOLVERS[self.method](self.model.rhs, self.t, self.y, np.inf,
-                                            **self._options)
-        self._counted = (0, 0)
+        if self.compiled:
+            options = self._options
+            self._tableau = rosenbrock.METHODS[self.method]
+            self._controls = rosenbrock.Controls(
+                float(options['rtol']), float(options['atol']),
+                float(options.get('max_step', np.inf)), self.min_step)
+            self._state = rosenbrock.solver_state(self.model, self._tableau, self.t, self.y,
+                                                  self._controls)
+            self._counted = (0, 0, 0)
+            self._compile()
+        else:
+            self._solver = SOLVERS[self.method](self.model.rhs, self.t, self.y, np.inf,
+                                                **self._options)
+            self._counted = (0, 0)
+
+    def _compile(self) -> None:
+        """Make sure the compiled loop and its dense output are compiled (or loaded)."""
+        model, s = self.model, self._state
+        rosenbrock.advance(self.t, 0, self._tableau, self._controls, model.layout,
+                           model.mass_blocks, model.buoy, model.inputs, model.work, s)
+        rosenbrock.hermite(self.t, self.t - 1.0, self.t, s.y, s.f, s.y, s.f, s.point)
 
     def advance_to(self, t: float) -> np.ndarray:
         """Integrate up to ``t`` (s, >= present time) and return the state there."""
         if self.status != 'running':
             raise RuntimeError(f'integration failed: {self.message}')
         start = time.perf_counter()
+        steps = self._advance_compiled(t) if self.compiled else self._advance_scipy(t)
+        self.n_steps += steps
+        self.last_steps = steps
+        self.t = float(t)
+        self.last_wall_time = time.perf_counter() - start
+        return self.y
+
+    def _advance_compiled(self, t: float) -> int:
+        model, s = self.model, self._state
+        sc = s.scalars
+        steps_before = sc[rosenbrock.STEPS]
+        sc[rosenbrock.FLOOR_ERROR] = 0.0
+        while True:
+            status = rosenbrock.advance(
+                float(t), CHUNK_STEPS, self._tableau, self._controls, model.layout,
+                model.mass_blocks, model.buoy, model.inputs, model.work, s)
+            steps = int(sc[rosenbrock.STEPS] - steps_before)
+            if status == rosenbrock.REACHED:
+                break
+            if status != rosenbrock.STEP_LIMIT:
+                self._fail(rosenbrock.MESSAGES[status], float(sc[rosenbrock.T]))
+            if steps > MAX_STEPS:
+                self._fail(f'more than {MAX_STEPS} steps for {t - self.t:.6g} s',
+                           float(sc[rosenbrock.T]))
+        self._check(s.y, float(sc[rosenbrock.T]))
+        if sc[rosenbrock.T] == t:
+            self.y = s.y.copy()
+        elif steps > 0 or t != self.t:
+            self.y = np.empty_like(s.y)
+            rosenbrock.hermite(float(t), sc[rosenbrock.T_OLD], sc[rosenbrock.T], s.y_old,
+                               s.f_old, s.y, s.f, self.y)
+        counts = (int(sc[rosenbrock.NFEV]), int(sc[rosenbrock.NJEV]),
+                  int(sc[rosenbrock.FLOOR_STEPS]))
+        self.nfev += counts[0] - self._counted[0]
+        self.njev += counts[1] - self._counted[1]
+        self.floor_steps += counts[2] - self._counted[2]
+        self.last_floor_error = float(sc[rosenbrock.FLOOR_ERROR])
+        self._counted = counts
+        return steps
+
+    def _advance_scipy(self, t: float) -> int:
         solver = self._solver
         steps = 0
         while solver.t < t:
             message = solver.step()
             steps += 1
             if solver.status == 'failed':
-                self._fail(message or 'step failed')
-            if not np.all(np.abs(solver.y) < DIVERGED):
-                self._fail('state is not finite' if not np.all(np.isfinite(solver.y))
-                           else f'state diverged (an entry beyond {DIVERGED:g})')
+                self._fail(message or 'step failed', solver.t)
+            self._check(solver.y, solver.t)
             if steps > MAX_STEPS:
-                self._fail(f'more than {MAX_STEPS} steps for {t - self.t:.6g} s')
+                self._fail(f'more than {MAX_STEPS} steps for {t - self.t:.6g} s', solver.t)
         if solver.t == t:
-            y = solver.y.copy()
-        elif steps == 0 and t == self.t:
-            y = self.y
-        else:
-            y = solver.dense_output()(t)
+            self.y = solver.y.copy()
+        elif steps > 0 or t != self.t:
+            self.y = solver.dense_output()(t)
         nfev, njev = solver.nfev, getattr(solver, 'njev', 0)
         self.nfev += nfev - self._counted[0]
         self.njev += njev - self._counted[1]
         self._counted = (nfev, njev)
-        self.n_steps += steps
-        self.last_steps = steps
-        self.t, self.y = float(t), y
-        self.last_wall_time = time.perf_counter() - start
-        return y
+        return steps
 
-    def _fail(self, message: str) -> None:
+    def _check(self, y: np.ndarray, t: float) -> None:
+        """Fail when the state is not finite or has blown up."""
+        if not np.all(np.abs(y) < DIVERGED):
+            self._fail('state is not finite' if not np.all(np.isfinite(y))
+                       else f'state diverged (an entry beyond {DIVERGED:g})', t)
+
+    def _fail(self, message: str, t: float) -> None:
         """Mark the stepper failed and raise RuntimeError with ``message``."""
         self.status = 'failed'
         self.message = message
-        raise RuntimeError(f'integration failed at t = {self._solver.t:.6g} s: {message}')
+        raise RuntimeError(f'integration failed at t = {t:.6g} s: {message}')

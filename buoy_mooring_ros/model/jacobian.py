@@ -1,5 +1,5 @@
 """
-Sparse approximate Jacobian d(rhs)/dy of the stiff part of the equations of motion.
+Approximate Jacobian d(rhs)/dy of the stiff part of the equations of motion, and W.
 
 What makes the system stiff is the axial stiffness and structural damping of the
 segments (eqs. (6.1)-(7.7)): their frequencies are hundreds of times those of the buoy
@@ -24,300 +24,602 @@ mass block (9.25).  Points depend on the state as in (2.13) and (7.2): a mass at
 ``dY_end = Y_end x dphi`` for a small rotation dphi of B.  The force at an attachment
 moves the buoy through its translational mass and, by its moment ``p x F``, its inertia.
 
-All index arrays are built once; a call computes the 3x3 blocks for all masses and
-lines at once and hands them to one sparse matrix.
+Compiled form: :func:`linearize` writes these blocks into a :class:`Linearization`;
+:func:`factor` factors ``W = I - c J`` into a :class:`Factorization` without forming it:
+the kinematic rows give ``q_j`` (and OG, the Euler parameters) in terms of the speeds,
+which leaves, per line, a block-tridiagonal system in the masses' ``u_j`` (3x3 blocks),
+eliminated by block LU (block Thomas), bordered by the buoy's six speeds, which are
+solved through their 6x6 Schur complement (an arrow): O(number of masses) work and memory,
+no matrix of the whole system.  :func:`solve` applies it.  :func:`matrix` assembles the
+Jacobian as a sparse matrix, for checks.
 """
 
-import numpy as np
-from scipy import linalg
-from scipy import sparse
-from scipy.linalg import lapack
+from typing import NamedTuple
 
+import numba
+import numpy as np
+from scipy import sparse
+
+from buoy_mooring_ros.model import assembly
 from buoy_mooring_ros.model import fluid_inertia
+from buoy_mooring_ros.model import rotation
 from buoy_mooring_ros.model import tension
+from buoy_mooring_ros.model.assembly import BuoyData
+from buoy_mooring_ros.model.assembly import Inputs
 from buoy_mooring_ros.model.assembly import MooringModel
+from buoy_mooring_ros.model.assembly import Workspace
+from buoy_mooring_ros.model.fluid_inertia import MassBlocks
+from buoy_mooring_ros.model.layout import LineLayout
 from buoy_mooring_ros.model.vector import skew
 
-EYE = np.eye(3)
-BAND = 5
-"""Half bandwidth of the masses' speed system: a mass's 3 speeds and its neighbours'."""
+
+class Structure(NamedTuple):
+    """Index structure of the Jacobian (depends on the layout only)."""
+
+    has_previous: np.ndarray    # (M,) bool: mass j has a mass before it on its line
+    has_next: np.ndarray        # (M,) bool: and one after it
+    first: np.ndarray           # (nu,) mass 1 of each line
+    last: np.ndarray            # (nu,) mass n of each line
+    first_row: np.ndarray       # (nu,) row of S_1 of each line
+    arm_skew: np.ndarray        # (nu, 3, 3) [p]x of each attachment, m
+    buoy_translation: np.ndarray  # (3,) 1 / translational mass, 1/kg
+    buoy_rotation: np.ndarray   # (nu, 3, 3) [p]x divided row-wise by the inertia, 1/(kg m)
 
 
-def inverse_blocks(blocks: np.ndarray) -> np.ndarray:
-    """Return the inverses (M, 3, 3) of symmetric 3x3 blocks (M, 3, 3), by cofactors."""
-    a, b, c = blocks[:, 0, 0], blocks[:, 0, 1], blocks[:, 0, 2]
-    d, e, f = blocks[:, 1, 1], blocks[:, 1, 2], blocks[:, 2, 2]
-    co = np.empty_like(blocks)
-    co[:, 0, 0], co[:, 0, 1], co[:, 0, 2] = d * f - e * e, c * e - b * f, b * e - c * d
-    co[:, 1, 1], co[:, 1, 2], co[:, 2, 2] = a * f - c * c, b * c - a * e, a * d - b * b
-    co[:, 1, 0], co[:, 2, 0], co[:, 2, 1] = co[:, 0, 1], co[:, 0, 2], co[:, 1, 2]
-    det = a * co[:, 0, 0] + b * co[:, 0, 1] + c * co[:, 0, 2]
-    return co / det[:, None, None]
+class Linearization(NamedTuple):
+    """The blocks of the stiff Jacobian at one state (see the module docstring)."""
+
+    k_before: np.ndarray        # (M, 3, 3) mass block^-1 K of S_j, 1/s^2
+    k_after: np.ndarray         # (M, 3, 3) mass block^-1 K of S_{j+1}, 1/s^2
+    d_before: np.ndarray        # (M, 3, 3) mass block^-1 D of S_j, 1/s
+    d_after: np.ndarray         # (M, 3, 3) mass block^-1 D of S_{j+1}, 1/s
+    k1: np.ndarray              # (nu, 3, 3) K of S_1 of each line, N/m
+    d1: np.ndarray              # (nu, 3, 3) D of S_1 of each line, N s/m
+    rate: np.ndarray            # (4, 3) d(dq/dt)/d omega of the Euler parameters
+    self_rate: np.ndarray       # (4, 4) d(dq/dt)/dq
+    end_turn: np.ndarray        # (nu, 3, 4) dY_end/dq of each end point, m
+    og: np.ndarray              # (3,) OG . b, m
+    omega: np.ndarray           # (3,) rad/s
+    arms: np.ndarray            # (M, 3) p + q_j of each mass, m
+    scratch: np.ndarray         # (4, 3, 3)
 
 
-def _block_indices(row: np.ndarray, col: np.ndarray, shape: tuple) -> tuple:
-    """Return COO row and column indices of blocks of ``shape`` at corners (row, col)."""
-    a, b = shape
-    r = np.asarray(row)[:, None, None] + np.arange(a)[None, :, None]
-    c = np.asarray(col)[:, None, None] + np.arange(b)[None, None, :]
-    full = (len(row), a, b)
-    return np.broadcast_to(r, full).ravel(), np.broadcast_to(c, full).ravel()
+class Factorization(NamedTuple):
+    """``I - c J`` factored (see :func:`factor`); ``c`` (s) is its first entry."""
+
+    c: np.ndarray               # (1,) the factor c = gamma h, s
+    r: np.ndarray               # (3, 3) (I + c [omega]x)^-1
+    p: np.ndarray               # (4, 4) (I - c dq'/dq)^-1 (Euler parameters)
+    rs: np.ndarray              # (M, 3, 3) R [arm_j]x
+    lower: np.ndarray           # (M, 3, 3) block (j, j - 1) of the speeds' system
+    upper: np.ndarray           # (M, 3, 3) U_j D_j^-1-eliminated: D_j'^-1 (block (j, j + 1))
+    pivot_inverse: np.ndarray   # (M, 3, 3) inverses of the eliminated diagonal blocks
+    x_border: np.ndarray        # (M, 3, 6) A^-1 of the buoy's columns
+    kq: np.ndarray              # (nu, 6, 3) buoy rows: pre K_1
+    c_rows: np.ndarray          # (nu, 6, 3) buoy rows on the first masses' speeds
+    schur: np.ndarray           # (6, 6) LU of the buoy's Schur complement
+    pivots: np.ndarray          # (6,) its row pivots
+    y: np.ndarray               # (M, 3) scratch of solve
+    rbq: np.ndarray             # (M, 3) scratch of solve
+    small: np.ndarray           # (8, 6, 6) scratch
+
+
+# ---------------------------------------------------------------- small blocks
+@numba.njit(cache=True)
+def _matmul(a: np.ndarray, b: np.ndarray, out: np.ndarray, scale: float,
+            accumulate: bool) -> None:
+    """``out (+)= scale a @ b`` for small matrices (out must not alias a or b)."""
+    for i in range(a.shape[0]):
+        for j in range(b.shape[1]):
+            s = 0.0
+            for m in range(a.shape[1]):
+                s += a[i, m] * b[m, j]
+            out[i, j] = out[i, j] + scale * s if accumulate else scale * s
+
+
+@numba.njit(cache=True)
+def _matvec(a: np.ndarray, x: np.ndarray, out: np.ndarray, scale: float,
+            accumulate: bool) -> None:
+    """``out (+)= scale a @ x`` for a small matrix and vector."""
+    for i in range(a.shape[0]):
+        s = 0.0
+        for m in range(a.shape[1]):
+            s += a[i, m] * x[m]
+        out[i] = out[i] + scale * s if accumulate else scale * s
+
+
+@numba.njit(cache=True)
+def _skew(r: np.ndarray, out: np.ndarray) -> None:
+    """Write the cross-product matrix [r]x (3, 3) of r (3,) into ``out``."""
+    out[0, 0], out[0, 1], out[0, 2] = 0.0, -r[2], r[1]
+    out[1, 0], out[1, 1], out[1, 2] = r[2], 0.0, -r[0]
+    out[2, 0], out[2, 1], out[2, 2] = -r[1], r[0], 0.0
+
+
+@numba.njit(cache=True)
+def _inverse3(a: np.ndarray, out: np.ndarray) -> None:
+    """Write the inverse of a 3x3 matrix (cofactors) into ``out``."""
+    c00 = a[1, 1] * a[2, 2] - a[1, 2] * a[2, 1]
+    c01 = a[1, 2] * a[2, 0] - a[1, 0] * a[2, 2]
+    c02 = a[1, 0] * a[2, 1] - a[1, 1] * a[2, 0]
+    det = a[0, 0] * c00 + a[0, 1] * c01 + a[0, 2] * c02
+    out[0, 0] = c00 / det
+    out[1, 0] = c01 / det
+    out[2, 0] = c02 / det
+    out[0, 1] = (a[0, 2] * a[2, 1] - a[0, 1] * a[2, 2]) / det
+    out[1, 1] = (a[0, 0] * a[2, 2] - a[0, 2] * a[2, 0]) / det
+    out[2, 1] = (a[0, 1] * a[2, 0] - a[0, 0] * a[2, 1]) / det
+    out[0, 2] = (a[0, 1] * a[1, 2] - a[0, 2] * a[1, 1]) / det
+    out[1, 2] = (a[0, 2] * a[1, 0] - a[0, 0] * a[1, 2]) / det
+    out[2, 2] = (a[0, 0] * a[1, 1] - a[0, 1] * a[1, 0]) / det
+
+
+@numba.njit(cache=True)
+def _lu(a: np.ndarray, pivots: np.ndarray) -> None:
+    """Factor a small square matrix in place, LU with partial pivoting (as LAPACK getrf)."""
+    n = a.shape[0]
+    for k in range(n):
+        p = k
+        for i in range(k + 1, n):
+            if abs(a[i, k]) > abs(a[p, k]):
+                p = i
+        pivots[k] = p
+        if p != k:
+            for j in range(n):
+                a[k, j], a[p, j] = a[p, j], a[k, j]
+        for i in range(k + 1, n):
+            a[i, k] /= a[k, k]
+            for j in range(k + 1, n):
+                a[i, j] -= a[i, k] * a[k, j]
+
+
+@numba.njit(cache=True)
+def _lu_solve(lu: np.ndarray, pivots: np.ndarray, b: np.ndarray) -> None:
+    """Solve in place ``A x = b`` (b (n,)) with the factors of :func:`_lu`."""
+    n = lu.shape[0]
+    for k in range(n):
+        p = pivots[k]
+        if p != k:
+            b[k], b[p] = b[p], b[k]
+    for i in range(n):
+        for j in range(i):
+            b[i] -= lu[i, j] * b[j]
+    for i in range(n - 1, -1, -1):
+        for j in range(i + 1, n):
+            b[i] -= lu[i, j] * b[j]
+        b[i] /= lu[i, i]
+
+
+@numba.njit(cache=True)
+def _inverse(a: np.ndarray, out: np.ndarray, scratch: np.ndarray) -> None:
+    """Write the inverse of a small square matrix into ``out`` (``scratch`` like ``a``)."""
+    n = a.shape[0]
+    scratch[:, :] = a
+    pivots = np.empty(n, np.int64)
+    _lu(scratch, pivots)
+    column = np.empty(n)
+    for j in range(n):
+        column[:] = 0.0
+        column[j] = 1.0
+        _lu_solve(scratch, pivots, column)
+        out[:, j] = column
+
+
+# ------------------------------------------------------------------ the blocks
+def structure(model: MooringModel) -> Structure:
+    """Return the index structure of the Jacobian of ``model``."""
+    layout = model.layout
+    point = layout.mass_index
+    has_previous = np.isin(point - 1, point)
+    has_next = np.isin(point + 1, point)
+    arm_skew = skew(layout.attachment)
+    return Structure(
+        has_previous=has_previous, has_next=has_next,
+        first=np.flatnonzero(~has_previous).astype(np.int64),
+        last=np.flatnonzero(~has_next).astype(np.int64),
+        first_row=layout.attachment_index.copy(), arm_skew=arm_skew,
+        buoy_translation=1.0 / model.buoy.translational_mass,
+        buoy_rotation=arm_skew / model.buoy.inertia[None, :, None])
+
+
+def empty_linearization(model: MooringModel) -> Linearization:
+    """Return zeroed arrays of a :class:`Linearization` of ``model``."""
+    n, nu = model.n_masses, len(model.line_names)
+    return Linearization(
+        k_before=np.zeros((n, 3, 3)), k_after=np.zeros((n, 3, 3)),
+        d_before=np.zeros((n, 3, 3)), d_after=np.zeros((n, 3, 3)),
+        k1=np.zeros((nu, 3, 3)), d1=np.zeros((nu, 3, 3)), rate=np.zeros((4, 3)),
+        self_rate=np.zeros((4, 4)), end_turn=np.zeros((nu, 3, 4)), og=np.zeros(3),
+        omega=np.zeros(3), arms=np.zeros((n, 3)), scratch=np.zeros((4, 3, 3)))
+
+
+def empty_factorization(model: MooringModel) -> Factorization:
+    """Return zeroed arrays of a :class:`Factorization` of ``model``."""
+    n, nu = model.n_masses, len(model.line_names)
+    return Factorization(
+        c=np.zeros(1), r=np.zeros((3, 3)), p=np.eye(4), rs=np.zeros((n, 3, 3)),
+        lower=np.zeros((n, 3, 3)), upper=np.zeros((n, 3, 3)),
+        pivot_inverse=np.zeros((n, 3, 3)), x_border=np.zeros((n, 3, 6)),
+        kq=np.zeros((nu, 6, 3)), c_rows=np.zeros((nu, 6, 3)), schur=np.zeros((6, 6)),
+        pivots=np.zeros(6, np.int64), y=np.zeros((n, 3)), rbq=np.zeros((n, 3)),
+        small=np.zeros((8, 6, 6)))
+
+
+@numba.njit(cache=True)
+def _segment_blocks(layout: LineLayout, work: Workspace, row: int, slack_as_taut: bool,
+                    stiff: np.ndarray, damp: np.ndarray) -> None:
+    """
+    Write K and D (3, 3) of ``row``, see the module docstring.
+
+    A slack segment has none, unless ``slack_as_taut``: then it gets the axial blocks
+    ``k t t^T`` and ``C^S t t^T`` of a segment just taut, so that W stays implicit in
+    the segments that snap taut within a step (what keeps steps far longer than the
+    axial period stable; the W-method's order does not depend on the choice).
+    """
+    taut = work.length[row] > layout.length[row]
+    t = work.tangent[row]
+    on = taut or slack_as_taut
+    ratio = layout.length[row] / work.length[row] if taut else 1.0
+    k = layout.stiffness[row] if on else 0.0
+    cs = layout.damping[row] if on else 0.0
+    for i in range(3):
+        for j in range(3):
+            outer = t[i] * t[j]
+            stiff[i, j] = k * ratio * outer
+            damp[i, j] = cs * outer
+        stiff[i, i] += k * (1.0 - ratio)
+
+
+@numba.njit(cache=True)
+def linearize(t: float, y: np.ndarray, layout: LineLayout, blocks: MassBlocks,
+              buoy: BuoyData, inputs: Inputs, st: Structure, slack_as_taut: bool,
+              lin: Linearization, work: Workspace) -> None:
+    """
+    Write the blocks of the stiff Jacobian at (``t`` s, ``y``) into ``lin``.
+
+    ``slack_as_taut``: slack segments get the blocks of a taut one (:func:`_segment_blocks`).
+    """
+    k = 3 if buoy.angles else 4
+    n_masses = layout.mass_index.size
+    n_q = k + 3 + 3 * n_masses
+    c = rotation.orientation_matrix(y[:k], buoy.angles)
+    assembly.end_points(inputs, t, work.ends)
+    assembly.point_positions(y, layout, c, k, work.ends, work.points)
+    tension.segment_geometry(work.points, work.length, work.tangent)
+    for d in range(3):
+        lin.og[d] = y[k + d]
+        lin.omega[d] = y[n_q + d]
+    stiff, damp, mass, inverse = lin.scratch[0], lin.scratch[1], lin.scratch[2], lin.scratch[3]
+    for j in range(n_masses):
+        fluid_inertia.mass_matrix(blocks, work.tangent, j, mass)
+        _inverse3(mass, inverse)
+        _segment_blocks(layout, work, blocks.before[j], slack_as_taut, stiff, damp)
+        _matmul(inverse, stiff, lin.k_before[j], 1.0, False)
+        _matmul(inverse, damp, lin.d_before[j], 1.0, False)
+        _segment_blocks(layout, work, blocks.after[j], slack_as_taut, stiff, damp)
+        _matmul(inverse, stiff, lin.k_after[j], 1.0, False)
+        _matmul(inverse, damp, lin.d_after[j], 1.0, False)
+        p = layout.attachment[layout.mass_line[j]]
+        for d in range(3):
+            lin.arms[j, d] = p[d] + y[k + 3 + 3 * j + d]
+    for line in range(st.first_row.size):
+        _segment_blocks(layout, work, st.first_row[line], slack_as_taut, lin.k1[line],
+                        lin.d1[line])
+    if not buoy.angles:
+        q = y[:4]
+        norm = np.sqrt(q[0] ** 2 + q[1] ** 2 + q[2] ** 2 + q[3] ** 2)
+        x, yq, z, w = q[0] / norm, q[1] / norm, q[2] / norm, q[3] / norm
+        p, r, s = lin.omega[0], lin.omega[1], lin.omega[2]
+        rate, self_rate = lin.rate, lin.self_rate
+        rate[0, 0], rate[0, 1], rate[0, 2] = 0.5 * w, -0.5 * z, 0.5 * yq
+        rate[1, 0], rate[1, 1], rate[1, 2] = 0.5 * z, 0.5 * w, -0.5 * x
+        rate[2, 0], rate[2, 1], rate[2, 2] = -0.5 * yq, 0.5 * x, 0.5 * w
+        rate[3, 0], rate[3, 1], rate[3, 2] = -0.5 * x, -0.5 * yq, -0.5 * z
+        self_rate[0, 0], self_rate[0, 1], self_rate[0, 2], self_rate[0, 3] = 0.0, s, -r, p
+        self_rate[1, 0], self_rate[1, 1], self_rate[1, 2], self_rate[1, 3] = -s, 0.0, p, r
+        self_rate[2, 0], self_rate[2, 1], self_rate[2, 2], self_rate[2, 3] = r, -p, 0.0, s
+        self_rate[3, 0], self_rate[3, 1], self_rate[3, 2], self_rate[3, 3] = -p, -r, -s, 0.0
+        for i in range(4):
+            for m in range(4):
+                self_rate[i, m] *= 0.5
+        # dphi = E dq for a small rotation of B (E = 2 (w I - [v]x | -v)).
+        turn = np.empty((3, 4))
+        turn[0, 0], turn[0, 1], turn[0, 2], turn[0, 3] = 2.0 * w, 2.0 * z, -2.0 * yq, -2.0 * x
+        turn[1, 0], turn[1, 1], turn[1, 2], turn[1, 3] = -2.0 * z, 2.0 * w, 2.0 * x, -2.0 * yq
+        turn[2, 0], turn[2, 1], turn[2, 2], turn[2, 3] = 2.0 * yq, -2.0 * x, 2.0 * w, -2.0 * z
+        for line in range(st.first_row.size):
+            _skew(work.points[layout.end_index[line]], stiff)
+            _matmul(stiff, turn, lin.end_turn[line], 1.0, False)
+
+
+# --------------------------------------------------------------- factorization
+@numba.njit(cache=True)
+def _thomas_solve(st: Structure, fac: Factorization, b: np.ndarray) -> None:
+    """Solve in place the masses' speed system A x = b, b (M, 3, w), by its block LU."""
+    n, width = b.shape[0], b.shape[2]
+    column = np.empty(3)
+    for j in range(n):                 # forward: z_j = D_j'^-1 (b_j - L_j z_{j-1})
+        if st.has_previous[j]:
+            for w in range(width):
+                for i in range(3):
+                    s = 0.0
+                    for m in range(3):
+                        s += fac.lower[j, i, m] * b[j - 1, m, w]
+                    b[j, i, w] -= s
+        for w in range(width):
+            for i in range(3):
+                column[i] = b[j, i, w]
+            for i in range(3):
+                b[j, i, w] = (fac.pivot_inverse[j, i, 0] * column[0]
+                              + fac.pivot_inverse[j, i, 1] * column[1]
+                              + fac.pivot_inverse[j, i, 2] * column[2])
+    for j in range(n - 2, -1, -1):     # backward: x_j = z_j - (D_j'^-1 U_j) x_{j+1}
+        if st.has_next[j]:
+            for w in range(width):
+                for i in range(3):
+                    s = 0.0
+                    for m in range(3):
+                        s += fac.upper[j, i, m] * b[j + 1, m, w]
+                    b[j, i, w] -= s
+
+
+@numba.njit(cache=True)
+def factor(lin: Linearization, st: Structure, c: float, angles: bool,
+           fac: Factorization) -> None:
+    """Factor ``I - c J`` (``c`` s) into ``fac``: see the module docstring."""
+    n = lin.k_before.shape[0]
+    c2 = c * c
+    fac.c[0] = c
+    a3, b3, d3 = fac.small[0, :3, :3], fac.small[1, :3, :3], fac.small[2, :3, :3]
+    # Kinematic rows: x_q = R (b_q + c x_u - c x_v + c S x_w), R = (I + c [omega]x)^-1.
+    _skew(lin.omega, a3)
+    for i in range(3):
+        for j in range(3):
+            a3[i, j] *= c
+        a3[i, i] += 1.0
+    _inverse3(a3, fac.r)
+    if not angles:
+        a4 = fac.small[4, :4, :4]
+        for i in range(4):
+            for j in range(4):
+                a4[i, j] = -c * lin.self_rate[i, j]
+            a4[i, i] += 1.0
+        _inverse(a4, fac.p, fac.small[5, :4, :4])
+    r = fac.r
+    # Block-tridiagonal A in x_u: I - c J_uu - c^2 J_uq R, eliminated line by line.
+    for j in range(n):
+        for i in range(3):
+            for m in range(3):
+                a3[i, m] = c * (lin.d_before[j, i, m] + lin.d_after[j, i, m])
+                b3[i, m] = -(lin.k_before[j, i, m] + lin.k_after[j, i, m])
+            a3[i, i] += 1.0
+        _matmul(b3, r, a3, -c2, True)                 # diagonal block
+        if st.has_previous[j]:
+            for i in range(3):
+                for m in range(3):
+                    fac.lower[j, i, m] = -c * lin.d_before[j, i, m]
+            _matmul(lin.k_before[j], r, fac.lower[j], -c2, True)
+            _matmul(fac.lower[j], fac.upper[j - 1], a3, -1.0, True)
+        _inverse3(a3, fac.pivot_inverse[j])
+        if st.has_next[j]:
+            for i in range(3):
+                for m in range(3):
+                    d3[i, m] = -c * lin.d_after[j, i, m]
+            _matmul(lin.k_after[j], r, d3, -c2, True)
+            _matmul(fac.pivot_inverse[j], d3, fac.upper[j], 1.0, False)
+    # Border: the buoy's speeds x_B = (omega, v), columns of A's system.
+    for j in range(n):
+        _skew(lin.arms[j], a3)
+        _matmul(r, a3, fac.rs[j], 1.0, False)
+    border = fac.x_border
+    border[:, :, :] = 0.0
+    for j in range(n):
+        for i in range(3):
+            for m in range(3):
+                b3[i, m] = -(lin.k_before[j, i, m] + lin.k_after[j, i, m])
+        _matmul(b3, fac.rs[j], border[j, :, :3], -c2, False)
+        if st.has_previous[j]:
+            _matmul(lin.k_before[j], fac.rs[j - 1], border[j, :, :3], -c2, True)
+        if st.has_next[j]:
+            _matmul(lin.k_after[j], fac.rs[j + 1], border[j, :, :3], -c2, True)
+    for line in range(st.first.size):
+        j = st.first[line]
+        _matmul(lin.d_before[j], st.arm_skew[line], border[j, :, :3], c, True)
+        for i in range(3):
+            for m in range(3):
+                border[j, i, 3 + m] -= c * lin.d_before[j, i, m]
+        _matmul(lin.k_before[j], r, border[j, :, 3:], -c2, True)
+        j = st.last[line]
+        _skew(lin.og, a3)
+        _matmul(r, a3, b3, 1.0, False)
+        _matmul(lin.k_after[j], b3, border[j, :, :3], c2, True)
+        if not angles:
+            e34 = fac.small[6, :3, :4]
+            f34 = fac.small[7, :3, :4]
+            _matmul(lin.k_after[j], lin.end_turn[line], e34, 1.0, False)
+            _matmul(e34, fac.p, f34, 1.0, False)
+            _matmul(f34, lin.rate, border[j, :, :3], -c2, True)
+    _thomas_solve(st, fac, border)
+    # Buoy rows: I - c J_BB - c^2 sum K_q R [S_f | -I] ... and C on the first masses.
+    schur = fac.schur
+    schur[:, :] = 0.0
+    for i in range(6):
+        schur[i, i] = 1.0
+    pre = fac.small[4, :6, :3]
+    ku = fac.small[5, :6, :3]
+    for line in range(st.first.size):
+        j = st.first[line]
+        pre[:, :] = 0.0
+        for i in range(3):
+            for m in range(3):
+                pre[i, m] = st.buoy_rotation[line, i, m]
+            pre[3 + i, i] = st.buoy_translation[i]
+        _matmul(pre, lin.k1[line], fac.kq[line], 1.0, False)
+        _matmul(pre, lin.d1[line], ku, 1.0, False)
+        c_rows = fac.c_rows[line]
+        for i in range(6):
+            for m in range(3):
+                c_rows[i, m] = -c * ku[i, m]
+        _matmul(fac.kq[line], r, c_rows, -c2, True)
+        _matmul(ku, st.arm_skew[line], schur[:, :3], -c, True)
+        _matmul(fac.kq[line], fac.rs[j], schur[:, :3], -c2, True)
+        for i in range(6):
+            for m in range(3):
+                schur[i, 3 + m] += c * ku[i, m]
+        _matmul(fac.kq[line], r, schur[:, 3:], c2, True)
+        for i in range(6):
+            for m in range(6):
+                s = 0.0
+                for q in range(3):
+                    s += c_rows[i, q] * border[j, q, m]
+                schur[i, m] -= s
+    _lu(schur, fac.pivots)
+
+
+@numba.njit(cache=True)
+def solve(lin: Linearization, st: Structure, fac: Factorization, angles: bool,
+          b: np.ndarray, x: np.ndarray) -> None:
+    """Write x with (I - c J) x = b (both (size,)), from the factors of :func:`factor`."""
+    c = fac.c[0]
+    k = 3 if angles else 4
+    n = lin.k_before.shape[0]
+    n_q = k + 3 + 3 * n
+    r, rbq, y = fac.r, fac.rbq, fac.y
+    v3 = fac.small[0, 0, :3]
+    w3 = fac.small[0, 1, :3]
+    for j in range(n):
+        _matvec(r, b[k + 3 + 3 * j:k + 6 + 3 * j], rbq[j], 1.0, False)
+    for j in range(n):
+        for i in range(3):
+            s = b[n_q + 6 + 3 * j + i]
+            for m in range(3):
+                s -= c * (lin.k_before[j, i, m] + lin.k_after[j, i, m]) * rbq[j, m]
+                if st.has_previous[j]:
+                    s += c * lin.k_before[j, i, m] * rbq[j - 1, m]
+                if st.has_next[j]:
+                    s += c * lin.k_after[j, i, m] * rbq[j + 1, m]
+            y[j, i] = s
+    _matvec(r, b[k:k + 3], v3, 1.0, False)
+    for line in range(st.last.size):
+        j = st.last[line]
+        _matvec(lin.k_after[j], v3, y[j], -c, True)
+        if not angles:
+            p_b = fac.small[1, 0, :4]
+            e3 = fac.small[1, 1, :3]
+            _matvec(fac.p, b[:4], p_b, 1.0, False)
+            _matvec(lin.end_turn[line], p_b, e3, 1.0, False)
+            _matvec(lin.k_after[j], e3, y[j], c, True)
+    _thomas_solve(st, fac, y.reshape((n, 3, 1)))
+    x_b = fac.small[2, 0, :6]
+    for i in range(6):
+        x_b[i] = b[n_q + i]
+    for line in range(st.first.size):
+        j = st.first[line]
+        _matvec(fac.kq[line], rbq[j], x_b, c, True)
+        _matvec(fac.c_rows[line], y[j], x_b, -1.0, True)
+    _lu_solve(fac.schur, fac.pivots, x_b)
+    x_w, x_v = x_b[:3], x_b[3:]
+    for j in range(n):
+        iu, iq = n_q + 6 + 3 * j, k + 3 + 3 * j
+        for i in range(3):
+            s = y[j, i]
+            for m in range(6):
+                s -= fac.x_border[j, i, m] * x_b[m]
+            x[iu + i] = s
+        for i in range(3):
+            w3[i] = b[iq + i] + c * x[iu + i] - c * x_v[i]
+        _matvec(fac.rs[j], x_w, x[iq:iq + 3], c, False)
+        _matvec(r, w3, x[iq:iq + 3], 1.0, True)
+    _skew(lin.og, fac.small[3, :3, :3])
+    for i in range(3):
+        w3[i] = b[k + i] + c * x_v[i]
+    _matvec(fac.small[3, :3, :3], x_w, w3, c, True)
+    _matvec(r, w3, x[k:k + 3], 1.0, False)
+    if angles:
+        for i in range(3):
+            x[i] = b[i]
+    else:
+        p_b = fac.small[1, 0, :4]
+        for i in range(4):
+            p_b[i] = b[i]
+        _matvec(lin.rate, x_w, p_b, c, True)
+        _matvec(fac.p, p_b, x[:4], 1.0, False)
+    for i in range(6):
+        x[n_q + i] = x_b[i]
+
+
+# ------------------------------------------------------------------ for checks
+def matrix(model: MooringModel, lin: Linearization) -> sparse.csc_matrix:
+    """Return the Jacobian (size, size) of the blocks ``lin`` as a sparse matrix."""
+    st = structure(model)
+    k, n_q, n = model.n_orientation, model.n_q, model.n_masses
+    i_og, i_omega, i_v = k, n_q, n_q + 3
+    q = k + 3 + 3 * np.arange(n)
+    u = n_q + 6 + 3 * np.arange(n)
+    jac = sparse.lil_matrix((model.size, model.size))
+    eye = np.eye(3)
+
+    def add(row, col, block):
+        rows, cols = block.shape
+        jac[row:row + rows, col:col + cols] = jac[row:row + rows, col:col + cols].toarray() \
+            + block
+
+    add(i_og, i_v, eye)                                   # (3.2)
+    add(i_og, i_omega, skew(lin.og))
+    add(i_og, i_og, -skew(lin.omega))
+    for j in range(n):                                    # (3.3) and the masses
+        add(q[j], u[j], eye)
+        add(q[j], i_v, -eye)
+        add(q[j], i_omega, skew(lin.arms[j]))
+        add(q[j], q[j], -skew(lin.omega))
+        add(u[j], q[j], -(lin.k_before[j] + lin.k_after[j]))
+        add(u[j], u[j], -(lin.d_before[j] + lin.d_after[j]))
+        if st.has_previous[j]:
+            add(u[j], q[j - 1], lin.k_before[j])
+            add(u[j], u[j - 1], lin.d_before[j])
+        if st.has_next[j]:
+            add(u[j], q[j + 1], lin.k_after[j])
+            add(u[j], u[j + 1], lin.d_after[j])
+    for line, (j, last) in enumerate(zip(st.first, st.last)):
+        add(u[last], i_og, -lin.k_after[last])
+        add(u[j], i_v, lin.d_before[j])
+        add(u[j], i_omega, lin.d_before[j] @ -st.arm_skew[line])
+        for row, pre in ((i_v, np.diag(st.buoy_translation)), (i_omega, st.buoy_rotation[line])):
+            add(row, q[j], pre @ lin.k1[line])
+            add(row, u[j], pre @ lin.d1[line])
+            add(row, i_v, -(pre @ lin.d1[line]))
+            add(row, i_omega, pre @ lin.d1[line] @ st.arm_skew[line])
+        if not model.angles:
+            add(u[last], 0, lin.k_after[last] @ lin.end_turn[line])
+    if not model.angles:
+        add(0, i_omega, lin.rate)
+        add(0, 0, lin.self_rate)
+    return jac.tocsc()
 
 
 class StiffJacobian:
-    """Callable ``jac(t, y)`` returning the approximate Jacobian (size, size) as CSC."""
+    """The stiff Jacobian of a model from Python: ``jac(t, y)`` is the sparse matrix."""
 
     def __init__(self, model: MooringModel) -> None:
         self.model = model
-        layout = model.layout
-        k, n_q, n = model.n_orientation, model.n_q, model.n_masses
-        self.i_og, self.i_omega, self.i_v = k, n_q, n_q + 3
-        self.q = k + 3 + 3 * np.arange(n)
-        self.u = n_q + 6 + 3 * np.arange(n)
-        point = layout.mass_index
-        self.before, self.after = point - 1, point      # rows S_j and S_{j+1} of mass j
-        self.has_previous = np.isin(point - 1, layout.mass_index)
-        self.has_next = np.isin(point + 1, layout.mass_index)
-        self.first = np.flatnonzero(~self.has_previous)  # mass 1 of each line
-        self.last = np.flatnonzero(~self.has_next)        # mass n of each line
-        self.first_row = layout.attachment_index          # S_1 of each line
-        self.end_row = layout.end_index - 1               # S_{n+1} of each line
-        self.arm_skew = skew(layout.attachment)                  # [p]x of each line
-        self.buoy_translation = 1.0 / model.buoy_translational_mass
-        self.buoy_rotation = self.arm_skew / model.buoy_inertia[None, :, None]
-        self._layout_blocks()
+        self.structure = structure(model)
 
-    def _layout_blocks(self) -> None:
-        """Fix the order of all blocks and their COO indices."""
-        n, nu = self.model.n_masses, len(self.first_row)
-        i_og, i_omega, i_v = self.i_og, self.i_omega, self.i_v
-        prev, nxt = np.flatnonzero(self.has_previous), np.flatnonzero(self.has_next)
-        # (rows, cols, block shape) in the order in which __call__ computes the data.
-        spec = [
-            ([i_og], [i_v]), ([i_og], [i_omega]), ([i_og], [i_og]),        # (3.2)
-            (self.q, self.u), (self.q, np.full(n, i_v)),                    # (3.3)
-            (self.q, np.full(n, i_omega)), (self.q, self.q),
-            (self.u, self.q), (self.u[prev], self.q[prev - 1]),             # masses, K
-            (self.u[nxt], self.q[nxt + 1]), (self.u[self.last], np.full(nu, i_og)),
-            (self.u, self.u), (self.u[prev], self.u[prev - 1]),             # masses, D
-            (self.u[nxt], self.u[nxt + 1]),
-            (self.u[self.first], np.full(nu, i_v)),
-            (self.u[self.first], np.full(nu, i_omega)),
-        ]
-        for buoy_row in (i_v, i_omega):                                     # buoy rows
-            spec += [(np.full(nu, buoy_row), self.q[self.first]),
-                     (np.full(nu, buoy_row), self.u[self.first]),
-                     (np.full(nu, buoy_row), np.full(nu, i_v)),
-                     (np.full(nu, buoy_row), np.full(nu, i_omega))]
-        rows, cols = zip(*(_block_indices(r, c, (3, 3)) for r, c in spec))
-        rows, cols = list(rows), list(cols)
-        if not self.model.angles:
-            # Euler parameters: rates vs omega (4x3) and vs themselves (4x4); the last
-            # masses vs the Euler parameters through the end point (3x4).
-            for r, c, shape in (([0], [i_omega], (4, 3)), ([0], [0], (4, 4)),
-                                (self.u[self.last], np.zeros(nu, int), (3, 4))):
-                block_rows, block_cols = _block_indices(r, c, shape)
-                rows.append(block_rows)
-                cols.append(block_cols)
-        rows, cols = np.concatenate(rows), np.concatenate(cols)
-        # Sort the entries into CSC order once; a call then sums duplicates by reduceat.
-        size = self.model.size
-        key = cols.astype(np.int64) * size + rows
-        self._order = np.argsort(key, kind='stable')
-        unique, self._starts = np.unique(key[self._order], return_index=True)
-        self._indices = (unique % size).astype(np.int32)
-        self._indptr = np.searchsorted(unique // size, np.arange(size + 1)).astype(np.int32)
+    def linearization(self, t: float, y: np.ndarray) -> Linearization:
+        """Return the blocks at (``t`` s, ``y``)."""
+        model = self.model
+        lin = empty_linearization(model)
+        linearize(float(t), np.ascontiguousarray(y, float), model.layout, model.mass_blocks,
+                  model.buoy, model.inputs, self.structure, False, lin, model.work)
+        return lin
 
     def __call__(self, t: float, y: np.ndarray) -> sparse.csc_matrix:
         """Return the approximate Jacobian of ``model.rhs`` at (``t`` s, ``y``)."""
-        return self.linearization(t, y).matrix()
+        return matrix(self.model, self.linearization(t, y))
 
-    def linearization(self, t: float, y: np.ndarray) -> 'Linearization':
-        """Return the Jacobian's blocks at (``t`` s, ``y``): a matrix or a fast W solve."""
-        model = self.model
-        layout = model.layout
-        orientation, og, q_lines, u_b, _ = model.split(y)
-        omega = u_b[:3]
-        c = model.rotation_matrix(y)
-        points = model.positions(og, q_lines, model.end_points(t)[0], c)
-        _, length, tangent = tension.segment_geometry(points)
-        taut = length > layout.length
-        ratio = np.where(taut, layout.length / np.where(length > 0.0, length, 1.0), 0.0)
-        outer = tangent[:, :, None] * tangent[:, None, :]
-        stiff = (np.where(taut, layout.stiffness, 0.0)[:, None, None]
-                 * ((1.0 - ratio)[:, None, None] * EYE + ratio[:, None, None] * outer))
-        damp = np.where(taut, layout.damping, 0.0)[:, None, None] * outer
-        inverse = inverse_blocks(fluid_inertia.mass_matrices(model.mass_blocks, tangent))
-        blocks = Linearization(self)
-        blocks.og, blocks.omega = og, omega
-        blocks.arms = layout.attachment[layout.mass_line] + q_lines
-        blocks.k_before, blocks.k_after = inverse @ stiff[self.before], inverse @ stiff[self.after]
-        blocks.d_before, blocks.d_after = inverse @ damp[self.before], inverse @ damp[self.after]
-        blocks.k1, blocks.d1 = stiff[self.first_row], damp[self.first_row]
-        blocks.end_turn = blocks.rate = blocks.self_rate = None
-        if not model.angles:
-            x, yq, z, w = orientation / np.sqrt(orientation @ orientation)
-            p, r, s = omega
-            blocks.rate = 0.5 * np.array([[w, -z, yq], [z, w, -x], [-yq, x, w],
-                                          [-x, -yq, -z]])
-            blocks.self_rate = 0.5 * np.array([[0.0, s, -r, p], [-s, 0.0, p, r],
-                                               [r, -p, 0.0, s], [-p, -r, -s, 0.0]])
-            # dphi = E dq for a small rotation of B (E = 2 (w I - [v]x | -v)).
-            turn = 2.0 * np.hstack([w * EYE - skew(np.array([x, yq, z])),
-                                    -np.array([[x], [yq], [z]])])
-            blocks.end_turn = skew(points[layout.end_index]) @ turn
-        return blocks
-
-
-class Linearization:
-    """
-    The blocks of the stiff Jacobian at one state (see :class:`StiffJacobian`).
-
-    :meth:`matrix` assembles them; :meth:`factor` solves ``(I - c J) x = b`` without
-    assembling: the kinematic rows give ``q_j`` (and OG, the Euler parameters) in terms
-    of the speeds, which leaves, per line, a block-tridiagonal system in the masses'
-    ``u_j`` (3x3 blocks) bordered by the buoy's six speeds.  That is factored with
-    LAPACK's banded LU and a 6x6 Schur complement: O(number of masses).
-    """
-
-    def __init__(self, jacobian: StiffJacobian) -> None:
-        self.jacobian = jacobian
-
-    def matrix(self) -> sparse.csc_matrix:
-        """Return the Jacobian (size, size) as a CSC matrix."""
-        jac = self.jacobian
-        model = jac.model
-        n, nu = model.n_masses, len(jac.first_row)
-        eye = np.broadcast_to(EYE, (n, 3, 3))
-        k_before, k_after, d_before, d_after = (self.k_before, self.k_after, self.d_before,
-                                                self.d_after)
-        prev, nxt, first, last = jac.has_previous, jac.has_next, jac.first, jac.last
-        arm_skew = jac.arm_skew
-        blocks = [
-            EYE[None], skew(self.og)[None], -skew(self.omega)[None],
-            eye, -eye, skew(self.arms), np.broadcast_to(-skew(self.omega), (n, 3, 3)),
-            -(k_before + k_after), k_before[prev], k_after[nxt], -k_after[last],
-            -(d_before + d_after), d_before[prev], d_after[nxt],
-            d_before[first], d_before[first] @ -arm_skew,
-        ]
-        for pre in (np.broadcast_to(np.diag(jac.buoy_translation), (nu, 3, 3)),
-                    jac.buoy_rotation):
-            blocks += [pre @ self.k1, pre @ self.d1, -(pre @ self.d1),
-                       pre @ self.d1 @ arm_skew]
-        data = [b.ravel() for b in blocks]
-        if self.end_turn is not None:
-            data += [self.rate.ravel(), self.self_rate.ravel(),
-                     (k_after[last] @ self.end_turn).ravel()]
-        values = np.add.reduceat(np.concatenate(data)[jac._order], jac._starts)
-        return sparse.csc_matrix((values, jac._indices, jac._indptr),
-                                 shape=(model.size, model.size))
-
-    def factor(self, c: float) -> 'BandedFactorization':
-        """Return a factorization of ``I - c J`` with a ``solve(b)`` method."""
-        return BandedFactorization(self, c)
-
-
-class BandedFactorization:
-    """``(I - c J)`` factored through the masses' speeds (see :class:`Linearization`)."""
-
-    def __init__(self, lin: Linearization, c: float) -> None:
-        jac = lin.jacobian
-        model = jac.model
-        n = model.n_masses
-        self.lin, self.c = lin, c
-        first, last, prev, nxt = jac.first, jac.last, jac.has_previous, jac.has_next
-        # Kinematic rows: x_q = R (b_q + c x_u - c x_v + c S x_w), R = (I + c [omega]x)^-1.
-        self.r = np.linalg.inv(EYE + c * skew(lin.omega))
-        self.s = skew(lin.arms)                                    # (M, 3, 3)
-        k = model.n_orientation
-        self.p = (np.linalg.inv(np.eye(4) - c * lin.self_rate) if lin.end_turn is not None
-                  else np.eye(k))
-        kq_diag = -(lin.k_before + lin.k_after)
-        ku_diag = -(lin.d_before + lin.d_after)
-        c2 = c * c
-        r = self.r
-        # Block-tridiagonal A in x_u: delta I - c J_uu - c^2 J_uq R.
-        diag = EYE - c * ku_diag - c2 * kq_diag @ r
-        lower = -c * lin.d_before - c2 * lin.k_before @ r         # block (j, j - 1)
-        upper = -c * lin.d_after - c2 * lin.k_after @ r           # block (j, j + 1)
-        size = 3 * n
-        band = np.zeros((3 * BAND + 1, size))
-        rows = 3 * np.arange(n)[:, None, None] + np.arange(3)[None, :, None]
-        cols = 3 * np.arange(n)[:, None, None] + np.arange(3)[None, None, :]
-        for block, shift, mask in ((diag, 0, np.ones(n, bool)), (lower, -1, prev),
-                                   (upper, 1, nxt)):
-            rr = np.broadcast_to(rows[mask], block[mask].shape)
-            cc = np.broadcast_to(cols[mask] + 3 * shift, block[mask].shape)
-            band[2 * BAND + rr - cc, cc] = block[mask]
-        self.lu, self.pivots, info = lapack.dgbtrf(band, BAND, BAND)
-        if info != 0:
-            raise np.linalg.LinAlgError(f'banded LU failed (info {info})')
-        # Border: the buoy's speeds x_B = (omega, v), columns of A's system.
-        border = np.zeros((n, 3, 6))
-        rs = np.einsum('ij,mjk->mik', r, self.s)                   # R S_k
-        coupling = kq_diag @ rs                                    # J_jj R S_j
-        coupling[prev] += lin.k_before[prev] @ rs[np.flatnonzero(prev) - 1]
-        coupling[nxt] += lin.k_after[nxt] @ rs[np.flatnonzero(nxt) + 1]
-        border[:, :, :3] = -c2 * coupling
-        arm_skew = jac.arm_skew
-        border[first, :, :3] += -c * (lin.d_before[first] @ -arm_skew)
-        border[first, :, 3:] += -c * lin.d_before[first] - c2 * lin.k_before[first] @ r
-        g = skew(lin.og)
-        border[last, :, :3] += -c2 * (-lin.k_after[last]) @ r @ g
-        if lin.end_turn is not None:
-            border[last, :, :3] += -c2 * lin.k_after[last] @ lin.end_turn @ self.p @ lin.rate
-        self.x_border = self._band_solve(border.reshape(size, 6))
-        # Buoy rows: I - c J_BB - c^2 sum K_q R [S_f | -I] ... and C on the first masses.
-        pre = np.concatenate([jac.buoy_rotation,
-                              np.broadcast_to(np.diag(jac.buoy_translation),
-                                              jac.buoy_rotation.shape)], axis=1)
-        kq = pre @ lin.k1                                          # (nu, 6, 3)
-        ku = pre @ lin.d1
-        self.kq = kq
-        self.c_rows = -c * ku - c2 * kq @ r                        # (nu, 6, 3) on x_u_first
-        d = np.eye(6)
-        d[:, :3] -= (c * pre @ lin.d1 @ arm_skew + c2 * kq @ rs[first]).sum(0)
-        d[:, 3:] += (c * pre @ lin.d1 + c2 * kq @ r).sum(0)
-        self.first = first
-        schur = d - np.einsum('aij,ajk->ik', self.c_rows,
-                              self.x_border.reshape(n, 3, 6)[first])
-        self.schur = linalg.lu_factor(schur)
-
-    def _band_solve(self, b: np.ndarray) -> np.ndarray:
-        x, info = lapack.dgbtrs(self.lu, BAND, BAND, b, self.pivots)
-        if info != 0:
-            raise np.linalg.LinAlgError(f'banded solve failed (info {info})')
+    def solve(self, lin: Linearization, c: float, b: np.ndarray) -> np.ndarray:
+        """Return x with (I - c J) x = b for the blocks ``lin`` (b (size,))."""
+        fac = empty_factorization(self.model)
+        factor(lin, self.structure, float(c), self.model.angles, fac)
+        x = np.empty(self.model.size)
+        solve(lin, self.structure, fac, self.model.angles, np.ascontiguousarray(b, float), x)
         return x
-
-    def solve(self, b: np.ndarray) -> np.ndarray:
-        """Return x with (I - c J) x = b, for b of shape (size,)."""
-        lin, c = self.lin, self.c
-        jac = lin.jacobian
-        model = jac.model
-        k, n_q, n = model.n_orientation, model.n_q, model.n_masses
-        b_o, b_g = b[:k], b[k:k + 3]
-        b_q = b[k + 3:n_q].reshape(n, 3)
-        b_w, b_v = b[n_q:n_q + 3], b[n_q + 3:n_q + 6]
-        b_u = b[n_q + 6:].reshape(n, 3)
-        r = self.r
-        rb_q = b_q @ r.T                                           # R b_q
-        rhs = b_u + c * np.einsum('mij,mj->mi', -(lin.k_before + lin.k_after), rb_q)
-        prev, nxt, last = jac.has_previous, jac.has_next, jac.last
-        rhs[prev] += c * np.einsum('mij,mj->mi', lin.k_before[prev],
-                                   rb_q[np.flatnonzero(prev) - 1])
-        rhs[nxt] += c * np.einsum('mij,mj->mi', lin.k_after[nxt],
-                                  rb_q[np.flatnonzero(nxt) + 1])
-        rhs[last] += c * (-lin.k_after[last]) @ (r @ b_g)
-        if lin.end_turn is not None:
-            rhs[last] += c * lin.k_after[last] @ lin.end_turn @ (self.p @ b_o)
-        y = self._band_solve(rhs.reshape(-1))
-        r_b = np.concatenate([b_w, b_v]) + c * np.einsum('aij,aj->i', self.kq,
-                                                         rb_q[self.first])
-        r_b -= np.einsum('aij,aj->i', self.c_rows, y.reshape(n, 3)[self.first])
-        x_b = linalg.lu_solve(self.schur, r_b)
-        x_u = (y - self.x_border @ x_b).reshape(n, 3)
-        x_w, x_v = x_b[:3], x_b[3:]
-        x_q = (b_q + c * x_u - c * x_v + c * np.einsum('mij,j->mi', self.s, x_w)) @ r.T
-        x_g = r @ (b_g + c * x_v + c * skew(lin.og) @ x_w)
-        x_o = (self.p @ (b_o + c * lin.rate @ x_w) if lin.end_turn is not None else b_o)
-        return np.concatenate([x_o, x_g, x_q.ravel(), x_w, x_v, x_u.ravel()])

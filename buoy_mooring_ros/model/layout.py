@@ -22,30 +22,28 @@ weights per segment, ``to_left`` (onto P_{k-1}) and ``to_right`` (onto P_k):
   half (eqs. (7.17), (8.19)-(8.21), (8.23)); end masses then carry 1.5 segments.
 """
 
-from dataclasses import dataclass
 import math
+from typing import NamedTuple
 
 import numpy as np
 
 from buoy_mooring_ros.model.config import SystemConfig
 
 
-@dataclass(frozen=True)
-class LineLayout:
+class LineLayout(NamedTuple):
     """
     Index maps and per-row / per-point properties of all lines.
 
     Shapes: P points (sum of n_alpha + 2), P - 1 rows, M = sum of n_alpha masses,
-    nu lines.  Per-row arrays are zero on rows that are not segments.
+    nu lines.  Per-row arrays are zero on rows that are not segments.  A named tuple of
+    arrays only, so that the compiled kernels take it as it is.
     """
 
-    names: tuple
     masses_per_line: np.ndarray      # (nu,) n_alpha
     attachment_index: np.ndarray     # (nu,) point index of P_0 of each line
     end_index: np.ndarray            # (nu,) point index of P_{n+1}
     mass_index: np.ndarray           # (M,) point index of each lumped mass
     mass_line: np.ndarray            # (M,) line of each lumped mass
-    segment_rows: tuple              # per line: slice of its n + 1 rows
     is_segment: np.ndarray           # (P - 1,) bool
     attachment: np.ndarray           # (nu, 3) p^alpha, buoy frame, m
     length: np.ndarray               # (P - 1,) unstretched l_k, m
@@ -76,6 +74,11 @@ class LineLayout:
         """Return the number of segments, sum of n_alpha + 1."""
         return int(self.is_segment.sum())
 
+    def segment_rows(self, line: int) -> slice:
+        """Return the slice of the n + 1 rows (segments S_1..S_{n+1}) of ``line``."""
+        start = int(self.attachment_index[line])
+        return slice(start, start + int(self.masses_per_line[line]) + 1)
+
 
 def build_layout(config: SystemConfig) -> LineLayout:
     """Pack the lines of ``config`` into one :class:`LineLayout`."""
@@ -88,10 +91,8 @@ def build_layout(config: SystemConfig) -> LineLayout:
         'length', 'stiffness', 'damping', 'volume', 'drag_tangential', 'drag_normal',
         'inertia_normal', 'inertia_tangential', 'to_left', 'to_right', 'mass')}
     is_segment = np.zeros(rows, dtype=bool)
-    segment_rows = []
     for line, start in zip(config.lines, starts):
         span = slice(start, start + line.masses + 1)
-        segment_rows.append(span)
         is_segment[span] = True
         length = line.segment_length
         area = math.pi / 4.0 * line.diameter**2
@@ -122,10 +123,10 @@ def build_layout(config: SystemConfig) -> LineLayout:
     mass_line = np.repeat(np.arange(counts.size), counts)
     del per_row['mass']
     return LineLayout(
-        names=tuple(line.name for line in config.lines), masses_per_line=counts,
-        attachment_index=starts, end_index=starts + counts + 1, mass_index=mass_index,
-        mass_line=mass_line, segment_rows=tuple(segment_rows), is_segment=is_segment,
-        attachment=np.array([line.attachment for line in config.lines]),
+        masses_per_line=counts.astype(np.int64), attachment_index=starts.astype(np.int64),
+        end_index=(starts + counts + 1).astype(np.int64), mass_index=mass_index.astype(np.int64),
+        mass_line=mass_line.astype(np.int64), is_segment=is_segment,
+        attachment=np.array([line.attachment for line in config.lines], dtype=float),
         point_mass=point_mass, point_weight=(point_mass - rho * point_volume) * g,
         **per_row)
 

@@ -53,7 +53,7 @@ class Snapshot:
         return bool(np.isfinite(self.t) and all(np.all(np.isfinite(a)) for a in arrays))
 
     def to_dict(self) -> dict:
-        """Return the snapshot in the JSON layout of INTERFACE.md ("Offline command")."""
+        """Return the snapshot in the JSON layout of docs/interface.md (offline command)."""
         return {
             't': float(self.t),
             'buoy': {
@@ -79,7 +79,8 @@ def snapshot(model: MooringModel, t: float, y: np.ndarray) -> Snapshot:
     arms = layout.attachment @ c.T
     moments = vector.cross(arms, line_forces)
     lines = {}
-    for i, (name, rows) in enumerate(zip(layout.names, layout.segment_rows)):
+    for i, name in enumerate(model.line_names):
+        rows = layout.segment_rows(i)
         lines[name] = LineOutput(nodes[rows.start:rows.stop + 1], loads.tension[rows].copy(),
                                  line_forces[i], moments[i])
     slack = loads.length[layout.is_segment] <= layout.length[layout.is_segment]

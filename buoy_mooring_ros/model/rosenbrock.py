@@ -1,12 +1,12 @@
 """
-Linearly implicit Rosenbrock-W integrators with step control: ROS2 and ROS34PW2.
+Linearly implicit Rosenbrock-W integrators with step control: ROS2 and ROS34PW2, compiled.
 
 The axial springs of the lines make the equations stiff: explicit Runge-Kutta steps are
 limited to a few milliseconds by stability, while the motion that matters moves at the
 wave period.  A Rosenbrock-W method takes steps at the time scale of accuracy with one
-LU factorization per step (dense up to DENSE_SIZE unknowns, sparse or banded above).
-In the transformed form of Hairer & Wanner (1996, Sec. IV.7, eqs. (7.25)-(7.26)), with
-W = I/(gamma h) - J::
+factorization of W per step (:mod:`jacobian`: block-tridiagonal through the masses,
+the buoy as an arrow).  In the transformed form of Hairer & Wanner (1996, Sec. IV.7,
+eqs. (7.25)-(7.26)), with W = I/(gamma h) - J::
 
     W u_i = f(t + alpha_i h, y + sum_j a_ij u_j) + sum_j (c_ij / h) u_j,   i = 1..s
     y_new = y + sum_i m_i u_i,        error estimate  sum_i (m_i - mhat_i) u_i
@@ -23,22 +23,45 @@ whenever a step fails with an old one, and the factorization of W is kept as lon
 the step size is (a step that could grow by less than KEEP_STEP is kept).  After an
 accepted step the next one is chosen by the PI controller of Gustafsson (1991), as in
 Hairer, Norsett & Wanner (1993, Sec. II.4): ``h err^(-0.7/k) err_previous^(0.4/k)`` with
-k the order of the error estimate, which rejects fewer steps than scipy's
-``err^(-1/k)`` where the error oscillates (measured on §11 over 20 s at rtol 1e-3: RMS
-tension error 1.6 N against 10.8 N for the same work); a rejected step shrinks by
-``err^(-1/k)``.  ``f(t + h, y_new)`` is evaluated once per accepted step:
-it starts the next step and gives a cubic Hermite dense output.
+k the order of the error estimate; a rejected step shrinks by ``err^(-1/k)``.
+``f(t + h, y_new)`` is evaluated once per accepted step: it starts the next step and
+gives a cubic Hermite dense output.
 
-The classes are :class:`scipy.integrate.OdeSolver` s, so they work with
-``solve_ivp(..., method=ROS2)`` and with :class:`buoy_mooring_ros.model.integrate.Stepper`.
+Bounded cost (``min_step`` > 0, what the node uses when it paces against the wall
+clock): no step is shorter than ``min_step``; a step at that floor is accepted whatever
+its error estimate (after a renewed Jacobian), so a simulated second never costs more
+than 1 / min_step steps (and twice as many Jacobians and factorizations at most).  The
+methods are L-stable and the Jacobian then treats slack segments as taut, so that what
+the floor cannot resolve (the axial ringing right after a snap, periods of a few ms) is
+damped, not amplified, also in segments that snap taut within a step.  Such steps are counted
+(``floor_steps``) with their largest error estimate, so that what the floor costs in
+accuracy is reported (docs/model.md, "Real time").
+
+The whole step loop is one numba kernel, :func:`advance`, over the arrays of
+:class:`Tableau`, :class:`Controls` and :class:`SolverState`; Python enters it once per
+publish tick.  :class:`Rosenbrock` is the same integrator as a scipy ``OdeSolver``, for
+``solve_ivp``.
 """
 
+import math
+from typing import NamedTuple
+
+import numba
 import numpy as np
-from scipy import linalg
 from scipy.integrate import DenseOutput
 from scipy.integrate import OdeSolver
-from scipy.sparse import identity
-from scipy.sparse.linalg import splu
+
+from buoy_mooring_ros.model import assembly
+from buoy_mooring_ros.model import jacobian
+from buoy_mooring_ros.model.assembly import BuoyData
+from buoy_mooring_ros.model.assembly import Inputs
+from buoy_mooring_ros.model.assembly import MooringModel
+from buoy_mooring_ros.model.assembly import Workspace
+from buoy_mooring_ros.model.fluid_inertia import MassBlocks
+from buoy_mooring_ros.model.jacobian import Factorization
+from buoy_mooring_ros.model.jacobian import Linearization
+from buoy_mooring_ros.model.jacobian import Structure
+from buoy_mooring_ros.model.layout import LineLayout
 
 SAFETY = 0.9            # scipy's safety factor on the optimal step
 PI_GAIN = (0.7, 0.4)    # exponents (x 1/k) of the present and the previous error
@@ -47,12 +70,57 @@ MIN_FACTOR = 0.2        # smallest step reduction after a rejected step
 MAX_FACTOR = 5.0        # largest step increase after an accepted step
 MIN_STEP = 1e-10        # s: a step rejected below this fails (a blown-up state crawls)
 JACOBIAN_AGE = 4        # steps a Jacobian is kept (a W-method allows an old one)
-DENSE_SIZE = 160        # unknowns up to which W is factored dense (see _factor)
 KEEP_STEP = 1.3         # the step is kept while the controller asks for 1x to 1.3x it
 
+# Status codes of :func:`advance` and :func:`step`.
+REACHED, STEP_LIMIT, TOO_SMALL_STEP, NOT_FINITE = 0, 1, 2, 3
+MESSAGES = {STEP_LIMIT: 'step limit of the call reached',
+            TOO_SMALL_STEP: 'required step size is less than spacing between numbers',
+            NOT_FINITE: 'the state is not finite'}
 
-def _rms(x: np.ndarray) -> float:
-    return float(np.sqrt(np.mean(x * x)))
+# Entries of SolverState.scalars.
+(T, H, T_OLD, ERROR_PREVIOUS, AGE, LU_H, NFEV, NJEV, NLU, STEPS, REJECTED, FLOOR_STEPS,
+ FLOOR_ERROR, HAVE_JACOBIAN) = range(14)
+N_SCALARS = 14
+
+
+class Tableau(NamedTuple):
+    """A Rosenbrock-W method in transformed form (see the module docstring)."""
+
+    gamma: float
+    order: int              # of the embedded error estimate's leading term
+    a: np.ndarray           # (s, s)
+    c: np.ndarray           # (s, s)
+    m: np.ndarray           # (s,)
+    m_hat: np.ndarray       # (s,)
+    alpha: np.ndarray       # (s,)
+
+
+class Controls(NamedTuple):
+    """Tolerances and step bounds of a run."""
+
+    rtol: float
+    atol: float
+    max_step: float         # s
+    min_step: float         # s; > 0: bounded cost (see the module docstring)
+
+
+class SolverState(NamedTuple):
+    """Everything the integrator carries from step to step (and its scratch)."""
+
+    scalars: np.ndarray     # (N_SCALARS,) t, h, counters: see the T, H, ... indices
+    y: np.ndarray           # (n,) state at scalars[T]
+    f: np.ndarray           # (n,) its derivative
+    y_old: np.ndarray       # (n,) state at the start of the last step (dense output)
+    f_old: np.ndarray       # (n,)
+    y_new: np.ndarray       # (n,) scratch
+    error: np.ndarray       # (n,) scratch
+    point: np.ndarray       # (n,) scratch
+    rhs: np.ndarray         # (n,) scratch
+    stages: np.ndarray      # (s, n)
+    lin: Linearization
+    fac: Factorization
+    structure: Structure
 
 
 def transformed(gamma: float, alpha: np.ndarray, gammas: np.ndarray, b: np.ndarray,
@@ -70,190 +138,271 @@ def transformed(gamma: float, alpha: np.ndarray, gammas: np.ndarray, b: np.ndarr
             b_hat @ inverse, alpha.sum(axis=1))
 
 
-class RosenbrockW(OdeSolver):
-    """
-    Rosenbrock-W method for stiff problems with a sparse approximate Jacobian.
-
-    Subclasses set GAMMA, ORDER (of the embedded error estimate's leading term) and the
-    transformed tableau A, C, M, M_HAT, ALPHA (see the module docstring).
-
-    Parameters are those of scipy's OdeSolver plus ``jac``: a callable ``jac(t, y)``
-    returning a sparse (n, n) matrix, or an object whose ``factor(c)`` returns a
-    factorization of ``I - c J`` with ``solve(b)`` (for a matrix: LAPACK's dense LU up
-    to DENSE_SIZE unknowns, scipy's splu above);
-    ``rtol``, ``atol``, ``max_step`` and ``first_step`` as in scipy.  Counters: ``nfev``,
-    ``njev``, ``nlu``.
-    """
-
-    def __init__(self, fun, t0, y0, t_bound, jac, rtol=1e-3, atol=1e-6,
-                 max_step=np.inf, first_step=None, vectorized=False, **extraneous):
-        super().__init__(fun, t0, y0, t_bound, vectorized)
-        self.jac_function = jac
-        self.rtol, self.atol = rtol, atol
-        self.max_step = max_step
-        self.f = self.fun(self.t, self.y)
-        self.h = first_step if first_step is not None else self._initial_step()
-        self.njev = 0
-        self.nlu = 0
-        self._eye = identity(self.n, format='csc')
-        self._previous = None
-        self._jac, self._lu, self._lu_h = None, None, None
-        self._age = JACOBIAN_AGE
-        self._error_previous = 1.0
-
-    def _initial_step(self) -> float:
-        scale = self.atol + np.abs(self.y) * self.rtol
-        d0, d1 = _rms(self.y / scale), _rms(self.f / scale)
-        h = 1e-6 if d0 < 1e-5 or d1 < 1e-5 else 0.01 * d0 / d1
-        h = max(h, 10.0 * MIN_STEP) if np.isfinite(h) else 10.0 * MIN_STEP
-        return float(min(h, self.max_step, abs(self.t_bound - self.t)))
-
-    def _stages(self, t: float, y: np.ndarray, f: np.ndarray, h: float) -> tuple:
-        """Return (y_new, error vector) of one step of size ``h`` from (t, y)."""
-        c_gamma = self.GAMMA * h
-        stages = []
-        for i in range(len(self.M)):
-            if i == 0:
-                rhs = f
-            else:
-                point = y + sum(self.A[i, j] * stages[j] for j in range(i))
-                rhs = self.fun(t + self.ALPHA[i] * h, point) + sum(
-                    (self.C[i, j] / h) * stages[j] for j in range(i))
-            stages.append(c_gamma * self._lu.solve(rhs))    # W^-1 = c (I - c J)^-1
-        y_new = y + sum(m * u for m, u in zip(self.M, stages))
-        error = sum((m - m_hat) * u for m, m_hat, u in zip(self.M, self.M_HAT, stages))
-        return y_new, error
-
-    def _step_impl(self):
-        t, y, f = self.t, self.y, self.f
-        h = min(self.h, self.max_step, self.t_bound - t)
-        if self._age >= JACOBIAN_AGE:
-            self._update_jacobian(t, y)
-        exponent = -1.0 / self.ORDER
-        rejected = False
-        while True:
-            if self._lu is None or h != self._lu_h:
-                self._lu = self._factor(self.GAMMA * h)
-                self._lu_h = h
-                self.nlu += 1
-            y_new, error_vector = self._stages(t, y, f, h)
-            scale = self.atol + np.maximum(np.abs(y), np.abs(y_new)) * self.rtol
-            error = _rms(error_vector / scale)
-            finite = np.all(np.isfinite(y_new))
-            if finite and error <= 1.0:
-                error = max(error, 1e-10)
-                factor = min(MAX_FACTOR, SAFETY * error ** (PI_GAIN[0] * exponent)
-                             * self._error_previous ** (-PI_GAIN[1] * exponent))
-                # As in DOPRI5 (Hairer et al.): the previous error is floored, so that a
-                # tiny one does not shrink the next step; no growth right after a rejection.
-                factor = max(MIN_FACTOR, min(1.0, factor) if rejected else factor)
-                self._error_previous = max(error, PREVIOUS_ERROR_FLOOR)
-                break
-            if self._age > 0:
-                # An old Jacobian may be what failed: renew it before shortening the step.
-                self._update_jacobian(t, y)
-                continue
-            if h <= max(MIN_STEP, 10.0 * np.abs(np.nextafter(t, np.inf) - t)):
-                return False, self.TOO_SMALL_STEP
-            h *= max(MIN_FACTOR, SAFETY * error ** exponent) if finite else MIN_FACTOR
-            rejected = True
-        f_new = self.fun(t + h, y_new)
-        self._previous = (t, y, f)
-        self.t, self.y, self.f = t + h, y_new, f_new
-        self._age += 1
-        # Keep the step (and with it the factorization) unless it should change by more
-        # than the hysteresis band.
-        self.h = h if 1.0 <= factor <= KEEP_STEP else h * factor
-        return True, None
-
-    def _factor(self, c: float):
-        """
-        Return a factorization of ``I - c J`` with a ``solve(b)`` method.
-
-        A dense LU beats SuperLU's overhead on small systems (measured on §10.3's system
-        with 10 to 30 masses: 43 against 128 us at 73 unknowns, 275 against 305 us at 163,
-        equal at 193; W built included); the Jacobian is then held dense.
-        """
-        if hasattr(self._jac, 'factor'):
-            return self._jac.factor(c)
-        if isinstance(self._jac, np.ndarray):
-            return DenseLU(np.eye(self.n) - c * self._jac)
-        return splu((self._eye - c * self._jac).tocsc())
-
-    def _update_jacobian(self, t: float, y: np.ndarray) -> None:
-        self._jac = self.jac_function(t, y)
-        if self.n <= DENSE_SIZE and hasattr(self._jac, 'toarray'):
-            self._jac = self._jac.toarray()
-        self.njev += 1
-        self._age = 0
-        self._lu = None
-
-    def _dense_output_impl(self):
-        t_old, y_old, f_old = self._previous
-        return HermiteOutput(t_old, self.t, y_old, self.y, f_old, self.f)
+def _ros2() -> Tableau:
+    gamma = 1.0 + 1.0 / np.sqrt(2.0)
+    return Tableau(gamma, 2, np.array([[0.0, 0.0], [1.0 / gamma, 0.0]]),
+                   np.array([[0.0, 0.0], [-2.0 / gamma, 0.0]]),
+                   np.array([1.5 / gamma, 0.5 / gamma]), np.array([1.0 / gamma, 0.0]),
+                   np.array([0.0, 1.0]))
 
 
-class ROS2(RosenbrockW):
-    """ROS2 of Verwer et al. (1999): 2 stages, order 2, L-stable (see the module)."""
-
-    GAMMA = 1.0 + 1.0 / np.sqrt(2.0)
-    ORDER = 2
-    A = np.array([[0.0, 0.0], [1.0 / GAMMA, 0.0]])
-    C = np.array([[0.0, 0.0], [-2.0 / GAMMA, 0.0]])
-    M = np.array([1.5 / GAMMA, 0.5 / GAMMA])
-    M_HAT = np.array([1.0 / GAMMA, 0.0])
-    ALPHA = np.array([0.0, 1.0])
-
-
-class ROS34PW2(RosenbrockW):
-    """ROS34PW2 of Rang & Angermann (2005): 4 stages, order 3, L-stable (see the module)."""
-
-    GAMMA = 4.3586652150845900e-01
-    ORDER = 3
-    A, C, M, M_HAT, ALPHA = transformed(
-        GAMMA,
+def _ros34pw2() -> Tableau:
+    gamma = 4.3586652150845900e-01
+    a, c, m, m_hat, alpha = transformed(
+        gamma,
         np.array([[0.0, 0.0, 0.0, 0.0],
                   [8.7173304301691801e-01, 0.0, 0.0, 0.0],
                   [8.4457060015369423e-01, -1.1299064236484185e-01, 0.0, 0.0],
                   [0.0, 0.0, 1.0, 0.0]]),
-        np.array([[GAMMA, 0.0, 0.0, 0.0],
-                  [-8.7173304301691801e-01, GAMMA, 0.0, 0.0],
-                  [-9.0338057013044082e-01, 5.4180672388095326e-02, GAMMA, 0.0],
+        np.array([[gamma, 0.0, 0.0, 0.0],
+                  [-8.7173304301691801e-01, gamma, 0.0, 0.0],
+                  [-9.0338057013044082e-01, 5.4180672388095326e-02, gamma, 0.0],
                   [2.4212380706095346e-01, -1.2232505839045147e+00, 5.4526025533510214e-01,
-                   GAMMA]]),
+                   gamma]]),
         np.array([2.4212380706095346e-01, -1.2232505839045147e+00, 1.5452602553351020e+00,
                   4.3586652150845900e-01]),
         np.array([3.7810903145819369e-01, -9.6042292212423178e-02, 5.0e-01,
                   2.1793326075422950e-01]))
+    return Tableau(gamma, 3, a, c, m, m_hat, alpha)
 
 
-class DenseLU:
-    """LU factorization of a dense matrix (LAPACK getrf) with ``solve(b)`` like splu's."""
-
-    def __init__(self, matrix: np.ndarray) -> None:
-        self._factors = linalg.lu_factor(matrix, check_finite=False)
-
-    def solve(self, b: np.ndarray) -> np.ndarray:
-        """Return x with A x = b."""
-        return linalg.lu_solve(self._factors, b, check_finite=False)
+METHODS = {'ROS2': _ros2(), 'ROS34PW2': _ros34pw2()}
+"""ROS2 (Verwer et al. 1999) and ROS34PW2 (Rang & Angermann 2005), see the module."""
 
 
-class HermiteOutput(DenseOutput):
-    """Cubic Hermite interpolation on one step from the end values and slopes."""
+# -------------------------------------------------------------------- kernels
+@numba.njit(cache=True)
+def _update_jacobian(ctl: Controls, layout: LineLayout, blocks: MassBlocks, buoy: BuoyData,
+                     inputs: Inputs, work: Workspace, s: SolverState) -> None:
+    """Renew the Jacobian at the present state (bounded cost: slack segments as taut)."""
+    jacobian.linearize(s.scalars[T], s.y, layout, blocks, buoy, inputs, s.structure,
+                       ctl.min_step > 0.0, s.lin, work)
+    s.scalars[NJEV] += 1
+    s.scalars[AGE] = 0
+    s.scalars[HAVE_JACOBIAN] = 1
+    s.scalars[LU_H] = -1.0
+
+
+@numba.njit(cache=True)
+def step(t_bound: float, tab: Tableau, ctl: Controls, layout: LineLayout,
+         blocks: MassBlocks, buoy: BuoyData, inputs: Inputs, work: Workspace,
+         s: SolverState) -> int:
+    """
+    Take one accepted step, with the rejected tries before it, towards ``t_bound`` (s).
+
+    Returns REACHED, TOO_SMALL_STEP or NOT_FINITE; on success ``s`` holds the new state,
+    the previous one (for dense output) and the next step size.
+    """
+    sc = s.scalars
+    t, y, f = sc[T], s.y, s.f
+    n = y.size
+    h = min(sc[H], ctl.max_step, t_bound - t)
+    if ctl.min_step > 0.0 and h < ctl.min_step and t_bound - t > ctl.min_step:
+        h = ctl.min_step
+    if sc[AGE] >= JACOBIAN_AGE or sc[HAVE_JACOBIAN] == 0:
+        _update_jacobian(ctl, layout, blocks, buoy, inputs, work, s)
+    exponent = -1.0 / tab.order
+    rejected = False
+    n_stages = tab.m.size
+    factor_next = 1.0
+    while True:
+        if sc[LU_H] != h:
+            jacobian.factor(s.lin, s.structure, tab.gamma * h, buoy.angles, s.fac)
+            sc[LU_H] = h
+            sc[NLU] += 1
+        point, rhs, stages, y_new, error_vector = s.point, s.rhs, s.stages, s.y_new, s.error
+        for i in range(n_stages):
+            if i == 0:
+                rhs[:] = f
+            else:
+                point[:] = y
+                for j in range(i):
+                    if tab.a[i, j] != 0.0:
+                        point += tab.a[i, j] * stages[j]
+                assembly.evaluate(t + tab.alpha[i] * h, point, layout, blocks, buoy, inputs,
+                                  rhs, work)
+                sc[NFEV] += 1
+                for j in range(i):
+                    if tab.c[i, j] != 0.0:
+                        rhs += (tab.c[i, j] / h) * stages[j]
+            jacobian.solve(s.lin, s.structure, s.fac, buoy.angles, rhs, stages[i])
+            stages[i] *= tab.gamma * h             # W^-1 = c (I - c J)^-1
+        y_new[:] = y
+        error_vector[:] = 0.0
+        for i in range(n_stages):
+            y_new += tab.m[i] * stages[i]
+            error_vector += (tab.m[i] - tab.m_hat[i]) * stages[i]
+        total = 0.0
+        finite = True
+        for i in range(n):
+            if not math.isfinite(y_new[i]):
+                finite = False
+                break
+            scale = ctl.atol + max(abs(y[i]), abs(y_new[i])) * ctl.rtol
+            total += (error_vector[i] / scale) ** 2
+        error = math.sqrt(total / n) if finite else math.inf
+        at_floor = ctl.min_step > 0.0 and h <= ctl.min_step
+        if finite and error > 1.0 and at_floor and sc[AGE] > 0:
+            _update_jacobian(ctl, layout, blocks, buoy, inputs, work, s)
+            continue
+        if finite and (error <= 1.0 or at_floor):
+            if error > 1.0:
+                sc[FLOOR_STEPS] += 1
+                sc[FLOOR_ERROR] = max(sc[FLOOR_ERROR], error)
+            error = max(error, 1e-10)
+            factor_next = min(MAX_FACTOR, SAFETY * error ** (PI_GAIN[0] * exponent)
+                              * sc[ERROR_PREVIOUS] ** (-PI_GAIN[1] * exponent))
+            # As in DOPRI5 (Hairer et al.): the previous error is floored, so that a
+            # tiny one does not shrink the next step; no growth right after a rejection.
+            factor_next = max(MIN_FACTOR, min(1.0, factor_next) if rejected else factor_next)
+            sc[ERROR_PREVIOUS] = max(error, PREVIOUS_ERROR_FLOOR)
+            break
+        sc[REJECTED] += 1
+        if sc[AGE] > 0:
+            # An old Jacobian may be what failed: renew it before shortening the step.
+            _update_jacobian(ctl, layout, blocks, buoy, inputs, work, s)
+            continue
+        if h <= max(MIN_STEP, 10.0 * abs(np.nextafter(t, np.inf) - t)):
+            return TOO_SMALL_STEP if finite else NOT_FINITE
+        h *= max(MIN_FACTOR, SAFETY * error ** exponent) if finite else MIN_FACTOR
+        if finite and ctl.min_step > 0.0:
+            h = max(h, ctl.min_step)
+        rejected = True
+    s.y_old[:] = y
+    s.f_old[:] = f
+    sc[T_OLD] = t
+    y[:] = y_new
+    sc[T] = t + h
+    assembly.evaluate(t + h, y, layout, blocks, buoy, inputs, f, work)
+    sc[NFEV] += 1
+    sc[AGE] += 1
+    sc[STEPS] += 1
+    # Keep the step (and with it the factorization) unless it should change by more
+    # than the hysteresis band.
+    sc[H] = h if 1.0 <= factor_next <= KEEP_STEP else h * factor_next
+    return REACHED
+
+
+@numba.njit(cache=True)
+def advance(t_target: float, max_steps: int, tab: Tableau, ctl: Controls,
+            layout: LineLayout, blocks: MassBlocks, buoy: BuoyData, inputs: Inputs,
+            work: Workspace, s: SolverState) -> int:
+    """
+    Step until the solver's time reaches ``t_target`` (s) or ``max_steps`` steps are taken.
+
+    Returns REACHED (then :func:`hermite` on the last step gives the state at
+    ``t_target``), STEP_LIMIT,
+    TOO_SMALL_STEP or NOT_FINITE.
+    """
+    taken = 0
+    while s.scalars[T] < t_target:
+        if taken >= max_steps:
+            return STEP_LIMIT
+        status = step(np.inf, tab, ctl, layout, blocks, buoy, inputs, work, s)
+        if status != REACHED:
+            return status
+        taken += 1
+    return REACHED
+
+
+@numba.njit(cache=True)
+def hermite(t: float, t_old: float, t_new: float, y_old: np.ndarray, f_old: np.ndarray,
+            y: np.ndarray, f: np.ndarray, out: np.ndarray) -> None:
+    """Write the cubic Hermite interpolant of a step (t_old, t_new) at ``t`` (s) into ``out``."""
+    h = t_new - t_old
+    x = (t - t_old) / h
+    h00 = 2.0 * x ** 3 - 3.0 * x ** 2 + 1.0
+    h10 = x ** 3 - 2.0 * x ** 2 + x
+    h01 = -2.0 * x ** 3 + 3.0 * x ** 2
+    h11 = x ** 3 - x ** 2
+    for i in range(out.size):
+        out[i] = h00 * y_old[i] + h10 * h * f_old[i] + h01 * y[i] + h11 * h * f[i]
+
+
+# --------------------------------------------------------------- Python side
+def initial_step(y: np.ndarray, f: np.ndarray, rtol: float, atol: float,
+                 max_step: float) -> float:
+    """Return a first step (s) from the scales of ``y`` and ``f`` (Hairer et al.'s rule)."""
+    scale = atol + np.abs(y) * rtol
+    d0 = np.sqrt(np.mean((y / scale) ** 2))
+    d1 = np.sqrt(np.mean((f / scale) ** 2))
+    h = 1e-6 if d0 < 1e-5 or d1 < 1e-5 else 0.01 * d0 / d1
+    h = max(h, 10.0 * MIN_STEP) if np.isfinite(h) else 10.0 * MIN_STEP
+    return float(min(h, max_step))
+
+
+def solver_state(model: MooringModel, tab: Tableau, t: float, y: np.ndarray,
+                 ctl: Controls) -> SolverState:
+    """Return a fresh :class:`SolverState` of ``model`` at (``t`` s, ``y``)."""
+    n = model.size
+    y = np.array(y, dtype=float)
+    f = model.rhs(t, y)
+    scalars = np.zeros(N_SCALARS)
+    scalars[T], scalars[T_OLD] = t, t
+    scalars[H] = initial_step(y, f, ctl.rtol, ctl.atol, ctl.max_step)
+    scalars[ERROR_PREVIOUS] = 1.0
+    scalars[NFEV] = 1
+    scalars[LU_H] = -1.0
+    return SolverState(scalars=scalars, y=y, f=f, y_old=y.copy(), f_old=f.copy(),
+                       y_new=np.zeros(n), error=np.zeros(n), point=np.zeros(n),
+                       rhs=np.zeros(n), stages=np.zeros((tab.m.size, n)),
+                       lin=jacobian.empty_linearization(model),
+                       fac=jacobian.empty_factorization(model),
+                       structure=jacobian.structure(model))
+
+
+class Rosenbrock(OdeSolver):
+    """
+    The compiled Rosenbrock-W integrator of a :class:`MooringModel` as a scipy OdeSolver.
+
+    ``fun`` must be ``model.rhs``; ``scheme`` is a key of :data:`METHODS`; ``rtol``,
+    ``atol``, ``max_step`` and ``first_step`` as in scipy, ``min_step`` (s) the floor of
+    the bounded-cost mode (0: none).  Counters ``nfev``, ``njev``, ``nlu``.
+    """
+
+    def __init__(self, fun, t0, y0, t_bound, model: MooringModel = None, scheme='ROS34PW2',
+                 rtol=1e-3, atol=1e-6, max_step=np.inf, first_step=None, min_step=0.0,
+                 vectorized=False, **extraneous):
+        super().__init__(fun, t0, y0, t_bound, vectorized)
+        self.model = model
+        self.tableau = METHODS[scheme]
+        self.controls = Controls(float(rtol), float(atol), float(max_step), float(min_step))
+        self.state = solver_state(model, self.tableau, t0, self.y, self.controls)
+        if first_step is not None:
+            self.state.scalars[H] = first_step
+        self.y = self.state.y
+        self.nfev, self.njev, self.nlu = 1, 0, 0
+
+    def _step_impl(self):
+        model, s = self.model, self.state
+        status = step(self.t_bound, self.tableau, self.controls, model.layout,
+                      model.mass_blocks, model.buoy, model.inputs, model.work, s)
+        self.nfev, self.njev, self.nlu = (int(s.scalars[NFEV]), int(s.scalars[NJEV]),
+                                          int(s.scalars[NLU]))
+        if status != REACHED:
+            return False, MESSAGES[status]
+        self.t = float(s.scalars[T])
+        self.y = s.y
+        return True, None
+
+    def _dense_output_impl(self):
+        s = self.state
+        return _Hermite(float(s.scalars[T_OLD]), float(s.scalars[T]), s.y_old.copy(),
+                        s.y.copy(), s.f_old.copy(), s.f.copy())
+
+
+class _Hermite(DenseOutput):
+    """Cubic Hermite interpolation on one step (for solve_ivp's t_eval)."""
 
     def __init__(self, t_old, t, y_old, y, f_old, f):
         super().__init__(t_old, t)
-        self.h = t - t_old
         self.y_old, self.y, self.f_old, self.f = y_old, y, f_old, f
 
     def _call_impl(self, t):
-        s = (np.asarray(t) - self.t_old) / self.h
-        h00 = 2 * s**3 - 3 * s**2 + 1
-        h10 = s**3 - 2 * s**2 + s
-        h01 = -2 * s**3 + 3 * s**2
-        h11 = s**3 - s**2
-        if np.ndim(s) == 0:
-            return (h00 * self.y_old + h10 * self.h * self.f_old + h01 * self.y
-                    + h11 * self.h * self.f)
-        return (np.outer(self.y_old, h00) + np.outer(self.f_old, h10 * self.h)
-                + np.outer(self.y, h01) + np.outer(self.f, h11 * self.h))
+        times = np.atleast_1d(np.asarray(t, dtype=float))
+        out = np.empty((self.y.size, times.size))
+        row = np.empty(self.y.size)
+        for i, time in enumerate(times):
+            hermite(time, self.t_old, self.t, self.y_old, self.f_old, self.y, self.f, row)
+            out[:, i] = row
+        return out[:, 0] if np.ndim(t) == 0 else out

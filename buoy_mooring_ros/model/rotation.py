@@ -12,46 +12,71 @@ Two sets of orientation coordinates are offered:
   which divide by ``cos theta_2`` and are singular at ``theta_2 = +-90 deg``.
 """
 
+import math
+
+import numba
 import numpy as np
 
 
+@numba.njit(cache=True)
 def matrix_from_quaternion(q: np.ndarray) -> np.ndarray:
     """Return C (3, 3) of a quaternion ``[x, y, z, w]``; ``q`` need not be normalised."""
-    x, y, z, w = q / np.sqrt(q @ q)
-    return np.array([
-        [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - z * w), 2.0 * (x * z + y * w)],
-        [2.0 * (x * y + z * w), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - x * w)],
-        [2.0 * (x * z - y * w), 2.0 * (y * z + x * w), 1.0 - 2.0 * (x * x + y * y)]])
+    norm = math.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
+    x, y, z, w = q[0] / norm, q[1] / norm, q[2] / norm, q[3] / norm
+    c = np.empty((3, 3))
+    c[0, 0] = 1.0 - 2.0 * (y * y + z * z)
+    c[0, 1] = 2.0 * (x * y - z * w)
+    c[0, 2] = 2.0 * (x * z + y * w)
+    c[1, 0] = 2.0 * (x * y + z * w)
+    c[1, 1] = 1.0 - 2.0 * (x * x + z * z)
+    c[1, 2] = 2.0 * (y * z - x * w)
+    c[2, 0] = 2.0 * (x * z - y * w)
+    c[2, 1] = 2.0 * (y * z + x * w)
+    c[2, 2] = 1.0 - 2.0 * (x * x + y * y)
+    return c
 
 
-def quaternion_rate(q: np.ndarray, omega_b: np.ndarray) -> np.ndarray:
-    """Return dq/dt (4,) for angular velocity ``omega_b`` (rad/s, buoy frame)."""
-    x, y, z, w = q
-    p, r, s = omega_b
-    return 0.5 * np.array([
-        w * p + y * s - z * r,
-        w * r + z * p - x * s,
-        w * s + x * r - y * p,
-        -x * p - y * r - z * s])
+@numba.njit(cache=True)
+def quaternion_rate(q: np.ndarray, omega_b: np.ndarray, out: np.ndarray) -> None:
+    """Write dq/dt (4,) into ``out`` for angular velocity ``omega_b`` (rad/s, buoy frame)."""
+    x, y, z, w = q[0], q[1], q[2], q[3]
+    p, r, s = omega_b[0], omega_b[1], omega_b[2]
+    out[0] = 0.5 * (w * p + y * s - z * r)
+    out[1] = 0.5 * (w * r + z * p - x * s)
+    out[2] = 0.5 * (w * s + x * r - y * p)
+    out[3] = 0.5 * (-x * p - y * r - z * s)
 
 
+@numba.njit(cache=True)
 def matrix_from_angles(theta: np.ndarray) -> np.ndarray:
     """Return C (3, 3) of the space-three 1-2-3 angles ``theta`` (rad), eq. (2.4)."""
-    s1, s2, s3 = np.sin(theta)
-    c1, c2, c3 = np.cos(theta)
-    return np.array([
-        [c2 * c3, s1 * s2 * c3 - s3 * c1, c1 * s2 * c3 + s3 * s1],
-        [c2 * s3, s1 * s2 * s3 + c3 * c1, c1 * s2 * s3 - c3 * s1],
-        [-s2, s1 * c2, c1 * c2]])
+    s1, s2, s3 = math.sin(theta[0]), math.sin(theta[1]), math.sin(theta[2])
+    c1, c2, c3 = math.cos(theta[0]), math.cos(theta[1]), math.cos(theta[2])
+    c = np.empty((3, 3))
+    c[0, 0], c[0, 1], c[0, 2] = c2 * c3, s1 * s2 * c3 - s3 * c1, c1 * s2 * c3 + s3 * s1
+    c[1, 0], c[1, 1], c[1, 2] = c2 * s3, s1 * s2 * s3 + c3 * c1, c1 * s2 * s3 - c3 * s1
+    c[2, 0], c[2, 1], c[2, 2] = -s2, s1 * c2, c1 * c2
+    return c
 
 
-def angle_rates(theta: np.ndarray, omega_b: np.ndarray) -> np.ndarray:
-    """Return d theta / dt (3,) of the 1-2-3 angles, eq. (3.1); singular at c2 = 0."""
-    s1, s2 = np.sin(theta[:2])
-    c1, c2 = np.cos(theta[:2])
-    u1, u2, u3 = omega_b
+@numba.njit(cache=True)
+def angle_rates(theta: np.ndarray, omega_b: np.ndarray, out: np.ndarray) -> None:
+    """Write d theta / dt (3,) of the 1-2-3 angles into ``out``, eq. (3.1); singular at c2 = 0."""
+    s1, s2 = math.sin(theta[0]), math.sin(theta[1])
+    c1, c2 = math.cos(theta[0]), math.cos(theta[1])
+    u1, u2, u3 = omega_b[0], omega_b[1], omega_b[2]
     lateral = (u2 * s1 + u3 * c1) / c2
-    return np.array([u1 + s2 * lateral, u2 * c1 - u3 * s1, lateral])
+    out[0] = u1 + s2 * lateral
+    out[1] = u2 * c1 - u3 * s1
+    out[2] = lateral
+
+
+@numba.njit(cache=True)
+def orientation_matrix(orientation: np.ndarray, angles: bool) -> np.ndarray:
+    """Return C (3, 3) of the orientation coordinates: 1-2-3 angles (3,) or a quaternion (4,)."""
+    if angles:
+        return matrix_from_angles(orientation)
+    return matrix_from_quaternion(orientation)
 
 
 def quaternion_from_matrix(c: np.ndarray) -> np.ndarray:

@@ -14,66 +14,64 @@ All arrays are in one frame (the buoy frame B in the equations of motion, the wo
 N in the static solver): the functions do not care which.
 """
 
+import math
+
+import numba
 import numpy as np
 
 from buoy_mooring_ros.model.layout import LineLayout
 
 
-def segment_geometry(points: np.ndarray) -> tuple:
+@numba.njit(cache=True)
+def segment_geometry(points: np.ndarray, length: np.ndarray, tangent: np.ndarray) -> None:
     """
-    Return segment vectors, lengths and unit tangents of all rows.
+    Write the lengths Z_4,k (2.15), m, and unit tangents t_k (2.16) of every row.
 
-    Parameters
-    ----------
-    points : ndarray, shape (P, 3)
-        Positions of all points (m).
-
-    Returns
-    -------
-    chord : ndarray, shape (P - 1, 3)
-        ``P_{k-1}P_k`` (Z_{1..3,k} of eq. (2.14)), m.
-    length : ndarray, shape (P - 1,)
-        Instantaneous lengths Z_4,k (2.15), m.
-    tangent : ndarray, shape (P - 1, 3)
-        Unit tangents t_k (2.16); zero for a segment of zero length.
-
+    ``points`` (P, 3), m; ``length`` (P - 1,) and ``tangent`` (P - 1, 3) are written;
+    a row of zero length gets a zero tangent.
     """
-    chord = points[1:] - points[:-1]
-    length = np.sqrt(np.einsum('ij,ij->i', chord, chord))
-    tangent = chord / np.where(length > 0.0, length, 1.0)[:, None]
-    return chord, length, tangent
+    for r in range(points.shape[0] - 1):
+        c0 = points[r + 1, 0] - points[r, 0]
+        c1 = points[r + 1, 1] - points[r, 1]
+        c2 = points[r + 1, 2] - points[r, 2]
+        size = math.sqrt(c0 * c0 + c1 * c1 + c2 * c2)
+        scale = size if size > 0.0 else 1.0
+        length[r] = size
+        tangent[r, 0], tangent[r, 1], tangent[r, 2] = c0 / scale, c1 / scale, c2 / scale
 
 
-def axial_forces(layout: LineLayout, length: np.ndarray, tangent: np.ndarray,
-                 velocities: np.ndarray) -> tuple:
+@numba.njit(cache=True)
+def axial_forces(layout: LineLayout, velocities: np.ndarray, length: np.ndarray,
+                 tangent: np.ndarray, tension: np.ndarray, on_start: np.ndarray) -> None:
     """
-    Return segment tensions, damping forces and the axial force on each segment's start.
+    Write the tension and the axial force of every row: eqs. (6.1)-(7.5).
 
     Parameters
     ----------
     layout : LineLayout
         Line properties (stiffness, unstretched length, damping per row).
-    length : ndarray, shape (P - 1,)
-        Segment lengths from :func:`segment_geometry`, m.
-    tangent : ndarray, shape (P - 1, 3)
-        Unit tangents from :func:`segment_geometry`.
     velocities : ndarray, shape (P, 3)
         Velocities of all points (xi of eq. (7.1)), m/s.
-
-    Returns
-    -------
+    length, tangent : ndarray, shapes (P - 1,) and (P - 1, 3)
+        From :func:`segment_geometry`, m.
     tension : ndarray, shape (P - 1,)
-        B_k = k_k Z_9,k (6.1), N; zero on slack segments and non-segment rows.
-    damping : ndarray, shape (P - 1,)
-        g_k of eq. (7.5), N; zero on slack segments.
+        Out: B_k = k_k Z_9,k (6.1), N; zero on slack segments and non-segment rows.
     on_start : ndarray, shape (P - 1, 3)
-        Force of segment S_k on P_{k-1}: ``(B_k - g_k) t_k``, N; the force on P_k is its
-        negative (eqs. (6.4)-(6.6), (7.4)).
+        Out: force of segment S_k on P_{k-1}, ``(B_k - g_k) t_k`` with the damping force
+        g_k of eq. (7.5) (zero while slack), N; the force on P_k is its negative
+        (eqs. (6.4)-(6.6), (7.4)).
 
     """
-    elongation = np.maximum(length - layout.length, 0.0)
-    tension = layout.stiffness * elongation
-    relative = velocities[1:] - velocities[:-1]
-    stretch_rate = np.einsum('ij,ij->i', relative, tangent)
-    damping = np.where(elongation > 0.0, -layout.damping * stretch_rate, 0.0)
-    return tension, damping, (tension - damping)[:, None] * tangent
+    for r in range(length.size):
+        t0, t1, t2 = tangent[r, 0], tangent[r, 1], tangent[r, 2]
+        elongation = max(length[r] - layout.length[r], 0.0)
+        pull = layout.stiffness[r] * elongation
+        tension[r] = pull
+        damping = 0.0
+        if elongation > 0.0:
+            rate = ((velocities[r + 1, 0] - velocities[r, 0]) * t0
+                    + (velocities[r + 1, 1] - velocities[r, 1]) * t1
+                    + (velocities[r + 1, 2] - velocities[r, 2]) * t2)
+            damping = -layout.damping[r] * rate
+        axial = pull - damping
+        on_start[r, 0], on_start[r, 1], on_start[r, 2] = axial * t0, axial * t1, axial * t2

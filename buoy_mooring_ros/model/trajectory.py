@@ -38,6 +38,7 @@ from dataclasses import dataclass
 import math
 from typing import Optional, Tuple
 
+import numba
 import numpy as np
 
 SAMPLE_PERIOD_RANGE = (0.02, 0.1)
@@ -73,23 +74,49 @@ class Trajectory:
 
     def __call__(self, t: float) -> Tuple[np.ndarray, np.ndarray]:
         """Return position (3,) m and velocity (3,) m/s at time ``t`` (s), world frame."""
-        times, velocities = self.times, self.velocities
-        if t <= times[0]:
-            return self.position + velocities[0] * (t - times[0]), velocities[0].copy()
-        k = int(np.searchsorted(times, t, side='right')) - 1
-        durations = np.diff(times[:k + 1])
-        position = self.position + (
-            0.5 * (velocities[:k] + velocities[1:k + 1]) * durations[:, None]).sum(0)
-        if k == len(times) - 1:
-            return position + velocities[k] * (t - times[k]), velocities[k].copy()
-        share = (t - times[k]) / (times[k + 1] - times[k])
-        velocity = velocities[k] + share * (velocities[k + 1] - velocities[k])
-        return position + 0.5 * (velocities[k] + velocity) * (t - times[k]), velocity
+        out = np.empty(6)
+        motion_at(self.position, self.times, self.velocities, self.times.size, float(t), out)
+        return out[:3], out[3:]
 
     @property
     def t_end(self) -> float:
         """Return the time (s) of the last knot; from then on the velocity is constant."""
         return float(self.times[-1])
+
+
+@numba.njit(cache=True)
+def motion_at(position: np.ndarray, times: np.ndarray, velocities: np.ndarray, knots: int,
+              t: float, out: np.ndarray) -> None:
+    """
+    Write position (m) and velocity (m/s) of a :class:`Trajectory` at ``t`` (s) into ``out`` (6,).
+
+    ``position`` (3,) at ``times[0]``; the first ``knots`` entries of ``times`` (K,) and
+    ``velocities`` (K, 3) are the knots (the rest is padding).  Piecewise-linear velocity,
+    its integral the position; constant velocity before the first and after the last knot.
+    """
+    for d in range(3):
+        out[d] = position[d]
+    if t <= times[0]:
+        for d in range(3):
+            out[d] += velocities[0, d] * (t - times[0])
+            out[3 + d] = velocities[0, d]
+        return
+    k = 0
+    while k + 1 < knots and times[k + 1] <= t:
+        duration = times[k + 1] - times[k]
+        for d in range(3):
+            out[d] += 0.5 * (velocities[k, d] + velocities[k + 1, d]) * duration
+        k += 1
+    if k == knots - 1:
+        for d in range(3):
+            out[d] += velocities[k, d] * (t - times[k])
+            out[3 + d] = velocities[k, d]
+        return
+    share = (t - times[k]) / (times[k + 1] - times[k])
+    for d in range(3):
+        velocity = velocities[k, d] + share * (velocities[k + 1, d] - velocities[k, d])
+        out[d] += 0.5 * (velocities[k, d] + velocity) * (t - times[k])
+        out[3 + d] = velocity
 
 
 def _clip(velocity: np.ndarray, speed: float) -> np.ndarray:

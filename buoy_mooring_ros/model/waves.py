@@ -53,7 +53,7 @@ K = 2k, Omega = 2 omega, Psi = 2 psi).  The terms are stacked into a table
 (:attr:`Sea.terms`) evaluated point by point and term by term; the depth ratios are
 computed from exponentials so that they stay finite for k h >> 1.
 
-Which theory applies (the rule of the ``waves`` topic in INTERFACE.md): with
+Which theory applies (the ``waves`` topic of docs/interface.md, "Subscribed topics"): with
 ``theory='stokes2'`` one component is a Stokes second-order wave and several components
 are superposed linear ones; ``theory='airy'`` makes every component linear.  Velocity and
 elevation of superposed components add; the acceleration does not, through its convective

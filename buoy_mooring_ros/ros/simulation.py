@@ -8,6 +8,14 @@ with :class:`~buoy_mooring_ros.model.waves.RampedField`), external wrench, end-p
 samples (:class:`~buoy_mooring_ros.model.trajectory.EndPointTracker`), reset and settle.
 Every input change restarts the stepper, so that no integrator step straddles it.  It is
 used from one thread only (the node's simulation thread).  Units SI, world frame.
+
+Real time: while the node paces against the wall clock (:meth:`Simulation.set_pacing`
+with a real-time factor r > 0), the integrator runs in its bounded-cost mode
+(:mod:`buoy_mooring_ros.model.rosenbrock`): its step floor is set after every tick from
+the measured wall time of a step c, as ``r c / integrator.realtime_budget`` (at least
+``integrator.min_step``, at most :data:`FLOOR_LIMIT`), so that integration takes that share
+of the wall clock however stiff the moment is; steps above the floor are the adaptive
+ones, with their accuracy.
 """
 
 from typing import Dict, Optional, Sequence, Tuple
@@ -21,6 +29,13 @@ from buoy_mooring_ros.model import integrate
 from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.model import trajectory
 from buoy_mooring_ros.model import waves
+
+
+FLOOR_LIMIT = 0.05
+"""s: the step floor of the bounded-cost mode is never set above this."""
+
+COST_SMOOTHING = 0.2
+"""Weight of the newest tick in the running mean of the wall time per step."""
 
 
 class StartupError(config.ConfigError):
@@ -58,6 +73,9 @@ class Simulation:
         self.failure: Optional[str] = None
         self._trackers: Dict[int, trajectory.EndPointTracker] = {}
         self._sea = (system.waves.components, system.current, system.waves.theory)
+        self.real_time_factor = 0.0
+        self.step_cost = 0.0
+        """Running mean of the wall time of one integrator step (s)."""
 
     @property
     def t(self) -> float:
@@ -70,6 +88,24 @@ class Simulation:
         return [self.line_names[i] for i in sorted(self._trackers)]
 
     # ------------------------------------------------------------- stepping
+    def set_pacing(self, real_time_factor: float) -> None:
+        """Pace at ``real_time_factor`` (> 0: against the wall clock, bounded cost; 0: not)."""
+        self.real_time_factor = float(real_time_factor)
+        self._set_floor()
+
+    @property
+    def min_step(self) -> float:
+        """Return the integrator's present step floor (s, 0 for none)."""
+        return self.stepper.min_step
+
+    def _set_floor(self) -> None:
+        settings = self.system.integrator
+        floor = settings.min_step
+        if self.real_time_factor > 0.0:
+            floor = max(floor, self.real_time_factor * self.step_cost
+                        / settings.realtime_budget)
+        self.stepper.set_min_step(min(floor, FLOOR_LIMIT))
+
     def _restart(self, y: Optional[np.ndarray] = None, t: Optional[float] = None) -> None:
         """
         Restart the stepper (after an input change or a jump of the state).
@@ -99,6 +135,7 @@ class Simulation:
             with np.errstate(all='ignore'):
                 y = self.stepper.advance_to(t)
                 snap = outputs.snapshot(self.model, t, y)
+            self._measure_cost()
             if not is_finite(snap):
                 raise RuntimeError(f'state is not finite at t = {t:.6g} s')
         except Exception as error:  # any failure of the model holds the simulation
@@ -108,6 +145,17 @@ class Simulation:
         if isinstance(fluid, waves.RampedField) and t >= fluid.t_end:
             self.model.set_fluid(fluid.new)   # same field from t_end on: no restart
         return snap
+
+    def _measure_cost(self) -> None:
+        """Update the running mean of the wall time per step and the step floor."""
+        steps = self.stepper.last_steps
+        if steps == 0:
+            return
+        cost = self.stepper.last_wall_time / steps
+        self.step_cost = (cost if self.step_cost == 0.0
+                          else (1.0 - COST_SMOOTHING) * self.step_cost + COST_SMOOTHING * cost)
+        if self.real_time_factor > 0.0:
+            self._set_floor()
 
     def snapshot(self) -> outputs.Snapshot:
         """Return the snapshot of the present state (raises RuntimeError if not finite)."""
@@ -160,8 +208,9 @@ class Simulation:
                 speed = self.model.config.lines[index].end_point_max_speed
                 tracker = trajectory.EndPointTracker(self.t, start, speed)
                 self._trackers[index] = tracker
-                self.model.set_end_point(index, motion=tracker)
-            used += tracker.update(self.t, position, stamp)
+            if tracker.update(self.t, position, stamp):
+                used += 1
+                self.model.set_end_point(index, motion=tracker)   # its new trajectory
         if used:
             self._restart()
         return used

@@ -1,5 +1,5 @@
 """
-The ROS 2 node ``buoy_mooring``: the mooring model in paced real time (INTERFACE.md).
+The ROS 2 node ``buoy_mooring``: the mooring model in paced real time (docs/interface.md).
 
 A thin layer over the model library: parameters come from the schema of
 :mod:`buoy_mooring_ros.model.config` (:mod:`buoy_mooring_ros.ros.parameters`), the run
@@ -104,6 +104,7 @@ class Counters:
 
     ticks: int = 0
     steps: int = 0
+    floor_steps: int = 0
     overruns: int = 0
     rejected: int = 0
     integration: float = 0.0
@@ -131,7 +132,12 @@ class MooringNode(Node):
             self._flat.update(parameters.given(self._parameter_overrides))
             system = config.from_params(self._flat)
             parameters.declare(self, self._flat, [line.name for line in system.lines])
+            self.get_logger().info('preparing the compiled model (numba compiles it on the '
+                                   'first start after an install and caches it)')
+            ready = time.monotonic()
             self.sim = Simulation(system)
+            self.get_logger().info(f'model ready in {time.monotonic() - ready:.1f} s')
+            self.sim.set_pacing(system.runtime.real_time_factor)
         except config.ConfigError:
             self.destroy_node()
             raise
@@ -222,6 +228,7 @@ class MooringNode(Node):
             if 'real_time_factor' in names:
                 self._pacer.set_real_time_factor(system.runtime.real_time_factor,
                                                  time.monotonic(), self.sim.t)
+                self.sim.set_pacing(system.runtime.real_time_factor)
             self.sim.apply_runtime(system, names)
         self._submit(apply)
 
@@ -429,6 +436,8 @@ class MooringNode(Node):
         counters = self._counters
         counters.ticks += 1
         counters.steps += self.sim.stepper.last_steps
+        counters.floor_steps = self.sim.stepper.floor_steps
+        self._floor_error = max(self._floor_error, self.sim.stepper.last_floor_error)
         counters.integration += integrated - start
         counters.publishing += now - integrated
         counters.overruns += self._pacer.finished(now)
@@ -453,15 +462,16 @@ class MooringNode(Node):
     def _publish(self, snap) -> None:
         """Publish one consistent state: every state topic with one stamp."""
         header = self._header(snap.t)
-        self._pose_pub.publish(messages.pose_stamped(snap, header))
-        self._odom_pub.publish(messages.odometry(snap, header, self.buoy_frame))
-        self._wrench_pub.publish(messages.wrench(snap.mooring_force, snap.mooring_moment,
-                                                 header))
+        self._pose_pub.publish(messages.serialized_pose_stamped(snap, header))
+        self._odom_pub.publish(messages.serialized_odometry(snap, header, self.buoy_frame))
+        self._wrench_pub.publish(messages.serialized_wrench(
+            snap.mooring_force, snap.mooring_moment, header))
         for (nodes, tensions, fairlead), line in zip(self._line_pubs, snap.lines.values()):
-            nodes.publish(messages.node_poses(line.nodes, header))
-            tensions.publish(messages.tensions(line.tensions))
-            fairlead.publish(messages.wrench(line.fairlead_force, np.zeros(3), header))
-        self._markers_pub.publish(messages.state_markers(
+            nodes.publish(messages.serialized_node_poses(line.nodes, header))
+            tensions.publish(messages.serialized_tensions(line.tensions))
+            fairlead.publish(messages.serialized_wrench(line.fairlead_force, np.zeros(3),
+                                                        header))
+        self._markers_pub.publish(messages.serialized_state_markers(
             snap, header, self.sim.system.buoy.radius, self._tension_reference,
             self.sim.moved_lines))
         if self._clock_pub is not None:
@@ -496,6 +506,7 @@ class MooringNode(Node):
         self._next_diagnostics = now
         self._next_status = now + STATUS_PERIOD
         self._measured_rtf = 0.0
+        self._floor_error = 0.0
 
     def _report(self, now: float) -> None:
         if now >= self._next_diagnostics:
@@ -530,6 +541,11 @@ class MooringNode(Node):
             text = f'falling behind real time ({overruns} step overruns in {elapsed:.1f} s)'
         elif rejected:
             level, text = DiagnosticStatus.WARN, f'{rejected} input messages rejected'
+        elif window.floor_steps:
+            level = DiagnosticStatus.WARN
+            text = (f'accuracy bounded to keep real time: {window.floor_steps} steps at the '
+                    f'{1e3 * self.sim.min_step:.3g} ms floor, error estimate up to '
+                    f'{self._floor_error:.3g} x the tolerance')
         else:
             level, text = DiagnosticStatus.OK, 'running'
         values = {
@@ -542,6 +558,11 @@ class MooringNode(Node):
             'integration wall time per tick (ms)': f'{1e3 * window.integration / ticks:.3g}',
             'publishing wall time per tick (ms)': f'{1e3 * window.publishing / ticks:.3g}',
             'integrator steps': str(self.sim.stepper.n_steps),
+            'integrator step floor (ms)': f'{1e3 * self.sim.min_step:.3g}',
+            'integrator wall time per step (us)': f'{1e6 * self.sim.step_cost:.3g}',
+            'steps at the floor': str(self.sim.stepper.floor_steps),
+            'steps at the floor in window': str(window.floor_steps),
+            'largest error at the floor in window (x tolerance)': f'{self._floor_error:.3g}',
             'rhs evaluations': str(self.sim.stepper.nfev),
             'slack segments': str(snap.slack_segments if snap else 0),
             'rejected inputs': str(self._rejected),
@@ -550,6 +571,7 @@ class MooringNode(Node):
         self._diagnostics_pub.publish(messages.diagnostics(
             self._header(), f'{self.get_fully_qualified_name()}: simulation', level, text,
             values))
+        self._floor_error = 0.0
 
 
 def _one_line(error: Exception) -> str:

@@ -1,14 +1,21 @@
 """
-Messages of the node's contract (INTERFACE.md): state out, inputs in, with their checks.
+Messages of the node's contract (docs/interface.md, "Published topics", "Subscribed topics").
 
 Outgoing: one :class:`~buoy_mooring_ros.model.outputs.Snapshot` becomes the state topics
-(all with one header), the RViz markers and the diagnostics.  Incoming: each input message
-is checked (shape, finiteness, frame, ranges) and turned into plain arrays, or rejected
-with :class:`InputError` naming what is wrong.  Units SI; world frame unless said.
+(all with one header), the RViz markers and the diagnostics; the serialized_* functions
+return the state topics of a tick already serialized, the cheap form for the node's tick
+(see "outgoing, serialized" below).  Incoming: each input message is checked (shape,
+finiteness, frame, ranges) and turned into plain arrays, or rejected with
+:class:`InputError` naming what is wrong.  Units SI; world frame unless said.
 """
 
 import array
-from typing import Dict, Iterable, Optional, Sequence
+from dataclasses import dataclass
+import functools
+import struct
+from types import SimpleNamespace
+from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, Tuple, Union
+import warnings
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
@@ -23,6 +30,8 @@ from geometry_msgs.msg import Vector3
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 import numpy as np
+from rclpy.serialization import deserialize_message
+from rclpy.serialization import serialize_message
 from std_msgs.msg import ColorRGBA
 from std_msgs.msg import Float64MultiArray
 from std_msgs.msg import Header
@@ -118,12 +127,36 @@ def tensions(values: np.ndarray) -> Float64MultiArray:
     return message
 
 
+def tension_rgba(tensions: np.ndarray, reference: float) -> np.ndarray:
+    """Return RGBA (k, 4) of ``tensions`` (k,) N: grey if slack, blue to red to ``reference``."""
+    tensions = np.asarray(tensions, dtype=float)
+    share = np.minimum(np.maximum(tensions / reference, 0.0), 1.0)
+    rgba = np.empty((share.size, 4))
+    rgba[:, 0] = share
+    rgba[:, 1] = 0.2
+    rgba[:, 2] = 1.0 - share
+    rgba[:, 3] = 1.0
+    rgba[tensions <= 0.0] = SLACK_COLOR
+    return rgba
+
+
 def tension_colors(tensions: np.ndarray, reference: float) -> list:
     """Return ColorRGBA of ``tensions`` (N): grey when slack, blue to red up to ``reference``."""
-    share = np.clip(np.asarray(tensions, dtype=float) / reference, 0.0, 1.0)
-    rgba = np.stack([share, np.full_like(share, 0.2), 1.0 - share, np.ones_like(share)], 1)
-    rgba[np.asarray(tensions) <= 0.0] = SLACK_COLOR
-    return [ColorRGBA(r=r, g=g, b=b, a=a) for r, g, b, a in rgba.tolist()]
+    return [ColorRGBA(r=r, g=g, b=b, a=a)
+            for r, g, b, a in tension_rgba(tensions, reference).tolist()]
+
+
+def vertex_tensions(tensions: np.ndarray) -> np.ndarray:
+    """
+    Return the tensions (N) at a line's n + 2 vertices from those of its n + 1 segments.
+
+    Inner vertices average the two segments meeting there; the ends take their segment's.
+    """
+    t = np.asarray(tensions, dtype=float)
+    vertex = np.empty(t.size + 1)
+    vertex[0], vertex[-1] = t[0], t[-1]
+    vertex[1:-1] = 0.5 * (t[:-1] + t[1:])
+    return vertex
 
 
 def _marker(header: Header, namespace: str, index: int, kind: int) -> Marker:
@@ -150,9 +183,7 @@ def state_markers(snap: Snapshot, header: Header, buoy_radius: float,
         strip = _marker(header, f'lines/{name}', 0, Marker.LINE_STRIP)
         strip.scale.x = LINE_WIDTH
         strip.points = [Point(x=x, y=y, z=z) for x, y, z in line.nodes.tolist()]
-        t = np.asarray(line.tensions)
-        vertex = np.concatenate([[t[0]], 0.5 * (t[:-1] + t[1:]), [t[-1]]])
-        strip.colors = tension_colors(vertex, tension_reference)
+        strip.colors = tension_colors(vertex_tensions(line.tensions), tension_reference)
         strip.color = _color((1.0, 1.0, 1.0, 1.0))
         markers.append(strip)
         if name in moved:
@@ -203,6 +234,341 @@ def diagnostics(header: Header, name: str, level: int, message: str,
     status = DiagnosticStatus(level=level, name=name, message=message, hardware_id=name,
                               values=[KeyValue(key=k, value=v) for k, v in values.items()])
     return DiagnosticArray(header=header, status=[status])
+
+
+# ------------------------------------------------------- outgoing, serialized
+# The state topics of a tick go out as their serialized bytes (Publisher.publish sends
+# bytes as they are, without converting a message object field by field): a template,
+# the middleware's serialization of what the builders above return for placeholder
+# values, is copied and the numbers that change from tick to tick (stamps, positions,
+# velocities, forces, tensions, colours) are written into the copy with numpy, at byte
+# offsets found once per layout (frames, line sizes, moved lines, buoy radius) and
+# cached.  Each offset is found in a serialization with distinct values in that field
+# alone, and the filled template must deserialize to the message object with the same
+# values (:func:`locate`), so subscribers receive what the builders above return for the
+# same arguments (test/test_messages.py).  When a layout cannot be mapped so
+# (:class:`LayoutError`), the serialized_* functions return that message object instead.
+
+SENTINEL_STAMP = (1_234_567_891, 987_654_321)
+"""(sec, nanosec) of the placeholder stamp whose bytes mark the headers in a template."""
+
+TEMPLATE_CACHE = 64
+"""Templates kept per kind of message (least recently used ones are dropped)."""
+
+POSE_FIELDS = ('position.x', 'position.y', 'position.z',
+               'orientation.x', 'orientation.y', 'orientation.z', 'orientation.w')
+TWIST_FIELDS = ('linear.x', 'linear.y', 'linear.z', 'angular.x', 'angular.y', 'angular.z')
+WRENCH_FIELDS = ('force.x', 'force.y', 'force.z', 'torque.x', 'torque.y', 'torque.z')
+POINT_FIELDS = ('x', 'y', 'z')
+COLOR_FIELDS = ('r', 'g', 'b', 'a')
+IDENTITY = (0.0, 0.0, 0.0, 1.0)
+"""Quaternion [x, y, z, w] of the poses in ``lines/<line>/nodes``."""
+
+_STAMP = struct.Struct('=iI')
+_F8 = np.dtype(np.float64)
+_F4 = np.dtype(np.float32)
+
+Outgoing = Union[bytes, PoseStamped, Odometry, WrenchStamped, PoseArray,
+                 Float64MultiArray, MarkerArray]
+"""What the serialized_* functions return, all accepted by ``Publisher.publish``."""
+
+
+class LayoutError(RuntimeError):
+    """A field was not found, exactly once, in the serialization of a message."""
+
+
+@dataclass(frozen=True)
+class Block:
+    """Numbers of a template: an array of ``shape`` and ``dtype`` at byte ``offset``."""
+
+    offset: int
+    shape: Tuple[int, ...]
+    dtype: np.dtype
+
+
+@dataclass(frozen=True)
+class Template:
+    """
+    The serialization of one message layout and where its changing numbers lie.
+
+    ``stamps`` are the byte offsets of the headers' stamps (int32 sec, uint32 nanosec),
+    ``blocks`` those of the arrays that :meth:`fill` takes, in its order.
+    """
+
+    base: bytes
+    stamps: Tuple[int, ...]
+    blocks: Tuple[Block, ...]
+
+    def fill(self, header: Optional[Header], *values: np.ndarray) -> bytes:
+        """Return the message with ``header``'s stamp and ``values``, one array per block."""
+        if len(values) != len(self.blocks):
+            raise ValueError(f'{len(self.blocks)} arrays expected, got {len(values)}')
+        buffer = bytearray(self.base)
+        if self.stamps:
+            when = header.stamp
+            stamp = _STAMP.pack(when.sec, when.nanosec)
+            for offset in self.stamps:
+                buffer[offset:offset + _STAMP.size] = stamp
+        for block, value in zip(self.blocks, values):
+            data = np.asarray(value, dtype=block.dtype)
+            if data.shape != block.shape:
+                raise ValueError(f'array of shape {block.shape} expected, got {data.shape}')
+            buffer[block.offset:block.offset + data.nbytes] = data.tobytes()
+        return bytes(buffer)
+
+
+BlockSpec = Tuple[Callable[[Any, np.ndarray], None], Tuple[int, ...], np.dtype]
+"""(put, shape, dtype): ``put(message, values)`` writes such an array into the object."""
+
+
+def _put(item: Any, paths: Sequence[str], values: Sequence[float]) -> None:
+    """Set the dotted attributes ``paths`` ('position.x', ...) of ``item`` to ``values``."""
+    for path, value in zip(paths, values):
+        *parents, name = path.split('.')
+        target = item
+        for parent in parents:
+            target = getattr(target, parent)
+        setattr(target, name, value)
+
+
+def _rows(paths: Sequence[str], items: Callable[[Any], Sequence[Any]]) -> Callable:
+    """Return ``put(message, values)``: row i of values into ``paths`` of ``items(message)[i]``."""
+    def put(message: Any, values: np.ndarray) -> None:
+        rows = np.reshape(values, (-1, len(paths))).tolist()
+        for item, row in zip(items(message), rows):
+            _put(item, paths, row)
+    return put
+
+
+def _find(data: bytes, pattern: bytes) -> List[int]:
+    """Return every byte offset of ``pattern`` in ``data``."""
+    found, offset = [], data.find(pattern)
+    while offset >= 0:
+        found.append(offset)
+        offset = data.find(pattern, offset + 1)
+    return found
+
+
+def same_message(serialized: bytes, message: Any) -> bool:
+    """
+    Return whether ``serialized`` holds ``message``, field by field as sent.
+
+    Both are compared deserialized (float32 fields rounded as on the wire); padding
+    bytes, which a serialization does not always write, do not count.
+    """
+    kind = type(message)
+    return (deserialize_message(serialized, kind)
+            == deserialize_message(serialize_message(message), kind))
+
+
+def _sentinel(shape: Tuple[int, ...], dtype: np.dtype) -> np.ndarray:
+    """Return distinct values of ``shape``, exact in ``dtype``, that no placeholder has."""
+    return -(1000.5 + np.arange(int(np.prod(shape)), dtype=dtype)).reshape(shape)
+
+
+def locate(make: Callable[[Header], Any], frame_id: str, headers: int,
+           blocks: Sequence[BlockSpec]) -> Template:
+    """
+    Return the :class:`Template` of the messages that ``make(header)`` builds.
+
+    ``make`` builds the message object with placeholder values and ``header`` (frame
+    ``frame_id``) in each of its ``headers`` headers; each block is found in the
+    serialization of a new object with :func:`_sentinel` values put in that block only.
+    Raises :class:`LayoutError` unless every stamp and block is found exactly once, with
+    the length unchanged, and the template filled with another stamp and the sentinels
+    deserializes to the object with them.  (Padding bytes of a serialization are not
+    always written, so bytes are compared only where the fields lie.)
+    """
+    header = Header(stamp=Time(sec=SENTINEL_STAMP[0], nanosec=SENTINEL_STAMP[1]),
+                    frame_id=frame_id)
+    base = serialize_message(make(header))
+    stamps = _find(base, _STAMP.pack(*SENTINEL_STAMP))
+    if len(stamps) != headers:
+        raise LayoutError(f'{len(stamps)} stamps found in the serialization, '
+                          f'{headers} expected')
+    located, sentinels = [], []
+    for put, shape, dtype in blocks:
+        message = make(header)
+        sentinels.append(_sentinel(shape, dtype))
+        put(message, sentinels[-1])
+        marked = serialize_message(message)
+        found = _find(marked, sentinels[-1].tobytes())
+        if len(found) != 1 or len(marked) != len(base):
+            raise LayoutError(f'a block of shape {shape} found {len(found)} times')
+        located.append(Block(found[0], tuple(shape), dtype))
+    template = Template(base, tuple(stamps), tuple(located))
+    check_header = Header(stamp=Time(sec=1, nanosec=2), frame_id=frame_id)
+    expected = make(check_header)
+    for (put, _, _), values in zip(blocks, sentinels):
+        put(expected, values)
+    if not same_message(template.fill(check_header, *sentinels), expected):
+        raise LayoutError('the filled template is not the message with those values')
+    return template
+
+
+def _template(make: Callable[[Header], Any], frame_id: str, headers: int,
+              blocks: Sequence[BlockSpec]) -> Optional[Template]:
+    """Return :func:`locate`'s Template, or None (with a warning) on a LayoutError."""
+    try:
+        return locate(make, frame_id, headers, blocks)
+    except LayoutError as error:
+        warnings.warn(f'publishing message objects, the serialization could not be mapped: '
+                      f'{error}', RuntimeWarning)
+        return None
+
+
+def _placeholder(lines: Sequence[Tuple[str, int]] = ()) -> Any:
+    """Return a stand-in Snapshot at rest: buoy at the origin, lines of (name, k nodes)."""
+    zero = np.zeros(3)
+    return SimpleNamespace(
+        position=zero, orientation=np.array(IDENTITY), velocity_body=zero,
+        angular_velocity_body=zero,
+        lines={name: SimpleNamespace(nodes=np.zeros((k, 3)), tensions=np.zeros(k - 1))
+               for name, k in lines})
+
+
+@functools.lru_cache(maxsize=TEMPLATE_CACHE)
+def pose_stamped_template(frame_id: str) -> Optional[Template]:
+    """Return the template of ``buoy/pose``: one block, the pose (7,)."""
+    return _template(lambda header: pose_stamped(_placeholder(), header), frame_id, 1,
+                     [(_rows(POSE_FIELDS, lambda m: [m.pose]), (7,), _F8)])
+
+
+@functools.lru_cache(maxsize=TEMPLATE_CACHE)
+def odometry_template(frame_id: str, buoy_frame: str) -> Optional[Template]:
+    """Return the template of ``buoy/odom``: blocks pose (7,) and twist (6,)."""
+    return _template(lambda header: odometry(_placeholder(), header, buoy_frame), frame_id, 1,
+                     [(_rows(POSE_FIELDS, lambda m: [m.pose.pose]), (7,), _F8),
+                      (_rows(TWIST_FIELDS, lambda m: [m.twist.twist]), (6,), _F8)])
+
+
+@functools.lru_cache(maxsize=TEMPLATE_CACHE)
+def wrench_template(frame_id: str) -> Optional[Template]:
+    """Return the template of a WrenchStamped: one block, force and torque (6,)."""
+    return _template(lambda header: wrench(np.zeros(3), np.zeros(3), header), frame_id, 1,
+                     [(_rows(WRENCH_FIELDS, lambda m: [m.wrench]), (6,), _F8)])
+
+
+@functools.lru_cache(maxsize=TEMPLATE_CACHE)
+def node_poses_template(frame_id: str, count: int) -> Optional[Template]:
+    """Return the template of ``lines/<line>/nodes`` of ``count`` nodes: poses (count, 7)."""
+    return _template(lambda header: node_poses(np.zeros((count, 3)), header), frame_id, 1,
+                     [(_rows(POSE_FIELDS, lambda m: m.poses), (count, 7), _F8)])
+
+
+def _put_data(message: Float64MultiArray, values: np.ndarray) -> None:
+    """Set ``message.data`` to ``values`` (n,)."""
+    message.data = array.array('d', values)
+
+
+@functools.lru_cache(maxsize=TEMPLATE_CACHE)
+def tensions_template(count: int) -> Optional[Template]:
+    """Return the template of ``lines/<line>/tensions`` of ``count`` segments: data (count,)."""
+    return _template(lambda header: tensions(np.zeros(count)), '', 0,
+                     [(_put_data, (count,), _F8)])
+
+
+def _marker_blocks(lines: Sequence[Tuple[str, int]], moved: Sequence[bool]) -> List[BlockSpec]:
+    """Return the blocks of :func:`state_markers`' MarkerArray, in its order of markers."""
+    def marker(index: int) -> Callable[[Any], Any]:
+        return lambda m: m.markers[index]
+    blocks = [(_rows(POSE_FIELDS, lambda m: [m.markers[0].pose]), (7,), _F8)]
+    index = 1
+    for (_, count), is_moved in zip(lines, moved):
+        strip = marker(index)
+        blocks.append((_rows(POINT_FIELDS, lambda m, s=strip: s(m).points), (count, 3), _F8))
+        blocks.append((_rows(COLOR_FIELDS, lambda m, s=strip: s(m).colors), (count, 4), _F4))
+        index += 1
+        if is_moved:
+            point = marker(index)
+            blocks.append((_rows(POINT_FIELDS, lambda m, p=point: [p(m).pose.position]),
+                           (3,), _F8))
+            index += 1
+    return blocks
+
+
+@functools.lru_cache(maxsize=TEMPLATE_CACHE)
+def state_markers_template(frame_id: str, buoy_radius: float, lines: Tuple[Tuple[str, int], ...],
+                           moved: Tuple[bool, ...]) -> Optional[Template]:
+    """
+    Return the template of :func:`state_markers` for lines of (name, k nodes).
+
+    ``moved`` flags the lines with an end-point marker.  Blocks: buoy pose (7,), then per
+    line its points (k, 3), vertex colours (k, 4) float32 and, if moved, its end (3,).
+    """
+    names = [name for (name, _), is_moved in zip(lines, moved) if is_moved]
+
+    def make(header: Header) -> MarkerArray:
+        return state_markers(_placeholder(lines), header, buoy_radius, 1.0, names)
+    return _template(make, frame_id, 1 + len(lines) + len(names), _marker_blocks(lines, moved))
+
+
+def _pose_values(snap: Snapshot) -> np.ndarray:
+    """Return the buoy pose (7,): position of G (m), quaternion [x, y, z, w] of B in N."""
+    return np.concatenate((snap.position, snap.orientation))
+
+
+def serialized_pose_stamped(snap: Snapshot, header: Header) -> Outgoing:
+    """Return :func:`pose_stamped`, serialized."""
+    template = pose_stamped_template(header.frame_id)
+    if template is None:
+        return pose_stamped(snap, header)
+    return template.fill(header, _pose_values(snap))
+
+
+def serialized_odometry(snap: Snapshot, header: Header, buoy_frame: str) -> Outgoing:
+    """Return :func:`odometry`, serialized."""
+    template = odometry_template(header.frame_id, buoy_frame)
+    if template is None:
+        return odometry(snap, header, buoy_frame)
+    return template.fill(header, _pose_values(snap),
+                         np.concatenate((snap.velocity_body, snap.angular_velocity_body)))
+
+
+def serialized_wrench(force: Sequence[float], moment: Sequence[float],
+                      header: Header) -> Outgoing:
+    """Return :func:`wrench`, serialized: ``force`` (N) and ``moment`` (N m)."""
+    template = wrench_template(header.frame_id)
+    if template is None:
+        return wrench(force, moment, header)
+    return template.fill(header, np.concatenate((force, moment)))
+
+
+def serialized_node_poses(nodes: np.ndarray, header: Header) -> Outgoing:
+    """Return :func:`node_poses`, serialized: ``nodes`` (n + 2, 3) m."""
+    template = node_poses_template(header.frame_id, len(nodes))
+    if template is None:
+        return node_poses(nodes, header)
+    poses = np.empty((len(nodes), 7))
+    poses[:, :3] = nodes
+    poses[:, 3:] = IDENTITY
+    return template.fill(header, poses)
+
+
+def serialized_tensions(values: np.ndarray) -> Outgoing:
+    """Return :func:`tensions`, serialized: ``values`` (n + 1,) N."""
+    template = tensions_template(len(values))
+    if template is None:
+        return tensions(values)
+    return template.fill(None, values)
+
+
+def serialized_state_markers(snap: Snapshot, header: Header, buoy_radius: float,
+                             tension_reference: float, moved: Iterable[str]) -> Outgoing:
+    """Return :func:`state_markers`, serialized."""
+    moved = set(moved)
+    lines = tuple((name, len(line.nodes)) for name, line in snap.lines.items())
+    flags = tuple(name in moved for name in snap.lines)
+    template = state_markers_template(header.frame_id, float(buoy_radius), lines, flags)
+    if template is None:
+        return state_markers(snap, header, buoy_radius, tension_reference, moved)
+    values = [_pose_values(snap)]
+    for line, is_moved in zip(snap.lines.values(), flags):
+        values.append(line.nodes)
+        values.append(tension_rgba(vertex_tensions(line.tensions), tension_reference))
+        if is_moved:
+            values.append(line.nodes[-1])
+    return template.fill(header, *values)
 
 
 # ------------------------------------------------------------------ incoming

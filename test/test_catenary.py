@@ -47,7 +47,8 @@ def test_table_10_1_is_reproduced_by_the_buoyant_line_in_sea_water():
     The §10.1 analytic tensions come from w = (50 kg/m - ρ_f π d²/4) g, ρ_f = 1025.
 
     That is w = 480.83 N/m (the line's weight in air less the buoyancy of its own
-    volume) and V = |(ρ_0 - ρ_f) V_0 g| = 9245.71 N with M_0 = ρ_0 V_0 (NOTES.md).
+    volume) and V = |(ρ_0 - ρ_f) V_0 g| = 9245.71 N with M_0 = ρ_0 V_0 (docs/model.md,
+    "Printed errors").
     Computed: 3428.19, 3975.18, 4527.41, 5083.18, 5641.43, 6201.50, 6762.93, 7325.41,
     7888.72, 8452.70, 9017.20 N against the printed 3428.2 ... 9017.2 N: all within
     0.030 N. Tolerance 0.05 N: the table prints 0.1 N, so a value that rounds to the

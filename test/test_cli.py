@@ -1,7 +1,7 @@
 """
 The offline command ``buoy-mooring-sim``, run as a subprocess on the paper's cases.
 
-What a user relies on (INTERFACE.md, "Offline command" and "Bad input"): the JSON snapshot
+What a user relies on (docs/interface.md, "The offline command"): the JSON snapshot
 and CSV layout (names, order, world frame, SI), the §10.1 equilibrium against Irvine's
 elastic catenary, the PNG figure, the one-line messages with exit status 2, ``compare``,
 and a run interrupted with SIGINT that still writes what it computed.  The runs are kept

@@ -80,15 +80,16 @@ def test_unparsable_file_exits_nonzero_with_one_message(tmp_path):
     assert len(output.splitlines()) == 1 and 'Traceback' not in output, output
 
 
-def test_the_readme_parameter_table_is_the_schema():
-    """The README's table is what ``markdown_table()`` makes of the schema, row by row."""
+def test_the_interface_parameter_table_is_the_schema():
+    """docs/interface.md's table is what ``markdown_table()`` makes of the schema, row by row."""
     from buoy_mooring_ros.ros.parameters import markdown_table
 
-    readme = (REPO / 'README.md').read_text()
+    document = (REPO / 'docs' / 'interface.md').read_text()
     begin, end = '<!-- parameter table: begin -->\n', '<!-- parameter table: end -->'
-    table = readme[readme.index(begin) + len(begin):readme.index(end)].strip()
+    table = document[document.index(begin) + len(begin):document.index(end)].strip()
     assert table.splitlines() == markdown_table().strip().splitlines(), (
-        'README parameter table is out of date: regenerate it with markdown_table()')
+        'docs/interface.md parameter table is out of date: regenerate it with '
+        'markdown_table()')
 
 
 # ------------------------------------------------------------------ one running node

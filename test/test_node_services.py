@@ -5,6 +5,7 @@ The services share one node: §10.1 from the paper's start (the buoy rises from 
 the line stretches), four masses, as fast as possible, with ``/clock``.
 """
 import re
+import time
 
 from conftest import ros_context
 from conftest import running_node
@@ -77,6 +78,7 @@ def test_pause_stops_simulated_time_and_resume_goes_on(node):
 
 
 def test_reset_goes_back_to_the_initial_state_and_time_goes_on(node):
+    from std_srvs.srv import SetBool
     from std_srvs.srv import Trigger
     from visualization_msgs.msg import Marker
 
@@ -84,10 +86,16 @@ def test_reset_goes_back_to_the_initial_state_and_time_goes_on(node):
     start = latest_stamp(recorder)
     recorder.wait(lambda: position(recorder.messages['/buoy/pose'][-1])[2] > 14.0, WAIT,
                   process, 'the buoy rising above 14 m')
+    # Paused, so that the state published at the reset is not pushed out of the
+    # subscriber's queue (depth 10) by the states that follow at real_time_factor 0.
+    assert service(node, SetBool, 'pause', SetBool.Request(data=True)).success
+    time.sleep(0.5)
     before = len(recorder.messages['/buoy/pose'])
     response = service(node, Trigger, 'reset', Trigger.Request())
     assert response.success, response.message
-    recorder.wait_count('/buoy/pose', 2, WAIT, process)
+    recorder.wait_count('/buoy/pose', 1, WAIT, process)
+    assert service(node, SetBool, 'pause', SetBool.Request(data=False)).success
+    recorder.wait_count('/buoy/pose', 1, WAIT, process)
     after = recorder.messages['/buoy/pose'][before:]
     # The state at the reset is published at once: the buoy back at 13 m, at rest.
     initial = [k for k, m in enumerate(after)

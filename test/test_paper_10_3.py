@@ -9,7 +9,7 @@ starts in still-water static equilibrium with the waves on at t = 0, and the bea
 read as what that start makes of a linear heave oscillator driven above its resonance:
 
 * static tension: the net buoyancy B = (rho_f V_0 - M_0) g = 1965.2 N; Fig. 7's
-  "normalised" tension is T / B (shared/paper/NOTES.md);
+  "normalised" tension is T / B (docs/model.md, "Where the paper is ambiguous");
 * natural heave period T_n = 2 pi sqrt(M / k) = 6.307 s with k = EA / L_0 (the segment
   springs in series) and M = M_0 + A_33 + the line's share; the wave period T = 5 s;
 * the forced heave follows the vertical fluid acceleration at G; started at rest, the
@@ -96,7 +96,7 @@ def forced_amplitude(model: MooringModel, snap: outputs.Snapshot, heave: dict) -
     wave_number = waves.wave_number(period, depth, cfg.water.gravity)
     acceleration = (0.5 * height * omega**2 * math.sinh(wave_number * snap.position[2])
                     / math.sinh(wave_number * depth))
-    force = model.buoy_fluid_inertia[2] * acceleration
+    force = model.buoy.fluid_inertia[2] * acceleration
     heave_amplitude = force / abs(heave['k'] - heave['mass'] * omega**2)
     return heave['k'] * heave_amplitude / net_buoyancy(model)
 

@@ -1,7 +1,7 @@
 """
 Time series of snapshots: flat column names, the CSV and JSON files of a run.
 
-A snapshot is the JSON object of INTERFACE.md ("Offline command"), world frame, SI::
+A snapshot is the JSON object of docs/interface.md ("The offline command"), world frame, SI::
 
     {"t": s, "buoy": {"position": [x, y, z], "orientation": [x, y, z, w],
                       "velocity": [..], "angular_velocity": [..]},

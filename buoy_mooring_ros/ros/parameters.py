@@ -186,7 +186,7 @@ def _default_text(spec: config.ParameterSpec) -> str:
 
 def markdown_table() -> str:
     """
-    Return the README's parameter table (Markdown), made from the schema.
+    Return the parameter table of docs/interface.md (Markdown), made from the schema.
 
     One row per parameter: name, type, default, unit, range, whether it can be set at
     run time, and meaning.  ``line.<name>.<key>`` stands for each line's parameters.

@@ -7,6 +7,7 @@ import pytest
 from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import waves
 
+from buoy_mooring_ros.ros.simulation import FLOOR_LIMIT
 from buoy_mooring_ros.ros.simulation import Simulation
 
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
@@ -108,3 +109,44 @@ def test_settle_holds_a_current_set_at_run_time(sim):
     snap = sim.snapshot()
     later = sim.advance(3.0)
     np.testing.assert_allclose(later.position, snap.position, atol=1e-4)
+
+
+def test_pacing_sets_the_step_floor_from_the_measured_cost_of_a_step(sim):
+    """
+    Paced against the wall clock, the floor is r c / budget (c the wall time of a step).
+
+    Clipped to [integrator.min_step, FLOOR_LIMIT]; not paced, the floor is min_step (0).
+    """
+    sim.set_pacing(2.0)
+    for t in np.arange(0.02, 0.5, 0.02):
+        sim.advance(t)
+    budget = sim.system.integrator.realtime_budget
+    assert sim.step_cost > 0.0
+    assert sim.min_step == pytest.approx(min(2.0 * sim.step_cost / budget, FLOOR_LIMIT))
+    sim.set_pacing(0.0)
+    assert sim.min_step == sim.system.integrator.min_step == 0.0
+
+
+def test_the_bounded_cost_floor_caps_the_steps_through_snaps():
+    """
+    §11 released from straight unstretched lines: every segment snaps taut at once.
+
+    With a floor of 5 ms a simulated second costs at most 200 steps, where the adaptive
+    integrator takes more (measured 357: the axial ringing, ~15 ms period); steps at the
+    floor are counted, the state stays finite and the tensions stay those of a snap
+    (the buoy's net buoyancy, ~8 kN, shared by three lines at rest, peaks of a few kN
+    per line: below 10 kN each, none negative).
+    """
+    system = config.load_system(CONFIG / 'paper_11_three_lines_in_waves.yaml',
+                                {'integrator.min_step': 0.005})
+    sim = Simulation(system)
+    free = Simulation(config.load_system(CONFIG / 'paper_11_three_lines_in_waves.yaml'))
+    for t in np.arange(0.02, 1.0001, 0.02):
+        snap = sim.advance(t)
+        free.advance(t)
+        tensions = np.concatenate([line.tensions for line in snap.lines.values()])
+        assert np.all(np.isfinite(tensions)) and 0.0 <= tensions.min()
+        assert tensions.max() < 1e4
+    assert sim.stepper.n_steps <= 1.0 / 0.005 + 1
+    assert sim.stepper.floor_steps > 0
+    assert free.stepper.n_steps > 1.0 / 0.005 + 1      # the floor was what bounded it

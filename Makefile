@@ -1,9 +1,11 @@
 # Two commands on a fresh Debian/Ubuntu machine with Python 3.11 or 3.12 (README.md):
 #   make run    set up .venv if needed, then start the node with config/default.yaml
-#   make test   set up .venv if needed, reinstall the package, run pytest on test/
+#   make test   set up .venv if needed, reinstall the package, run pytest on test/, then
+#               the model's tests again as plain Python (NUMBA_DISABLE_JIT=1)
 #   make bench  set up .venv if needed, add MoorDyn to it, run bench/compare_moordyn.py
 # Variables: PYTHON (interpreter for a new .venv), PARAMS (parameter file for `make run`),
-# PYTEST_ARGS (extra pytest arguments, e.g. PYTEST_ARGS='-k flake8'), BENCH_ARGS (options
+# PYTEST_ARGS (extra pytest arguments of the first run, e.g. PYTEST_ARGS='-k flake8'),
+# PURE_PYTHON (0 skips the plain-Python run), BENCH_ARGS (options
 # of bench/compare_moordyn.py, e.g. BENCH_ARGS='--cases paper_11 --repeats 1').
 
 SHELL := /bin/bash
@@ -37,9 +39,21 @@ run: $(VENV)/.run-deps
 	$(INSTALL_PACKAGE)
 	$(BIN)/mooring_node --ros-args --params-file $(PARAMS)
 
+# The model's tests a second time as plain Python (numba's own switch runs the same code
+# uncompiled), without those marked needs_jit; PURE_PYTHON=0 skips that run.
+PURE_PYTHON ?= 1
+MODEL_TESTS := $(addprefix test/test_,catenary.py convergence.py energy.py \
+	orientation_coordinates.py outputs.py paper_10_1.py paper_10_2.py paper_10_3.py \
+	paper_11.py rosenbrock.py trajectory.py waves.py world_frame_formulation.py)
+
 test: $(VENV)/.test-deps
 	$(INSTALL_PACKAGE)
 	$(BIN)/pytest test/ --durations=15 $(PYTEST_ARGS)
+	@if [ "$(PURE_PYTHON)" = 1 ]; then \
+		echo "the model's tests as plain Python (NUMBA_DISABLE_JIT=1):"; \
+		NUMBA_DISABLE_JIT=1 $(BIN)/pytest $(MODEL_TESTS) -m 'not slow and not needs_jit' \
+			-q -p no:cacheprovider; \
+	fi
 
 # The benchmark runs from the source tree (bench/ puts the repository on sys.path).
 bench: $(VENV)/.bench-deps

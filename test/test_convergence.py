@@ -166,6 +166,7 @@ def test_inclined_line_converges_at_second_order(lumping):
         f'{ratios}, expected (second order) {expected}')
 
 
+@pytest.mark.needs_jit
 @pytest.mark.parametrize('method, tolerance', [('ROS2', 1e-4), ('DOP853', 1e-6)])
 def test_stepper_ticks_give_the_states_of_simulate(method, tolerance):
     """

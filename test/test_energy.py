@@ -31,6 +31,7 @@ rtol 5e-11, i.e. integration error that shrinks with the tolerance; the tests al
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from buoy_mooring_ros.model import assembly
 from buoy_mooring_ros.model import config
@@ -186,6 +187,7 @@ def test_energy_of_a_swinging_taut_line_converges_with_the_tolerance():
         f'{drift(history) / 1.5:.3e} (drift {drift(history):.3e} at rtol {RTOL:g} / 1.5)')
 
 
+@pytest.mark.needs_jit
 def test_energy_is_conserved_through_slack_taut_and_seabed_contact():
     """
     §10.2 released from rest: lines go slack and taut, masses touch down; E is conserved.
@@ -212,6 +214,7 @@ def test_energy_is_conserved_through_slack_taut_and_seabed_contact():
         f'{drift(history):.3e} at rtol {RTOL:g}')
 
 
+@pytest.mark.needs_jit
 def test_energy_is_conserved_by_a_tilted_buoy_on_offset_attachments():
     """
     §10.2 with offset attachments, mixed lumpings and a tilted start: the buoy rotates.
@@ -233,6 +236,7 @@ def test_energy_is_conserved_by_a_tilted_buoy_on_offset_attachments():
     assert drift(history) < DRIFT, _report(history)
 
 
+@pytest.mark.needs_jit
 def test_direction_dependent_line_added_mass_does_not_conserve_energy():
     """
     With the paper's C_a,t = 0 (C_a,n = 1) the energy drifts far beyond integration error.
@@ -250,6 +254,7 @@ def test_direction_dependent_line_added_mass_does_not_conserve_energy():
     assert drift(history) > 1e3 * DRIFT, _report(history)
 
 
+@pytest.mark.needs_jit
 def test_energy_is_conserved_with_the_paper_angles():
     """The same balance with the 1-2-3 angles (3.1) as orientation coordinates (1.0e-9)."""
     overrides = {'line.a1.attachment': [0.8, 0.0, 0.3], 'orientation_coordinates': 'angles',

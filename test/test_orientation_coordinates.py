@@ -10,6 +10,7 @@ rates grow like |omega| / cos(theta_2), while the quaternion rate stays |omega| 
 from pathlib import Path
 
 import numpy as np
+import pytest
 from scipy.spatial.transform import Rotation
 
 from buoy_mooring_ros.model import assembly
@@ -44,6 +45,7 @@ def _same_start(quaternion: assembly.MooringModel, angles: assembly.MooringModel
     return angles.pack(quaternion.rotation_matrix(y), snap.position, masses)
 
 
+@pytest.mark.needs_jit
 def test_quaternion_and_angles_give_the_same_motion_away_from_the_singularity():
     """
     §11 in waves, lines attached off G, an external torque: the buoy turns by 55 deg.

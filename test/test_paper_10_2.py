@@ -125,6 +125,7 @@ def test_profiles_lie_on_the_elastic_catenary():
         assert np.max(np.hypot(radial - x, nodes[:, 2] - z)) < 0.02
 
 
+@pytest.mark.needs_jit
 def test_released_sphere_rises_vertically_with_identical_lines():
     """
     Released from rest with the lines unstretched, the sphere rises on the axis.

@@ -37,6 +37,7 @@ def fixed_steps(model: MooringModel, y0: np.ndarray, scheme: str, count: int,
     return solver
 
 
+@pytest.mark.needs_jit
 @pytest.mark.parametrize('scheme, order', [('ROS2', 2), ('ROS34PW2', 3)])
 def test_order_with_the_approximate_jacobian(scheme, order):
     """
@@ -160,6 +161,7 @@ def test_structured_solve_of_w_equals_the_sparse_lu(coordinates, masses):
     np.testing.assert_allclose(computed, expected, rtol=0, atol=1e-10 * np.abs(expected).max())
 
 
+@pytest.mark.needs_jit
 @pytest.mark.parametrize('method, bound, evaluations',
                          [('auto', 3e-4, 1000), ('ROS2', 2.5e-3, 2000)])
 def test_rosenbrock_on_the_sphere_in_waves_against_a_tight_reference(

@@ -117,7 +117,7 @@ def simulate(model: MooringModel, t_end: float, y0: np.ndarray, t0: float = 0.0,
                                t_eval=t_eval, **options)
 
 
-DIVERGED = 1e9
+DIVERGED = rosenbrock.DIVERGED
 """A state entry beyond this (m, m/s, rad/s) means the integration has blown up."""
 
 MAX_STEPS = 20_000
@@ -195,11 +195,11 @@ class Stepper:
             self._counted = (0, 0)
 
     def _compile(self) -> None:
-        """Make sure the compiled loop and its dense output are compiled (or loaded)."""
+        """Make sure the compiled loop is compiled (or loaded from numba's cache)."""
         model, s = self.model, self._state
         rosenbrock.advance(self.t, 0, self._tableau, self._controls, model.layout,
-                           model.mass_blocks, model.buoy, model.inputs, model.work, s)
-        rosenbrock.hermite(self.t, self.t - 1.0, self.t, s.y, s.f, s.y, s.f, s.point)
+                           model.mass_blocks, model.buoy, model.inputs, model.work, s,
+                           np.empty_like(s.y))
 
     def advance_to(self, t: float) -> np.ndarray:
         """Integrate up to ``t`` (s, >= present time) and return the state there."""
@@ -218,10 +218,11 @@ class Stepper:
         sc = s.scalars
         steps_before = sc[rosenbrock.STEPS]
         sc[rosenbrock.FLOOR_ERROR] = 0.0
+        y = np.empty_like(s.y)
         while True:
             status = rosenbrock.advance(
                 float(t), CHUNK_STEPS, self._tableau, self._controls, model.layout,
-                model.mass_blocks, model.buoy, model.inputs, model.work, s)
+                model.mass_blocks, model.buoy, model.inputs, model.work, s, y)
             steps = int(sc[rosenbrock.STEPS] - steps_before)
             if status == rosenbrock.REACHED:
                 break
@@ -230,13 +231,7 @@ class Stepper:
             if steps > MAX_STEPS:
                 self._fail(f'more than {MAX_STEPS} steps for {t - self.t:.6g} s',
                            float(sc[rosenbrock.T]))
-        self._check(s.y, float(sc[rosenbrock.T]))
-        if sc[rosenbrock.T] == t:
-            self.y = s.y.copy()
-        elif steps > 0 or t != self.t:
-            self.y = np.empty_like(s.y)
-            rosenbrock.hermite(float(t), sc[rosenbrock.T_OLD], sc[rosenbrock.T], s.y_old,
-                               s.f_old, s.y, s.f, self.y)
+        self.y = y
         counts = (int(sc[rosenbrock.NFEV]), int(sc[rosenbrock.NJEV]),
                   int(sc[rosenbrock.FLOOR_STEPS]))
         self.nfev += counts[0] - self._counted[0]

@@ -72,11 +72,15 @@ MIN_STEP = 1e-10        # s: a step rejected below this fails (a blown-up state 
 JACOBIAN_AGE = 4        # steps a Jacobian is kept (a W-method allows an old one)
 KEEP_STEP = 1.3         # the step is kept while the controller asks for 1x to 1.3x it
 
+DIVERGED = 1e9
+"""A state entry beyond this (m, m/s, rad/s) means the integration has blown up."""
+
 # Status codes of :func:`advance` and :func:`step`.
-REACHED, STEP_LIMIT, TOO_SMALL_STEP, NOT_FINITE = 0, 1, 2, 3
+REACHED, STEP_LIMIT, TOO_SMALL_STEP, NOT_FINITE, BLOWN_UP = 0, 1, 2, 3, 4
 MESSAGES = {STEP_LIMIT: 'step limit of the call reached',
             TOO_SMALL_STEP: 'required step size is less than spacing between numbers',
-            NOT_FINITE: 'the state is not finite'}
+            NOT_FINITE: 'state is not finite',
+            BLOWN_UP: f'state diverged (an entry beyond {DIVERGED:g})'}
 
 # Entries of SolverState.scalars.
 (T, H, T_OLD, ERROR_PREVIOUS, AGE, LU_H, NFEV, NJEV, NLU, STEPS, REJECTED, FLOOR_STEPS,
@@ -286,22 +290,30 @@ def step(t_bound: float, tab: Tableau, ctl: Controls, layout: LineLayout,
 @numba.njit(cache=True)
 def advance(t_target: float, max_steps: int, tab: Tableau, ctl: Controls,
             layout: LineLayout, blocks: MassBlocks, buoy: BuoyData, inputs: Inputs,
-            work: Workspace, s: SolverState) -> int:
+            work: Workspace, s: SolverState, out: np.ndarray) -> int:
     """
     Step until the solver's time reaches ``t_target`` (s) or ``max_steps`` steps are taken.
 
-    Returns REACHED (then :func:`hermite` on the last step gives the state at
-    ``t_target``), STEP_LIMIT,
-    TOO_SMALL_STEP or NOT_FINITE.
+    Returns REACHED, having written the state at ``t_target`` into ``out`` (the dense
+    output of the last step, or its end), or STEP_LIMIT, TOO_SMALL_STEP, NOT_FINITE or
+    BLOWN_UP (an entry of the state beyond DIVERGED).
     """
     taken = 0
-    while s.scalars[T] < t_target:
+    sc = s.scalars
+    while sc[T] < t_target:
         if taken >= max_steps:
             return STEP_LIMIT
         status = step(np.inf, tab, ctl, layout, blocks, buoy, inputs, work, s)
         if status != REACHED:
             return status
+        for i in range(s.y.size):
+            if not abs(s.y[i]) < DIVERGED:
+                return NOT_FINITE if not math.isfinite(s.y[i]) else BLOWN_UP
         taken += 1
+    if sc[T] == t_target or sc[T] == sc[T_OLD]:
+        out[:] = s.y
+    else:
+        hermite(t_target, sc[T_OLD], sc[T], s.y_old, s.f_old, s.y, s.f, out)
     return REACHED
 
 

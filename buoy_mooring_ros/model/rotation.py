@@ -79,32 +79,41 @@ def orientation_matrix(orientation: np.ndarray, angles: bool) -> np.ndarray:
     return matrix_from_quaternion(orientation)
 
 
+@numba.njit(cache=True)
 def quaternion_from_matrix(c: np.ndarray) -> np.ndarray:
     """Return the unit quaternion ``[x, y, z, w]`` (w >= 0) of a rotation matrix."""
-    trace = np.trace(c)
-    candidates = np.array([c[0, 0], c[1, 1], c[2, 2], trace])
-    i = int(np.argmax(candidates))
+    trace = c[0, 0] + c[1, 1] + c[2, 2]
+    q = np.empty(4)
+    i = 3
+    largest = trace
+    for m in range(3):
+        if c[m, m] > largest:
+            i, largest = m, c[m, m]
     if i == 3:
-        w = 0.5 * np.sqrt(1.0 + trace)
-        q = np.array([(c[2, 1] - c[1, 2]), (c[0, 2] - c[2, 0]), (c[1, 0] - c[0, 1]), 0.0])
-        q /= 4.0 * w
+        w = 0.5 * math.sqrt(1.0 + trace)
+        q[0] = (c[2, 1] - c[1, 2]) / (4.0 * w)
+        q[1] = (c[0, 2] - c[2, 0]) / (4.0 * w)
+        q[2] = (c[1, 0] - c[0, 1]) / (4.0 * w)
         q[3] = w
     else:
         j, k = (i + 1) % 3, (i + 2) % 3
-        q = np.empty(4)
-        q[i] = 0.5 * np.sqrt(1.0 + c[i, i] - c[j, j] - c[k, k])
+        q[i] = 0.5 * math.sqrt(1.0 + c[i, i] - c[j, j] - c[k, k])
         q[j] = (c[j, i] + c[i, j]) / (4.0 * q[i])
         q[k] = (c[k, i] + c[i, k]) / (4.0 * q[i])
         q[3] = (c[k, j] - c[j, k]) / (4.0 * q[i])
-    return q if q[3] >= 0.0 else -q
+    if q[3] < 0.0:
+        q *= -1.0
+    return q
 
 
+@numba.njit(cache=True)
 def angles_from_matrix(c: np.ndarray) -> np.ndarray:
     """Return the space-three 1-2-3 angles (rad) of C, inverting eq. (2.4)."""
-    theta2 = -np.arcsin(np.clip(c[2, 0], -1.0, 1.0))
-    theta1 = np.arctan2(c[2, 1], c[2, 2])
-    theta3 = np.arctan2(c[1, 0], c[0, 0])
-    return np.array([theta1, theta2, theta3])
+    theta = np.empty(3)
+    theta[1] = -math.asin(min(max(c[2, 0], -1.0), 1.0))
+    theta[0] = math.atan2(c[2, 1], c[2, 2])
+    theta[2] = math.atan2(c[1, 0], c[0, 0])
+    return theta
 
 
 def rotation_vector_matrix(phi: np.ndarray) -> np.ndarray:

@@ -66,7 +66,8 @@ class Snapshot:
         """Return True when every number of the snapshot is finite."""
         if self.values is not None:
             return bool(np.isfinite(self.t) and np.isfinite(self.values).all())
-        arrays = [self.angular_velocity_body, self.velocity_body, self.position, self.orientation, self.velocity, self.angular_velocity,
+        arrays = [self.angular_velocity_body, self.velocity_body, self.position,
+                  self.orientation, self.velocity, self.angular_velocity,
                   self.mooring_force, self.mooring_moment]
         arrays += [a for line in self.lines.values()
                    for a in (line.nodes, line.tensions, line.fairlead_force)]
@@ -90,7 +91,7 @@ class Snapshot:
 
 @numba.njit(cache=True)
 def offsets(n_points: int, n_lines: int) -> tuple:
-    """Return the offsets (nodes, tensions, fairlead forces, moments, size) of the flat array."""
+    """Return where nodes, tensions, fairlead forces and moments start, and the size."""
     tensions = NODES + 3 * n_points
     forces = tensions + n_points - 1
     moments = forces + 3 * n_lines

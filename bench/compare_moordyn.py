@@ -1,39 +1,65 @@
 """
-Side-by-side benchmark of our model against MoorDyn v2 on the same problems (issue #6).
+Side-by-side benchmark of our model against MoorDyn v2 on the same problems (issues #6, #10).
 
-For each case of :data:`moordyn_cases.CASES` both codes start from the same static
-equilibrium (ours, :func:`moordyn_cases.start_state`; MoorDyn's own static solve from our
-buoy position, which lands within 1e-4 N of our tension) with the waves on at t = 0, and
-run ``--warmup`` + the case's window (:data:`WINDOW`: 20 s on the paper's cases, 5 s on
-the scaling series, or ``--seconds``) driven at a ``--tick`` of 0.01 s from Python.  Only
-the ticks after the warm-up are timed and compared:
+Cases (``--cases``, :data:`moordyn_cases.CASES`): §10.3, §11 and the scaling series of
+``bench/cases`` (fine and long, 3 x 50 and 8 x 100 masses).  Both codes start from the
+same static equilibrium (ours, :func:`moordyn_cases.start_state`; MoorDyn's own static
+solve from our buoy position, :func:`moordyn_runs.static_state`, cached) with the waves at
+full height from t = 0 (neither code ramps them in: ``waves.ramp_time`` only blends
+changes made at run time, so every window below lies wholly after the ramp), and are
+driven from Python in ``--tick`` (0.01 s) coupling steps over the case's window
+(:data:`WINDOW`: §11 60 s, so every slack episode of the file's waves is in; 20 s on the
+others; ``--seconds`` for all), every tick timed: ours ``integrate.Stepper.advance_to``
+(the state it returns is what a node publishes from; the tensions are computed from it
+afterwards), MoorDyn ``moordyn.Step`` then the buoy state and every fairlead tension read
+back (with ``WaveKin 1`` also the kinematics pushed first).  Each method of ours first
+makes an untimed ``--warmup`` run (compilation, caches).  Per case:
 
-* ours: an ``integrate.Stepper`` per ``integrator.method`` (``--methods``) and tolerance
-  (``--rtols``, rtol = atol; the first is the default of the parameter schema), advanced
-  tick by tick as the node does; throughput = simulated s / wall s of the ``advance_to``
-  calls, best of ``--repeats`` runs (a run that passes ``--limit`` wall seconds stops
-  there and counts what it reached);
-* MoorDyn: ``moordyn.Step`` by one tick, then the buoy state and every fairlead tension
-  read back, as a node driving it would; per time scheme (``--schemes``) the largest
-  stable ``dtM`` is searched on 2 s runs (from twice a linear estimate down by 2^(1/4),
-  stable = within 5 % of the static tension of our reference) and the run made at
-  ``--safety`` (0.8) times it, best of ``--repeats`` (cut by 0.8 again, up to RETRIES
-  times, if it leaves the reference by more than DIVERGENCE = 50 % of the static
-  tension);
-* accuracy: the RMS over ticks and lines of the tension at the buoy against a reference
-  run of our model (DOP853, rtol = atol = 1e-9); for MoorDyn also against MoorDyn itself
-  at dtM / 4 (its discretisation error alone: against our model its figure includes the
-  differences of physics listed in moordyn_cases.py, linear waves first).
+1. the reference: our model with DOP853 at rtol = atol = 1e-9 (:data:`REFERENCE`, cached
+   in ``build/bench``); accuracy is the RMS over ticks and lines of the tension at the
+   buoy end of the lines against it (N);
+2. MoorDyn at its best, as a user tuning it would (:mod:`moordyn_runs`): every time
+   scheme of ``--schemes`` (default: all of MoorDyn 2.7, the implicit ones with each of
+   ``--iterations``; RK4 is always run) with each wave kinematics of ``--wave-kin``: 1,
+   our fluid field pushed through the API every tick at MoorDyn's node positions (what a
+   ROS node would do), and 7, MoorDyn's own linear waves.  Per configuration the largest
+   stable dtM is searched (:func:`moordyn_runs.stable_dt` on :data:`STABILITY_SECONDS`
+   trials, stable = within :data:`DEVIATION` of the static tension of our reference),
+   then one run over the window is made at ``--safety`` times it, fitted to divide the
+   tick (cut by ``--safety`` again, up to :data:`RETRIES` times, if it leaves the
+   reference by more than :data:`DIVERGENCE` of the static tension).  Those runs go by
+   decreasing trial speed, and one whose trial ran slower than the fastest accurate
+   configuration so far stops at ``--pruned-limit`` wall seconds (a partial window,
+   marked; the others at ``--screen-limit``);
+3. MoorDyn's own accuracy criterion: per wave kinematics, MoorDyn converged (RK4 at half
+   the dtM of its window run) sets what MoorDyn can reach at all against our reference
+   (the differences of physics listed in ``moordyn_cases.py``); a configuration is
+   accurate when it covers the window and its RMS is within ``--margin`` (10 %) of that
+   floor.  MoorDyn's fastest accurate configuration is the fastest of those (MoorDyn
+   converged included);
+4. ours: the default integrator (``integrator.method`` auto at the schema's default
+   ``integrator.rtol`` and ``atol``), and the sweep ``--methods`` x ``--rtols``
+   (rtol = atol), best of ``--repeats``, a run stopped at ``--limit`` wall seconds
+   counting what it reached;
+5. the protocol: ours (auto, default tolerances) and MoorDyn's fastest accurate run in
+   turn, ABAB, ``--pairs`` pairs, a new Stepper or MoorDyn instance each run; reported:
+   the median over pairs of the ratio of throughputs (ours / MoorDyn, simulated s per
+   wall s) with its range, each code's median throughput, and the 1-minute load average
+   sampled around every timed run of the case (:class:`report.LoadMonitor`);
+6. snap loads, where the reference has slack episodes (§11): per snap of the reference
+   (a buoy-end tension rising from 0, :mod:`tension_events`) its peak and time of peak,
+   and those of ours and of MoorDyn's fastest accurate and converged runs; per run, the
+   peak and time errors over all snaps.
 
-The second table gives, per case, MoorDyn's fastest stable scheme and our fastest run at
-an equal or smaller RMS error (:func:`equal_accuracy`), and their ratio: the figure the
-issue's targets are about.  Also printed: the cost per lumped mass of one
-``MooringModel.rhs`` evaluation, the median
-and 90th percentile of our wall time per tick, and (``--plot``) a log-log plot of wall time
-per simulated second against the number of masses with the slopes over the scaling
-series; ``--profile CASE`` prints the cProfile of our default integrator on that case.
+Also: the cost per lumped mass of one ``MooringModel.rhs``, the log-log slope of wall
+time per simulated second against the number of masses over the scaling series for both
+codes (``--plot``: the plot), the JSON of all figures (``--json``) and ``--profile CASE``
+(cProfile of our default integrator on that case).  The tables go to stdout and, with
+``--markdown PATH``, to that file (:func:`report.write_markdown`, under the run's header:
+date, commit, command, cores, load).
 
-Run from the repository root with ``moordyn`` installed: ``make bench``, or
+Run from the repository root with ``moordyn`` installed: ``make bench`` (add
+``BENCH_ARGS='--markdown docs/benchmarks.md'`` to update the docs), or
 ``python bench/compare_moordyn.py --help``.
 """
 import argparse
@@ -41,18 +67,19 @@ import cProfile
 import hashlib
 import json
 import math
-import os
 from pathlib import Path
 import pstats
 import sys
-import tempfile
 import time
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 import moordyn_cases  # noqa: E402
+import moordyn_runs  # noqa: E402
 import numpy as np  # noqa: E402
+import report  # noqa: E402
+import tension_events  # noqa: E402
 from throughput import rhs_cost  # noqa: E402
 
 from buoy_mooring_ros.model import integrate  # noqa: E402
@@ -61,29 +88,34 @@ from buoy_mooring_ros.model.assembly import MooringModel  # noqa: E402
 
 REFERENCE = {'method': 'DOP853', 'rtol': 1e-9, 'atol': 1e-9}
 SCALING = ('fine_3x50', 'fine_8x100', 'long_3x50', 'long_8x100')
-STABILITY_SECONDS = 2.0     # s simulated per bisection trial
-# A MoorDyn trial of the dtM search that leaves our reference tension by more than this
-# fraction of the static tension is unstable.
+WINDOW = {'paper_11': 60.0}
+"""Simulated seconds per case unless ``--seconds`` is given (others :data:`DEFAULT_WINDOW`):
+on §11 the slack episodes of line a1 (one per wave period or two, growing with the period
+doubling) cost most of the steps of an adaptive method, so the whole 60 s counts."""
+DEFAULT_WINDOW = 20.0
+MIN_WINDOW = 20.0       # s: the protocol's shortest window after the waves' ramp
+STABILITY_SECONDS = 2.0     # s simulated per trial of the dtM search
 DEVIATION = 0.05
+"""A trial of the dtM search that leaves our reference tension by more than this fraction
+of the static tension is unstable."""
 DIVERGENCE = 0.5
-"""Over a timed run, MoorDyn is unstable where a tension leaves our reference by more than
-this fraction of the static tension: looser than the search's DEVIATION because over
-§11's 20 s the slack episodes part two stable codes by 5-10 % at the snap peaks (as
-they part two tight runs of our own, see WINDOW), while an explicit step past its limit
-rings at the order of the tension itself."""
-WINDOW = {'paper_10_3': 20.0, 'paper_11': 20.0}
-"""Timed simulated seconds per case unless ``--seconds`` is given; other cases 5 s.  On §11
-the slack episodes of line a1 (one per wave period or two, growing with the period
-doubling) cost most of the steps of an adaptive method, and a 5 s window holds only the
-first and mildest: measured over 5 s ROS34PW2 at rtol 1e-4 ran 10 sim-s/s, over 20 s 2.2."""
-DEFAULT_WINDOW = 5.0        # s: taut lines in steady waves (the scaling series)
-RETRIES = 3                 # times dtM is cut by --safety when the full run is unstable
+"""Over a window run, MoorDyn is unstable where a tension leaves our reference by more
+than this fraction of the static tension: looser than :data:`DEVIATION` because on §11
+the slack episodes part two stable codes by 5-10 % at the snap peaks, while an explicit
+step past its limit rings at the order of the tension itself."""
+RETRIES = 3                 # times dtM is cut by --safety when the window run is unstable
+CONVERGED_SCHEME = 'rk4'
+CONVERGED_DIVISOR = 2.0     # MoorDyn converged: RK4 at its window dtM / this
+SEARCH_PRUNE = 10.0         # the dtM search stops below best trial speed / this
+WARMUP_LIMIT = 5.0          # wall seconds of a warm-up run at most
 
+
+# --- our model ---------------------------------------------------------------------------
 
 def buoy_tensions(model: MooringModel, times: np.ndarray, states: np.ndarray) -> np.ndarray:
-    """Return the tension (N) of the first segment of every line, shape (len(times), lines)."""
+    """Return the tension (N) of the buoy-end segment of every line, (len(times), lines)."""
     return np.array([[line.tensions[0] for line in outputs.snapshot(model, t, y).lines.values()]
-                     for t, y in zip(times, states)])
+                     for t, y in zip(times, states)]).reshape(len(times), -1)
 
 
 def rms(a: np.ndarray, b: np.ndarray) -> float:
@@ -115,322 +147,516 @@ def reference(name: str, model: MooringModel, y0: np.ndarray, times: np.ndarray)
     return tensions
 
 
-def run_ours(model: MooringModel, y0: np.ndarray, method: str, ticks: np.ndarray,
-             warmup: int, limit: float, rtol: float = None) -> dict:
+def run_ours(model: MooringModel, y0: np.ndarray, ticks: np.ndarray, limit: float = math.inf,
+             method: str = None, rtol: float = None) -> dict:
     """
-    Advance a Stepper through ``ticks`` (s); time the ticks after index ``warmup``.
+    Advance a new Stepper tick by tick through ``ticks`` (s), timing every ``advance_to``.
 
-    ``rtol`` (= atol) defaults to the model's.  Stops once the timed part passes ``limit``
-    wall seconds.  Returns wall time (s),
-    simulated seconds timed, the per-tick wall times (s), the states reached, nfev, steps.
+    ``method`` and ``rtol`` (= atol) default to the model's configuration.  Stops after
+    ``limit`` wall seconds or when the integration fails (``note``).  Returns wall time
+    (s), simulated seconds, the per-tick wall times (s), the states at the ticks reached
+    (the first is ``y0``), nfev, steps and the resolved method.
     """
     stepper = integrate.Stepper(model, y0, method=method, rtol=rtol, atol=rtol)
-    states, tick_walls = [y0], []
-    wall = 0.0
-    for k, t in enumerate(ticks[1:], start=1):
+    states, tick_walls, note, wall = [y0], [], '', 0.0
+    for t in ticks[1:]:
         start = time.perf_counter()
-        states.append(stepper.advance_to(t))
-        elapsed = time.perf_counter() - start
-        if k > warmup:
-            wall += elapsed
-            tick_walls.append(elapsed)
-            if wall > limit:
-                break
+        try:
+            states.append(stepper.advance_to(t))
+        except RuntimeError as error:
+            note = f'failed at {stepper.t:.3g} s: {error}'
+            break
+        tick_walls.append(time.perf_counter() - start)
+        wall += tick_walls[-1]
+        if wall > limit:
+            break
     return {'wall': wall, 'simulated': len(tick_walls) * (ticks[1] - ticks[0]),
             'tick_walls': tick_walls, 'states': np.array(states), 'nfev': stepper.nfev,
-            'steps': stepper.n_steps}
+            'steps': stepper.n_steps, 'method': stepper.method, 'note': note}
 
 
-class MoorDynRun:
+def warm_up(model: MooringModel, y0: np.ndarray, args, method: str = None) -> None:
     """
-    A MoorDyn instance of one case, written to a temporary folder and initialised.
+    Run ``--warmup`` simulated seconds untimed (compilation and caches of a method).
 
-    With ``state`` (a file of ``moordyn.SaveState``) it starts from that state with no
-    static solve of its own (MoorDyn's static solve can take minutes at some dtM);
-    otherwise MoorDyn solves its statics from the buoy ``position`` (m, our world frame).
+    At most :data:`WARMUP_LIMIT` wall seconds: an explicit method on stiff lines is slow.
     """
-
-    def __init__(self, model: MooringModel, position: np.ndarray, dt: float, scheme: str,
-                 title: str, state: Path = None) -> None:
-        import moordyn
-        self.md = moordyn
-        self.folder = tempfile.TemporaryDirectory(prefix='moordyn_')
-        path = moordyn_cases.write_moordyn_input(model, position, Path(self.folder.name), dt,
-                                                 scheme, title)
-        with moordyn_cases.quiet_stdout():
-            self.system = moordyn.Create(str(path))
-            if state is None:
-                moordyn.Init(self.system, [], [])
-            else:
-                moordyn.Init_NoIC(self.system, [], [])
-                moordyn.LoadState(self.system, str(state))
-        self.body = moordyn.GetBody(self.system, 1)
-        self.lines = [moordyn.GetLine(self.system, k + 1) for k in range(len(model.config.lines))]
-        self.dt = dt
-
-    def close(self) -> None:
-        """Release the MoorDyn instance and its folder."""
-        with moordyn_cases.quiet_stdout():
-            self.md.Close(self.system)
-        self.folder.cleanup()
-
-    def run(self, ticks: np.ndarray, warmup: int, limit: float = math.inf,
-            reference: np.ndarray = None, tolerance: float = math.inf) -> dict:
-        """
-        Step through ``ticks`` (s), reading the buoy state and the fairlead tensions each tick.
-
-        Times the ticks after index ``warmup`` and stops at ``limit`` wall seconds.  With a
-        ``reference`` (tensions at ``ticks``, N) the run stops, ``stable`` False, once a
-        tension leaves it by more than ``tolerance`` (N), or when the step fails: an
-        explicit step past its limit on these lines mostly ends in a bounded slack-taut
-        limit cycle, not in a non-finite state.
-        """
-        md, system, body, lines = self.md, self.system, self.body, self.lines
-        tensions = [[md.GetLineFairTen(line) for line in lines]]
-        wall, stable, timed = 0.0, True, 0
-        for k in range(1, len(ticks)):
-            start = time.perf_counter()
-            try:
-                md.Step(system, [], [], ticks[k - 1], ticks[k] - ticks[k - 1])
-            except Exception:  # noqa: B902 (MoorDyn raises a bare error on NaN states)
-                stable = False
-                break
-            md.GetBodyState(body)
-            row = [md.GetLineFairTen(line) for line in lines]
-            elapsed = time.perf_counter() - start
-            tensions.append(row)
-            if not all(math.isfinite(v) for v in row) or (
-                    reference is not None
-                    and np.max(np.abs(np.subtract(row, reference[k]))) > tolerance):
-                stable = False
-                break
-            if k > warmup:
-                wall += elapsed
-                timed += 1
-                if wall > limit:
-                    break
-        return {'wall': wall, 'simulated': timed * (ticks[1] - ticks[0]), 'stable': stable,
-                'tensions': np.array(tensions)}
+    ticks = np.arange(0.0, args.warmup + 0.5 * args.tick, args.tick)
+    if len(ticks) > 1:
+        run_ours(model, y0, ticks, WARMUP_LIMIT, method=method)
 
 
-def step_estimate(model: MooringModel, scheme: str) -> float:
-    """
-    Return a linear estimate (s) of the largest stable explicit step on the model's lines.
-
-    The stiffest mode is the axial zig-zag of a chain of lumped masses m = mu l joined by
-    springs k = EA / l with dampers C^S: omega = 2 sqrt(k / m).  Explicit Euler is stable
-    for h < C^S / k on it (lightly damped), RK4 for h < 2.8 / omega.
-    """
-    estimates = []
-    for line in model.config.lines:
-        length = float(line.segment_length.min())
-        k = float(line.youngs_modulus[0]) * math.pi * float(line.diameter[0])**2 / 4 / length
-        m = float(line.mass_per_length[0]) * length
-        if scheme == 'Euler':
-            estimates.append(float(line.damping[0]) / k)
-        else:
-            estimates.append(2.8 / (2.0 * math.sqrt(k / m)))
-    return min(estimates)
+def ours_figures(case: dict, run: dict, label: str, rtol) -> dict:
+    """Return the figures of one run of ours (throughput, accuracy, ticks, snaps)."""
+    model, ticks = case['model'], case['ticks']
+    n = len(run['states'])
+    tensions = buoy_tensions(model, ticks[1:n], run['states'][1:])
+    walls = np.array(run['tick_walls']) if run['tick_walls'] else np.array([math.nan])
+    return {'label': label, 'method': run['method'], 'rtol': rtol,
+            'throughput': run['simulated'] / run['wall'] if run['wall'] else math.nan,
+            'simulated': run['simulated'], 'rms': rms(tensions, case['ref'][1:]),
+            'nfev': run['nfev'], 'steps': run['steps'], 'note': run['note'],
+            'tick_median': float(np.median(walls)), 'tick_p90': float(np.percentile(walls, 90)),
+            'full': run['simulated'] >= 0.999 * case['seconds'], 'tensions': tensions}
 
 
-def stable_dt(model, position, scheme, name, ticks, reference, tolerance, state) -> float:
-    """
-    Return the largest dtM (s) of ``scheme`` that follows ``reference`` over ``ticks``.
-
-    Tries dtM from twice :func:`step_estimate` down by factors of 2^(1/4) until a run
-    stays within ``tolerance`` (N) of the ``reference`` tensions (so the limit is within
-    19 % above the value returned); starting near the limit keeps the failing trials
-    from diverging to non-finite states, on which a MoorDyn step can hang.
-    """
-    dt = min(ticks[1] - ticks[0], 2.0 * step_estimate(model, scheme))
-    while dt > 1e-7:
-        run = MoorDynRun(model, position, dt, scheme, name, state)
-        try:
-            with moordyn_cases.quiet_stdout():
-                stable = run.run(ticks, 0, reference=reference, tolerance=tolerance)['stable']
-        finally:
-            run.close()
-        if stable:
-            return dt
-        dt /= 2.0 ** 0.25
-    raise RuntimeError(f'{name}: MoorDyn {scheme} unstable down to 1e-7 s')
-
-
-def window(name: str, args) -> float:
-    """Return the timed simulated seconds of case ``name``."""
-    return args.seconds if args.seconds is not None else WINDOW.get(name, DEFAULT_WINDOW)
-
-
-def bench_case(name: str, args) -> dict:
-    """Measure one case: our methods, MoorDyn's schemes, accuracy; return the results."""
-    model = moordyn_cases.load_case(name)
-    y0 = moordyn_cases.start_state(name, model)
-    position = outputs.snapshot(model, 0.0, y0).position
-    seconds = window(name, args)
-    ticks = np.round(np.arange(0.0, args.warmup + seconds + 0.5 * args.tick, args.tick), 9)
-    warmup = int(round(args.warmup / args.tick))
-    full_ref = reference(name, model, y0, ticks)
-    ref = full_ref[warmup:]
-    static = float(np.max(full_ref[0]))
-    result = {'case': name, 'seconds': seconds, 'masses': model.n_masses,
-              'lines': len(model.config.lines),
-              'rhs_per_mass': rhs_cost(model, y0) / model.n_masses, 'ours': {}, 'moordyn': {}}
+def sweep(case: dict, args) -> list:
+    """Run our ``--methods`` x ``--rtols`` (best of ``--repeats``); return their figures."""
+    out = []
     for method in args.methods:
+        solver = None if method == 'auto' else method
+        warm_up(case['model'], case['y0'], args, solver)
         for rtol in args.rtols:
             best = None
             for _ in range(args.repeats):
-                run = run_ours(model, y0, method, ticks, warmup, args.limit, rtol)
-                if best is None or (run['simulated'] / run['wall']
-                                    > best['simulated'] / best['wall']):
+                case['load'].sample()
+                run = run_ours(case['model'], case['y0'], case['ticks'], args.limit, solver, rtol)
+                case['load'].sample()
+                faster = best is None or (run['simulated'] * best['wall']
+                                          > best['simulated'] * run['wall'])
+                if faster:
                     best = run
-                if run['simulated'] < seconds - 1e-9:
+                if run['simulated'] < case['seconds'] - 1e-9:
                     break
-            n = len(best['states'])
-            tensions = buoy_tensions(model, ticks[warmup:n], best['states'][warmup:])
-            walls = np.array(best['tick_walls'])
-            figures = {
-                'method': method, 'rtol': rtol,
-                'throughput': best['simulated'] / best['wall'],
-                'simulated': best['simulated'], 'rms': rms(tensions, ref),
-                'nfev': best['nfev'], 'steps': best['steps'],
-                'tick_median': float(np.median(walls)),
-                'tick_p90': float(np.percentile(walls, 90))}
-            result['ours'][f'{method} {rtol:g}'] = figures
-            print(f'# {name} ours {method} rtol {rtol:g}: {figures["throughput"]:.3g} s/s, '
-                  f'rms {figures["rms"]:.3g} N', flush=True)
-    tolerance = DEVIATION * static
+            figures = ours_figures(case, best, f'{method} {rtol:g}', rtol)
+            out.append(figures)
+            print(f'# {case["name"]} ours {method} ({figures["method"]}) rtol {rtol:g}: '
+                  f'{figures["throughput"]:.3g} s/s over {figures["simulated"]:.3g} s, '
+                  f'rms {figures["rms"]:.3g} N {figures["note"]}', flush=True)
+    return out
+
+
+# --- MoorDyn -----------------------------------------------------------------------------
+
+def moordyn_configs(case: dict, args) -> list:
+    """
+    Check the scheme names and search the stable dtM of each (scheme, WaveKin).
+
+    Returns one dict per configuration: ``scheme``, ``reported`` (MoorDyn's name),
+    ``wave_kin``, ``limit`` (s, None if none was stable), ``trial_speed``, ``note``.
+    """
+    model, ticks = case['model'], case['ticks']
+    names = moordyn_runs.expand_schemes(args.schemes, args.iterations)
+    if CONVERGED_SCHEME not in names:
+        names.insert(0, CONVERGED_SCHEME)
+    names.sort(key=lambda name: name != CONVERGED_SCHEME)
     trial_ticks = ticks[:int(round(STABILITY_SECONDS / args.tick)) + 1]
-    # MoorDyn's static solve once (at a small dtM); every MoorDyn run starts from it.
-    static_run = MoorDynRun(model, position, 1e-4, 'Euler', name)
-    state = Path(static_run.folder.name) / 'static.state'
-    with moordyn_cases.quiet_stdout():
-        static_run.md.SaveState(static_run.system, str(state))
-    for scheme in args.schemes:
-        limit_dt = stable_dt(model, position, scheme, name, trial_ticks, full_ref, tolerance,
-                             state)
-        dt = args.safety * limit_dt
-        for _ in range(RETRIES):
-            # MoorDyn cuts each coupling step into equal steps no longer than dtM.
-            dt = args.tick / math.ceil(args.tick / dt - 1e-9)
-            best = None
-            for _ in range(args.repeats):
-                md = MoorDynRun(model, position, dt, scheme, name, state)
-                run = md.run(ticks, warmup, args.limit, full_ref, DIVERGENCE * static)
-                md.close()
-                if best is None or (run['simulated'] / max(run['wall'], 1e-12)
-                                    > best['simulated'] / max(best['wall'], 1e-12)):
-                    best = run
-                if not run['stable'] or run['simulated'] < seconds - 1e-9:
-                    break
-            if best['stable']:
-                break
-            dt *= args.safety
-        best['dt'] = dt
-        fine = MoorDynRun(model, position, best['dt'] / 4.0, scheme, name, state)
-        self_ref = fine.run(ticks, warmup, 4.0 * args.limit)['tensions'][warmup:]
-        fine.close()
-        tensions = best['tensions'][warmup:]
-        result['moordyn'][scheme] = {
-            'throughput': best['simulated'] / best['wall'] if best['wall'] else math.nan,
-            'simulated': best['simulated'], 'stable': best['stable'], 'dt_limit': limit_dt,
-            'dt': best['dt'], 'rms': rms(tensions, ref), 'rms_self': rms(tensions, self_ref)}
-        print(f'# {name} MoorDyn {scheme}: dtM {best["dt"]:.3g} s (limit {limit_dt:.3g}), '
-              f'{result["moordyn"][scheme]["throughput"]:.3g} s/s, '
-              f'rms {result["moordyn"][scheme]["rms"]:.3g} N, '
-              f'self {result["moordyn"][scheme]["rms_self"]:.3g} N', flush=True)
-    static_run.close()
+    tolerance = DEVIATION * case['static_max']
+    configs, seen, best = [], {}, 0.0
+    for scheme in names:
+        try:
+            reported = moordyn_runs.check_scheme(model, scheme)
+        except moordyn_runs.UnknownScheme as error:
+            configs.append({'scheme': scheme, 'reported': 'unknown', 'wave_kin': None,
+                            'limit': None, 'trial_speed': math.nan, 'note': str(error)})
+            continue
+        if reported in seen:
+            configs.append({'scheme': scheme, 'reported': reported, 'wave_kin': None,
+                            'limit': None, 'trial_speed': math.nan,
+                            'note': f'the same scheme as {seen[reported]} in this MoorDyn'})
+            continue
+        seen[reported] = scheme
+        previous = None
+        for wave_kin in args.wave_kin:
+            start = None if previous is None else 2.0 ** 0.5 * previous
+            found = moordyn_runs.stable_dt(model, case['position'], scheme, wave_kin,
+                                           case['state'], trial_ticks, case['ref'],
+                                           tolerance, start, best / SEARCH_PRUNE)
+            previous = found['dt'] or previous
+            if found['dt'] is not None:
+                best = max(best, found['throughput'])
+            configs.append({'scheme': scheme, 'reported': reported, 'wave_kin': wave_kin,
+                            'limit': found['dt'], 'trial_speed': found['throughput'],
+                            'note': found['note']})
+            print(f'# {case["name"]} MoorDyn {scheme} WaveKin {wave_kin}: stable dtM '
+                  f'{found["dt"]} ({found["trials"]} trials, {found["throughput"]:.3g} '
+                  f's/s) {found["note"]}', flush=True)
+    return configs
+
+
+def moordyn_window(case: dict, scheme: str, wave_kin: int, dt: float, limit: float,
+                   retries: int = RETRIES, safety: float = 0.8) -> dict:
+    """
+    Run MoorDyn over the case's window at dtM ``dt`` fitted to the tick (cut if unstable).
+
+    Returns ``dt`` (s), ``wall``, ``simulated``, ``stable``, ``throughput`` and
+    ``tensions`` (rows at ticks[1:]).
+    """
+    tick = float(case['ticks'][1] - case['ticks'][0])
+    run = None
+    for _ in range(max(1, retries)):
+        dt = moordyn_runs.fit_dt(dt, tick)
+        md = moordyn_runs.MoorDynRun(case['model'], case['position'], dt, scheme, wave_kin,
+                                     case['state'], case['name'])
+        case['load'].sample()
+        try:
+            with moordyn_cases.quiet_output():
+                run = md.run(case['ticks'], limit, case['ref'],
+                             DIVERGENCE * case['static_max'])
+        finally:
+            md.close()
+        case['load'].sample()
+        if run['stable']:
+            break
+        dt *= safety
+    run['dt'] = dt
+    run['throughput'] = run['simulated'] / run['wall'] if run['wall'] else math.nan
+    return run
+
+
+def moordyn_figures(case: dict, config: dict, run: dict, converged: dict) -> dict:
+    """Add a window run's figures (throughput, accuracy, snaps) to ``config``."""
+    tensions = run['tensions']
+    own = converged.get(config['wave_kin'])
+    config.update(
+        dt=run['dt'], throughput=run['throughput'], simulated=run['simulated'],
+        stable=run['stable'], full=run['stable'] and run['simulated'] >= 0.999 * case['seconds'],
+        rms=rms(tensions, case['ref'][1:]),
+        rms_converged=rms(tensions, own['tensions']) if own else math.nan,
+        tensions=tensions)
+    return config
+
+
+def measure_moordyn(case: dict, args) -> dict:
+    """
+    Search, run and judge every MoorDyn configuration of the case.
+
+    Returns ``configs`` (all, with their window figures where run), ``converged`` (per
+    WaveKin: the RK4 run at half the dtM) and ``fastest`` (MoorDyn's fastest accurate
+    configuration, or None).
+    """
+    configs = moordyn_configs(case, args)
+    runnable = [c for c in configs if c['limit'] is not None]
+    runnable.sort(key=lambda c: -c['trial_speed'])
+    converged = {}
+    for config in runnable:
+        if config['scheme'] != CONVERGED_SCHEME or config['wave_kin'] in converged:
+            continue
+        dt = moordyn_runs.fit_dt(args.safety * config['limit'], args.tick) / CONVERGED_DIVISOR
+        run = moordyn_window(case, CONVERGED_SCHEME, config['wave_kin'], dt, math.inf,
+                             safety=args.safety)
+        converged[config['wave_kin']] = dict(run, scheme=CONVERGED_SCHEME,
+                                             reported=config['reported'],
+                                             rms=rms(run['tensions'], case['ref'][1:]))
+        print(f'# {case["name"]} MoorDyn converged (RK4, WaveKin {config["wave_kin"]}, dtM '
+              f'{run["dt"]:.3g} s): rms {converged[config["wave_kin"]]["rms"]:.3g} N',
+              flush=True)
+    fastest = None
+    for wave_kin, run in converged.items():
+        config = {'scheme': CONVERGED_SCHEME, 'reported': run['reported'], 'wave_kin': wave_kin,
+                  'limit': None, 'trial_speed': math.nan, 'converged': True,
+                  'note': 'MoorDyn converged: sets the accuracy criterion'}
+        moordyn_figures(case, config, run, converged)
+        config['accurate'] = config['full']
+        configs.append(config)
+        if config['accurate'] and (fastest is None
+                                   or config['throughput'] > fastest['throughput']):
+            fastest = config
+    for config in runnable:
+        # a configuration whose trial (at its limit dtM) ran slower than the fastest
+        # accurate one so far cannot become the fastest: a partial window is enough
+        hopeful = fastest is None or config['trial_speed'] > fastest['throughput']
+        limit = args.screen_limit if hopeful else args.pruned_limit
+        run = moordyn_window(case, config['scheme'], config['wave_kin'],
+                             args.safety * config['limit'], limit, safety=args.safety)
+        moordyn_figures(case, config, run, converged)
+        floor = converged.get(config['wave_kin'], {}).get('rms', math.nan)
+        config['accurate'] = bool(config['full'] and config['rms'] <= (1.0 + args.margin) * floor)
+        if config['accurate'] and (fastest is None
+                                   or config['throughput'] > fastest['throughput']):
+            fastest = config
+        print(f'# {case["name"]} MoorDyn {config["scheme"]} WaveKin {config["wave_kin"]}: dtM '
+              f'{config["dt"]:.3g} s, {config["throughput"]:.3g} s/s over '
+              f'{config["simulated"]:.3g} s, rms {config["rms"]:.3g} N (floor {floor:.3g}), '
+              f'{"accurate" if config["accurate"] else "not accurate"}', flush=True)
+    return {'configs': configs, 'converged': converged, 'fastest': fastest}
+
+
+# --- one case ----------------------------------------------------------------------------
+
+def window(name: str, args) -> float:
+    """Return the simulated seconds of case ``name``."""
+    return args.seconds if args.seconds is not None else WINDOW.get(name, DEFAULT_WINDOW)
+
+
+def setup_case(name: str, args) -> dict:
+    """Load case ``name``: model, start state, ticks, reference, MoorDyn's static state."""
+    model = moordyn_cases.load_case(name)
+    y0 = moordyn_cases.start_state(name, model)
+    seconds = window(name, args)
+    if seconds < MIN_WINDOW:
+        print(f"# {name}: window {seconds:g} s, shorter than the protocol's {MIN_WINDOW:g} s",
+              flush=True)
+    ticks = np.round(np.arange(0.0, seconds + 0.5 * args.tick, args.tick), 9)
+    ref = reference(name, model, y0, ticks)
+    position = outputs.snapshot(model, 0.0, y0).position
+    state = moordyn_runs.static_state(model, position, moordyn_cases.CACHE / 'moordyn_state',
+                                      name)
+    return {'name': name, 'model': model, 'y0': y0, 'seconds': seconds, 'ticks': ticks,
+            'ref': ref, 'static': ref[0], 'static_max': float(np.max(ref[0])),
+            'position': position, 'state': state, 'load': report.LoadMonitor(),
+            'lines': [line.name for line in model.config.lines]}
+
+
+def pairs(case: dict, fastest: dict, args) -> dict:
+    """
+    Run ours (auto, default tolerances) and MoorDyn's ``fastest`` in turn, ``--pairs`` times.
+
+    Returns ``ours`` (figures of the first run, throughputs of all), ``moordyn``
+    (throughputs) and ``ratios`` (ours / MoorDyn per pair).
+    """
+    model, y0, ticks = case['model'], case['y0'], case['ticks']
+    warm_up(model, y0, args)
+    ours, theirs, first = [], [], None
+    for _ in range(args.pairs):
+        case['load'].sample()
+        run = run_ours(model, y0, ticks)
+        case['load'].sample()
+        first = first or run
+        ours.append(run['simulated'] / run['wall'] if run['wall'] else math.nan)
+        if fastest is not None:
+            md = moordyn_window(case, fastest['scheme'], fastest['wave_kin'], fastest['dt'],
+                                math.inf, retries=1)
+            theirs.append(md['throughput'])
+        print(f'# {case["name"]} pair: ours {ours[-1]:.3g} s/s, MoorDyn '
+              f'{theirs[-1] if theirs else math.nan:.3g} s/s', flush=True)
+    figures = ours_figures(case, first, 'auto (default tolerances)', None)
+    ratios = [a / b for a, b in zip(ours, theirs)]
+    return {'ours': dict(figures, throughputs=ours), 'moordyn': theirs, 'ratios': ratios}
+
+
+def case_snaps(case: dict, result: dict) -> dict:
+    """Return the reference's snaps and, per run that covered the window, its snaps."""
+    times = case['ticks'][1:]
+    ref = case['ref'][1:]
+
+    def of(tensions):
+        n = len(tensions)
+        return tension_events.line_snaps(times[:n], tensions, case['static'], case['lines'])
+
+    runs = {}
+    for figures in [result['headline']['ours']] + result['sweep']:
+        if figures['full']:
+            runs[f'ours {figures["label"]}'] = of(figures['tensions'])
+    for config in result['configs']:
+        if config.get('full'):
+            runs[moordyn_label(config)] = of(config['tensions'])
+    return {'reference': of(ref), 'runs': runs}
+
+
+def bench_case(name: str, args) -> dict:
+    """Measure one case; return its results (see the module docstring)."""
+    case = setup_case(name, args)
+    model = case['model']
+    result = {'case': name, 'seconds': case['seconds'], 'masses': model.n_masses,
+              'lines': len(case['lines']), 'rhs_per_mass': rhs_cost(model, case['y0'])
+              / model.n_masses, 'method': integrate.resolve_method(model)}
+    result.update(measure_moordyn(case, args))
+    result['headline'] = pairs(case, result['fastest'], args)
+    result['sweep'] = sweep(case, args)
+    result['snaps'] = case_snaps(case, result)
+    result['load'] = case['load'].summary()
     return result
 
 
-def fastest_moordyn(result: dict) -> tuple:
-    """Return (scheme, figures) of MoorDyn's fastest stable scheme on a case."""
-    runs = [(s, r) for s, r in result['moordyn'].items() if r['stable']]
-    return max(runs, key=lambda item: item[1]['throughput']) if runs else (None, None)
+# --- tables ------------------------------------------------------------------------------
+
+def fmt(value, digits: int = 3) -> str:
+    """Return ``value`` with ``digits`` significant digits ('n/a' for None or NaN)."""
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return 'n/a'
+    return f'{value:.{digits}g}'
 
 
-def equal_accuracy(result: dict) -> tuple:
-    """
-    Return (key, figures) of our fastest run at least as accurate as MoorDyn's fastest.
-
-    Accuracy is the RMS tension error against our reference; (None, None) when no run of
-    ours is that accurate or MoorDyn has no stable run.
-    """
-    _, md = fastest_moordyn(result)
-    if md is None:
-        return None, None
-    runs = [(k, r) for k, r in result['ours'].items()
-            if r['rms'] <= md['rms'] and r['simulated'] >= 0.999 * result['seconds']]
-    return max(runs, key=lambda item: item[1]['throughput']) if runs else (None, None)
+def median(values: list) -> float:
+    """Return the median of ``values`` (NaN if empty)."""
+    return float(np.median(values)) if len(values) else math.nan
 
 
-def table(results: list) -> str:
-    """Return the results as Markdown tables."""
-    head = ('| case | masses | code | integrator | rtol or dt (s) | sim s / wall s '
-            '| ours / MoorDyn | RMS vs reference (N) | RMS vs self at dt/4 (N) '
-            '| tick median / p90 (ms) |')
-    rows = [head, '|' + '---|' * 10]
+def moordyn_label(config: dict) -> str:
+    """Return 'MoorDyn scheme[ converged], WaveKin k': a MoorDyn run's name in the snaps."""
+    converged = ' converged' if config.get('converged') else ''
+    return f'MoorDyn {config["scheme"]}{converged}, WaveKin {config["wave_kin"]}'
+
+
+def config_label(config: dict) -> str:
+    """Return 'scheme, WaveKin k, dtM x s' of a MoorDyn configuration."""
+    if config is None:
+        return 'none accurate'
+    return (f'{config["scheme"]}, {moordyn_cases.WAVE_KINDS[config["wave_kin"]]}, dtM '
+            f'{fmt(config["dt"])} s')
+
+
+def headline_table(results: list) -> str:
+    """Return the table of the protocol: ours (auto) against MoorDyn's fastest accurate."""
+    head = ['case', 'masses', 'window (s)', 'ours: integrator, sim s / wall s (median)',
+            'MoorDyn fastest accurate', 'MoorDyn sim s / wall s (median)',
+            'ours / MoorDyn: median (range)', 'pairs', 'load average during the case',
+            'RMS (N): ours / MoorDyn / MoorDyn converged', 'rhs per lumped mass (µs)']
+    rows = []
     for res in results:
-        scheme, md = fastest_moordyn(res)
-        for ours in res['ours'].values():
-            ratio = ours['throughput'] / md['throughput'] if md else math.nan
-            partial = '' if ours['simulated'] >= 0.999 * res['seconds'] else \
-                f' ({ours["simulated"]:.2g} s)'
-            rows.append(f'| {res["case"]} | {res["masses"]} | ours | {ours["method"]} '
-                        f'| {ours["rtol"]:g} | {ours["throughput"]:.3g}{partial} '
-                        f'| {ratio:.2f} | {ours["rms"]:.3g} | '
-                        f'| {1e3 * ours["tick_median"]:.2f} / {1e3 * ours["tick_p90"]:.2f} |')
-        for name, run in res['moordyn'].items():
-            mark = ' (fastest)' if name == scheme else ''
-            rows.append(f'| {res["case"]} | {res["masses"]} | MoorDyn | {name}{mark} '
-                        f'| {run["dt"]:.3g} (limit {run["dt_limit"]:.3g}) '
-                        f'| {run["throughput"]:.3g} | | {run["rms"]:.3g} '
-                        f'| {run["rms_self"]:.3g} | |')
-    rows += ['', '| case | timed s | MoorDyn fastest: sim s / wall s, RMS (N) '
-                 '| ours fastest at equal or better RMS | sim s / wall s, RMS (N) '
-                 '| ours / MoorDyn | rhs per lumped mass (µs) |',
-             '|' + '---|' * 7]
+        line = res['headline']
+        ratios = line['ratios']
+        spread = f'{fmt(median(ratios))} ({fmt(min(ratios))}-{fmt(max(ratios))})' \
+            if ratios else 'n/a'
+        fastest = res['fastest']
+        floor = res['converged'].get(fastest['wave_kin'], {}).get('rms') if fastest else None
+        rows.append([
+            res['case'], res['masses'], f'{res["seconds"]:g}',
+            f'auto ({res["method"]}), {fmt(median(line["ours"]["throughputs"]))}'
+            + ('' if line['ours']['full'] else f' ({fmt(line["ours"]["simulated"])} s)'),
+            config_label(fastest), fmt(median(line['moordyn'])), spread, len(ratios) or
+            len(line['ours']['throughputs']), res['load'],
+            f'{fmt(line["ours"]["rms"])} / {fmt(fastest["rms"]) if fastest else "n/a"} / '
+            f'{fmt(floor)}', f'{1e6 * res["rhs_per_mass"]:.2f}'])
+    return report.table(head, rows)
+
+
+def moordyn_table(results: list) -> str:
+    """Return the table of every MoorDyn configuration tried."""
+    head = ['case', 'scheme (MoorDyn reports)', 'waves', 'stable dtM limit (s)', 'dtM run (s)',
+            'trial sim s / wall s', 'window sim s / wall s', 'RMS vs our reference (N)',
+            'RMS vs MoorDyn converged (N)', 'accurate', 'note']
+    rows = []
     for res in results:
-        scheme, md = fastest_moordyn(res)
-        key, ours = equal_accuracy(res)
-        theirs = f'{scheme} {md["throughput"]:.3g}, {md["rms"]:.3g}' if md else 'none stable'
-        mine = (f'| {key} | {ours["throughput"]:.3g}, {ours["rms"]:.3g} '
-                f'| {ours["throughput"] / md["throughput"]:.2f}' if ours else '| none | | ')
-        rows.append(f'| {res["case"]} | {res["seconds"]:g} | {theirs} {mine} '
-                    f'| {1e6 * res["rhs_per_mass"]:.2f} |')
-    return '\n'.join(rows)
+        fastest = res['fastest']
+        for config in res['configs']:
+            waves = moordyn_cases.WAVE_KINDS.get(config['wave_kin'], 'n/a')
+            mark = ' **(fastest accurate)**' if config is fastest else ''
+            mark += ' converged' if config.get('converged') else ''
+            if 'dt' not in config:
+                rows.append([res['case'], f'{config["scheme"]} ({config["reported"]})', waves,
+                             fmt(config['limit']), '', fmt(config['trial_speed']), '', '', '',
+                             'no', config['note']])
+                continue
+            partial = '' if config['full'] else f' ({fmt(config["simulated"])} s)'
+            rows.append([res['case'], f'{config["scheme"]}{mark} ({config["reported"]})', waves,
+                         fmt(config['limit']), fmt(config['dt']), fmt(config['trial_speed']),
+                         fmt(config['throughput']) + partial, fmt(config['rms']),
+                         fmt(config['rms_converged']), 'yes' if config['accurate'] else 'no',
+                         config['note'] or ('' if config['stable'] else 'unstable')])
+    return report.table(head, rows)
+
+
+def sweep_table(results: list) -> str:
+    """Return the table of our runs: the default, then the sweep."""
+    head = ['case', 'run', 'method', 'rtol = atol', 'sim s / wall s', 'RMS vs reference (N)',
+            'steps', 'rhs evaluations', 'tick median / p90 (ms)', 'note']
+    rows = []
+    for res in results:
+        for figures in [res['headline']['ours']] + res['sweep']:
+            partial = '' if figures['full'] else f' ({fmt(figures["simulated"])} s)'
+            rows.append([res['case'], figures['label'], figures['method'],
+                         'default' if figures['rtol'] is None else f'{figures["rtol"]:g}',
+                         fmt(figures['throughput']) + partial, fmt(figures['rms']),
+                         figures['steps'], figures['nfev'],
+                         f'{1e3 * figures["tick_median"]:.2f} / {1e3 * figures["tick_p90"]:.2f}',
+                         figures['note']])
+    return report.table(head, rows)
+
+
+def snap_tables(res: dict) -> str:
+    """Return the snap tables of one case (empty if its reference has no snap)."""
+    snaps = res['snaps']
+    if not snaps['reference']:
+        return ''
+    summary = []
+    for label, run in snaps['runs'].items():
+        e = tension_events.snap_errors(snaps['reference'], run)
+        summary.append([label, e['snaps'], e['matched'], e['missed'], e['extra'],
+                        f'{fmt(e["peak_mean"])} / {fmt(e["peak_max"])}',
+                        f'{fmt(1e3 * e["shift_mean"])} / {fmt(1e3 * e["shift_max"])}'])
+    fastest = res['fastest']
+    shown = ['ours auto (default tolerances)']
+    if fastest is not None:
+        shown.append(moordyn_label(fastest))
+    shown += [moordyn_label(c) for c in res['configs'] if c.get('converged')]
+    shown = [label for k, label in enumerate(shown)
+             if label in snaps['runs'] and label not in shown[:k]]
+    matched = {label: tension_events.match_snaps(snaps['reference'], snaps['runs'][label])
+               for label in shown}
+    rows = []
+    for k, ref in enumerate(snaps['reference']):
+        row = [k + 1, ref['line'], f'{ref["rise"]:.2f}', f'{ref["peak"]:.1f} at {ref["at"]:.2f}']
+        for label in shown:
+            snap = matched[label][k]
+            row.append('missed' if snap is None else f'{snap["peak"]:.1f} at {snap["at"]:.2f}')
+        rows.append(row)
+    return '\n\n'.join([
+        f'{res["case"]}: {len(snaps["reference"])} snaps in the reference (a buoy-end '
+        f'tension rising from at most {tension_events.SLACK_FRACTION:.0%} of its static '
+        f'value to over {tension_events.RELEASE_FRACTION:.0%}; peak = the largest tick '
+        f'sample of the taut spell that follows, at most {tension_events.SNAP_WINDOW:g} s; '
+        f"snaps of a run matched to the reference's within "
+        f'{tension_events.MATCH_TOLERANCE:g} s of the rise).',
+        report.table(['run', 'snaps', 'matched', 'missed', 'extra',
+                      'peak error mean / max (N)', 'time-of-peak error mean / max (ms)'],
+                     summary),
+        report.table(['snap', 'line', 'rise (s)', 'reference: peak (N) at (s)', *shown], rows)])
 
 
 def slope(results: list, figure) -> float:
     """Return the log-log slope of wall per simulated second vs masses over SCALING."""
     points = [(r['masses'], figure(r)) for r in results if r['case'] in SCALING]
     points = [(m, f) for m, f in points if f and math.isfinite(f) and f > 0]
-    if len(points) < 2:
+    if len({m for m, _ in points}) < 2:
         return math.nan
     m, f = np.log(np.array(points)).T
     return float(np.polyfit(m, -f, 1)[0])
 
 
-def plot(results: list, path: Path, method: str) -> str:
-    """Write the log-log scaling plot of our run ``method`` ('ROS34PW2 5e-05'); return slopes."""
+def ours_speed(res: dict) -> float:
+    """Return our median throughput (auto, default tolerances) on a case."""
+    return median(res['headline']['ours']['throughputs'])
+
+
+def moordyn_speed(res: dict) -> float:
+    """Return the median throughput of MoorDyn's fastest accurate configuration."""
+    return median(res['headline']['moordyn'])
+
+
+def slopes_line(results: list) -> str:
+    """Return the sentence with both codes' scaling slopes."""
+    return (f'Log-log slope of wall time per simulated second against the number of masses '
+            f'over the scaling series: ours (auto, default tolerances) '
+            f'{fmt(slope(results, ours_speed))}, MoorDyn (fastest accurate) '
+            f'{fmt(slope(results, moordyn_speed))}.')
+
+
+def markdown(results: list, head: str, margin: float) -> str:
+    """Return the whole report: ``head``, headline, slopes, MoorDyn, ours, snaps."""
+    parts = [head,
+             "### Ours (auto, default tolerances) against MoorDyn's fastest accurate "
+             'configuration, ABAB pairs (ours / MoorDyn > 1: ours faster)',
+             headline_table(results), slopes_line(results),
+             f'### MoorDyn configurations (accurate: over the whole window, RMS within '
+             f'{margin:.0%} of MoorDyn converged with the same waves)', moordyn_table(results),
+             '### Ours: default and rtol sweep', sweep_table(results)]
+    snap_parts = [snap_tables(res) for res in results]
+    if any(snap_parts):
+        parts += ['### Snap loads'] + [part for part in snap_parts if part]
+    return '\n\n'.join(parts) + '\n'
+
+
+def plot(results: list, path: Path) -> str:
+    """Write the log-log scaling plot of both codes; return the slopes sentence."""
     import matplotlib
     matplotlib.use('Agg')
     from matplotlib import pyplot
 
-    def ours(r):
-        return r['ours'].get(method, {}).get('throughput')
-
-    def theirs(r):
-        return (fastest_moordyn(r)[1] or {}).get('throughput')
-
     figure, axes = pyplot.subplots(figsize=(6.4, 4.4))
-    for label, getter, marker in ((f'ours ({method})', ours, 'o'),
-                                  ('MoorDyn (fastest scheme)', theirs, 's')):
-        pts = sorted((r['masses'], 1.0 / getter(r)) for r in results if getter(r))
-        k = slope(results, getter)
-        axes.loglog(*zip(*pts), marker=marker, linestyle='', label=f'{label}, slope {k:.2f}')
+    for label, getter, marker in (('ours (auto, default tolerances)', ours_speed, 'o'),
+                                  ('MoorDyn (fastest accurate)', moordyn_speed, 's')):
+        pts = sorted((r['masses'], 1.0 / getter(r)) for r in results
+                     if getter(r) and math.isfinite(getter(r)))
+        if pts:
+            axes.loglog(*zip(*pts), marker=marker, linestyle='',
+                        label=f'{label}, slope {fmt(slope(results, getter))}')
     for r in results:
-        axes.annotate(r['case'], (r['masses'], 1.0 / (ours(r) or 1.0)), fontsize=7,
-                      xytext=(3, 3), textcoords='offset points')
+        speed = ours_speed(r)
+        if speed and math.isfinite(speed):
+            axes.annotate(r['case'], (r['masses'], 1.0 / speed), fontsize=7, xytext=(3, 3),
+                          textcoords='offset points')
     axes.set_xlabel('number of lumped masses')
     axes.set_ylabel('wall time per simulated second (s)')
     axes.set_title('Cost against size (slopes over the fine and long series)')
@@ -439,20 +665,31 @@ def plot(results: list, path: Path, method: str) -> str:
     path.parent.mkdir(parents=True, exist_ok=True)
     figure.tight_layout()
     figure.savefig(path, dpi=120)
-    return (f'slope ours ({method}) {slope(results, ours):.2f}, '
-            f'MoorDyn {slope(results, theirs):.2f}; plot {path}')
+    return f'{slopes_line(results)} Plot: {path}'
 
 
-def profile(name: str, method: str, seconds: float, tick: float) -> None:
-    """Print the cProfile top entries of our ``method`` on case ``name``."""
+def profile(name: str, args) -> None:
+    """Print the cProfile top entries of our default integrator on case ``name``."""
     model = moordyn_cases.load_case(name)
     y0 = moordyn_cases.start_state(name, model)
-    ticks = np.arange(0.0, seconds + 0.5 * tick, tick)
+    ticks = np.arange(0.0, window(name, args) + 0.5 * args.tick, args.tick)
+    warm_up(model, y0, args)
     profiler = cProfile.Profile()
     profiler.enable()
-    run_ours(model, y0, method, ticks, 0, math.inf)
+    run_ours(model, y0, ticks)
     profiler.disable()
     pstats.Stats(profiler).sort_stats('tottime').print_stats(15)
+
+
+def for_json(results: list) -> list:
+    """Return the results without the tension series (for the JSON file)."""
+    def strip(value):
+        if isinstance(value, dict):
+            return {k: strip(v) for k, v in value.items() if k not in ('tensions', 'states')}
+        if isinstance(value, list):
+            return [strip(v) for v in value]
+        return value
+    return strip(results)
 
 
 def parse(argv=None):
@@ -460,40 +697,73 @@ def parse(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0].strip())
     parser.add_argument('--cases', nargs='+', default=list(moordyn_cases.CASES),
                         choices=list(moordyn_cases.CASES))
-    parser.add_argument('--methods', nargs='+', default=['ROS34PW2', 'ROS2', 'RK45'],
-                        choices=list(integrate.SOLVERS))
-    parser.add_argument('--schemes', nargs='+', default=['Euler', 'RK4'],
-                        help='MoorDyn time schemes (tScheme)')
-    parser.add_argument('--warmup', type=float, default=1.0, help='untimed seconds first')
+    parser.add_argument('--schemes', nargs='+',
+                        default=list(moordyn_runs.EXPLICIT + moordyn_runs.IMPLICIT),
+                        help='MoorDyn time schemes (tScheme); a bare implicit name is run '
+                             'with each of --iterations; rk4 is always run')
+    parser.add_argument('--iterations', nargs='+', type=int,
+                        default=list(moordyn_runs.ITERATIONS),
+                        help='inner iterations of the implicit schemes')
+    parser.add_argument('--wave-kin', nargs='+', type=int, default=[1, 7],
+                        choices=sorted(moordyn_cases.WAVE_KINDS),
+                        help='MoorDyn wave kinematics: 1 ours pushed each tick, 7 its own')
+    parser.add_argument('--methods', nargs='*', default=['ROS34PW2', 'ROS2', 'RK45'],
+                        choices=['auto', *integrate.SOLVERS],
+                        help='our integrators of the rtol sweep (none: no sweep)')
     parser.add_argument('--rtols', nargs='+', type=float, default=[5e-5, 1e-5, 5e-4],
-                        help='our rtol (= atol) values; the first one is plotted')
+                        help='our rtol (= atol) values of the sweep')
     parser.add_argument('--seconds', type=float, default=None,
-                        help='timed simulated seconds (default: 20 on the paper cases, 5)')
+                        help='simulated seconds of every case (default: 60 on §11, 20)')
     parser.add_argument('--tick', type=float, default=0.01, help='coupling step (s)')
-    parser.add_argument('--repeats', type=int, default=3)
-    parser.add_argument('--limit', type=float, default=15.0, help='wall seconds per run')
+    parser.add_argument('--warmup', type=float, default=0.5,
+                        help='untimed simulated seconds before our first run of a method')
+    parser.add_argument('--pairs', type=int, default=3,
+                        help="ABAB pairs of ours (auto) and MoorDyn's fastest accurate")
+    parser.add_argument('--repeats', type=int, default=1, help='runs per sweep entry')
+    parser.add_argument('--limit', type=float, default=15.0,
+                        help='wall seconds per run of our sweep')
+    parser.add_argument('--screen-limit', type=float, default=600.0,
+                        help='wall seconds per MoorDyn window run that may be the fastest')
+    parser.add_argument('--pruned-limit', type=float, default=20.0,
+                        help='wall seconds per MoorDyn window run that cannot be the fastest '
+                             '(its trial slower than the fastest accurate so far)')
     parser.add_argument('--safety', type=float, default=0.8, help='dtM / stable limit')
+    parser.add_argument('--margin', type=float, default=0.1,
+                        help="accurate: RMS <= (1 + margin) x MoorDyn converged's")
     parser.add_argument('--plot', type=Path, default=None, help='PNG of the scaling')
+    parser.add_argument('--markdown', type=Path, default=None,
+                        help='also write the tables to this Markdown file')
     parser.add_argument('--json', type=Path, default=moordyn_cases.CACHE / 'compare.json')
     parser.add_argument('--profile', default=None, choices=list(moordyn_cases.CASES),
-                        help='print the cProfile of the first method on this case, over '
-                             'its whole window')
-    return parser.parse_args(argv)
+                        help='print the cProfile of our default integrator on this case')
+    args = parser.parse_args(argv)
+    if args.pairs < 1:
+        parser.error('--pairs must be at least 1')
+    return args
 
 
 def main(argv=None) -> None:
-    """Run the benchmark and print its table."""
+    """Run the benchmark and print its tables."""
     args = parse(argv)
-    print(f'# load average {os.getloadavg()}, {os.cpu_count()} cores', flush=True)
-    results = [bench_case(name, args) for name in args.cases]
+    argv = sys.argv[1:] if argv is None else argv
+    head = report.header('MoorDyn comparison (bench/compare_moordyn.py)', [sys.argv[0], *argv])
+    print(head, flush=True)
+    results = []
+    for name in args.cases:
+        start = time.perf_counter()
+        results.append(bench_case(name, args))
+        print(f'# {name}: done in {time.perf_counter() - start:.0f} s', flush=True)
     args.json.parent.mkdir(parents=True, exist_ok=True)
-    args.json.write_text(json.dumps(results, indent=1, default=float))
-    print(table(results))
+    args.json.write_text(json.dumps(for_json(results), indent=1, default=float))
+    text = markdown(results, head, args.margin)
+    print(text)
+    if args.markdown:
+        report.write_markdown(args.markdown, text, 'compare_moordyn.py')
+        print(f'# tables written to {args.markdown}')
     if args.plot:
-        print(plot(results, args.plot, f'{args.methods[0]} {args.rtols[0]:g}'))
+        print(plot(results, args.plot))
     if args.profile:
-        profile(args.profile, args.methods[0], args.warmup + window(args.profile, args),
-                args.tick)
+        profile(args.profile, args)
 
 
 if __name__ == '__main__':

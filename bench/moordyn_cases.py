@@ -36,12 +36,16 @@ seabed k_E (N/m per    ``kBot`` = k_E / (d l) (Pa/m), on the d l of each node;
 lumped mass)           ``cBot`` = 0 (we have no seabed damping)
 Stokes 2nd-order wave  ``WaveKin 7``: one linear (Airy) component from
 H, T, direction, psi   ``wave_frequencies.txt``, ``|c| sin(omega t - k d + arg c)`` with
-                       |c| = H / 2 and arg c = pi / 2 - psi (so that eta = H/2 cos theta)
+                       |c| = H / 2 and arg c = pi / 2 - psi (so that eta = H/2 cos theta);
+                       or ``WaveKin 1``: our own field pushed through the API each
+                       coupling step (``bench/moordyn_runs.py``)
 =====================  =============================================================
 
-What differs and cannot be matched: MoorDyn's waves are linear, its fluid acceleration is
-du/dt without the convective term of our material derivative (8.1), and it evaluates the
-kinematics at the nodes once per coupling step (held for the step); its line drag and
+What differs and cannot be matched: with ``WaveKin 7`` MoorDyn's waves are linear and its
+fluid acceleration is du/dt without the convective term of our material derivative (8.1)
+(it sums the components at the nodes at every derivative evaluation); with ``WaveKin 1``
+it gets our Stokes field and material acceleration, but held over each coupling step and
+with a flat free surface (the external kinematics carry no elevation); its line drag and
 fluid inertia act at the nodes with the node's velocity (ours at the segment midpoints,
 lumped half and half); the Rods put their added mass and fluid forces at their two end
 nodes, a rotational added inertia that our buoy does not have (made small by short Rods);
@@ -74,6 +78,8 @@ CASES = {
     'long_8x100': ROOT / 'bench' / 'cases' / 'long_8x100.yaml',
 }
 CACHE = ROOT / 'build' / 'bench'
+WAVE_KINDS = {1: 'pushed (WaveKin 1)', 7: 'internal (WaveKin 7)'}
+"""The ``WaveKin`` options used, with the names the tables give them."""
 ROD_LENGTH = 0.2     # m, the buoy's volume-carrying Rods (short: little rotational inertia)
 ROD_SEGMENTS = 1
 
@@ -113,21 +119,47 @@ def quiet_stdout():
         os.close(saved)
 
 
+@contextlib.contextmanager
+def quiet_output():
+    """
+    Silence file descriptors 1 and 2 (MoorDyn's log and its error reports).
+
+    For the trials meant to fail (the dtM search, unknown scheme names), whose NaN
+    reports would flood the terminal; Python exceptions still propagate.
+    """
+    sys.stdout.flush()
+    sys.stderr.flush()
+    saved = [os.dup(1), os.dup(2)]
+    with open(os.devnull, 'w') as devnull:
+        os.dup2(devnull.fileno(), 1)
+        os.dup2(devnull.fileno(), 2)
+    try:
+        yield
+    finally:
+        for fd, copy in zip((1, 2), saved):
+            os.dup2(copy, fd)
+            os.close(copy)
+
+
 def _table(rows: list) -> str:
     return '\n'.join(' '.join(str(item) for item in row) for row in rows)
 
 
 def write_moordyn_input(model: MooringModel, position: np.ndarray, folder: Path,
-                        dt: float, scheme: str = 'Euler', title: str = '') -> Path:
+                        dt: float, scheme: str = 'Euler', title: str = '',
+                        wave_kin: int = 7) -> Path:
     """
     Write the MoorDyn v2 input of ``model`` into ``folder``; return the input file's path.
 
     ``position`` (3,) is the buoy centre G in our world frame (m, e.g. our static
     equilibrium); MoorDyn computes its own static initial state from there.  ``dt`` is
-    MoorDyn's time step dtM (s) and ``scheme`` its time scheme (``tScheme``).  Also
-    writes ``wave_frequencies.txt`` (``WaveKin 7``).  Only unrotated starts and uniform
-    line properties are supported (all cases here).
+    MoorDyn's time step dtM (s), ``scheme`` its time scheme (``tScheme``) and
+    ``wave_kin`` its ``WaveKin`` option: 7, the components of ``wave_frequencies.txt``
+    (always written) summed inside MoorDyn, or 1, kinematics set through the API.  Only
+    unrotated starts and uniform line properties are supported (all cases here).
     """
+    if wave_kin not in WAVE_KINDS:
+        raise ValueError(f'WaveKin {wave_kin}: only {sorted(WAVE_KINDS)} are mapped')
     cfg = model.config
     water, buoy = cfg.water, cfg.buoy
     rho, depth = water.density, water.depth
@@ -200,14 +232,14 @@ def write_moordyn_input(model: MooringModel, position: np.ndarray, folder: Path,
         _table(lines),
         '---------------------- OPTIONS -----------------------------------------',
         '0 writeLog',
-        f'{dt!r} dtM',
+        f'{float(dt)!r} dtM',
         f'{scheme} tScheme',
         f'{water.gravity!r} g',
         f'{rho!r} rho',
         f'{depth!r} WtrDpth',
         f'{cfg.seabed_stiffness / d_seg!r} kBot',
         '0.0 cBot',
-        '7 WaveKin',
+        f'{wave_kin} WaveKin',
         '0 Currents',
         '1 disableOutput',
         '1 disableOutTime',

@@ -5,11 +5,19 @@ For each parameter file (default: the five of config/) it measures:
 
 * the node: starts the installed ``mooring_node`` as a process of its own
   (``mooring_node --ros-args --params-file FILE -p real_time_factor:=0.0``: as fast as
-  possible), subscribes to ``/diagnostics`` with rclpy and, ``--seconds`` wall seconds
-  after the node's first ``/buoy_mooring: simulation`` status, takes the last values of
-  ``real-time factor measured`` (the node's own measure over its last 1 s diagnostics
-  window) and ``publishing wall time per tick (ms)``, and ``simulated time (s)`` (the
-  simulated time reached; the node's stamps are wall time, no ``/clock``, by default).
+  possible), subscribes to ``/diagnostics`` with rclpy and records every
+  ``/buoy_mooring: simulation`` status for ``--seconds`` wall seconds after the first:
+
+  - the real-time factor over every ``--window`` (10 s) wall window from the first
+    status: the simulated time gained over the window (``simulated time (s)``, the
+    simulated time reached, interpolated linearly between statuses to the window's
+    edges; the node's stamps are wall time, no ``/clock``, by default) divided by its
+    length; reported: the smallest and the median over the whole windows, and their
+    number;
+  - the last values of ``real-time factor measured`` (the node's own measure over its
+    last 1 s diagnostics window, and its range over all statuses after the first) and
+    of ``publishing wall time per tick (ms)``, and the last simulated time.
+
   Then it sends SIGINT and checks that the node exits with status 0.  The node runs with
   ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` and ``ROS_DOMAIN_ID`` ``--domain`` (87), as
   this process does, in a minimal environment (the rclpy wheels set their libraries at
@@ -23,25 +31,10 @@ It prints the load average first, a line per file as it goes, then a Markdown ta
 (degrees of freedom: 6 + 3 sum of masses; integrator: what ``auto`` resolves to).
 
 Run from the repository root after ``make test`` (which installs the node in .venv):
-``.venv/bin/python bench/node_speed.py`` (``--help`` for options; about 35 s per file).
-
-Measured once with the defaults on the 2-core development machine, right after another
-long benchmark had ended (load average 0.78, 0.95, 1.03 at the start; r is the node's last
-1 s window, so late in the run, whereas the Stepper runs the first 20 s, the hard part of
-§11's release from unstretched lines):
-
-| parameter file | degrees of freedom | integrator (auto) | node, r = 0 | node publishing ms/tick | Stepper alone | node simulated time (s) | node exit |
-|---|---|---|---|---|---|---|---|
-| `default.yaml` | 96 | ROS34PW2 | 7.112 | 1.45 | 24.7 | 173.2 | 0 |
-| `paper_10_1_catenary.yaml` | 36 | RK45 | 6.037 | 1.04 | 16.9 | 187.2 | 0 |
-| `paper_10_2_three_lines.yaml` | 96 | RK45 | 11.36 | 1.08 | 40.7 | 265.6 | 0 |
-| `paper_10_3_sphere_in_waves.yaml` | 36 | ROS34PW2 | 14.97 | 0.582 | 65 | 359.5 | 0 |
-| `paper_11_three_lines_in_waves.yaml` | 96 | ROS34PW2 | 5.964 | 1.47 | 3.67 | 106.4 | 0 |
-
-The measured r of every 1 s window after the first (the per-file lines) ranged over
-4.46-8.57 (default), 5.88-9.42 (§10.1), 6-12.9 (§10.2), 12.6-16.4 (§10.3) and 0.469-9.01
-(§11, slow during the release, then faster than the Stepper over its first 20 s).
-"""  # noqa: E501 (the table's header row)
+``.venv/bin/python bench/node_speed.py`` (``--help`` for options; each file takes
+``--seconds`` of node time plus its start-up and the Stepper run).  Measurements are in
+docs/benchmarks.md.
+"""
 import argparse
 import os
 from pathlib import Path
@@ -51,6 +44,8 @@ import sys
 import tempfile
 import time
 from typing import Dict, List, Optional
+
+import numpy
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
@@ -68,6 +63,7 @@ STATUS_NAME = f'/{NODE_NAME}: simulation'
 RTF_KEY = 'real-time factor measured'
 PUBLISHING_KEY = 'publishing wall time per tick (ms)'
 SIM_TIME_KEY = 'simulated time (s)'
+STATUS_MARGIN = 1.5     # s of statuses recorded past --seconds (they come at about 1 Hz)
 # Environment of the node, as test/conftest.py's clean_env builds it.
 PASSED_THROUGH = ('PATH', 'HOME', 'USER', 'LANG', 'LC_ALL', 'TMPDIR', 'RMW_IMPLEMENTATION')
 ROS_SOURCED = ('AMENT_PREFIX_PATH', 'COLCON_PREFIX_PATH', 'LD_LIBRARY_PATH', 'PYTHONPATH',
@@ -149,7 +145,7 @@ def measure_node(path: Path, probe, args: argparse.Namespace) -> dict:
     command = [str(node_executable()), '--ros-args', '--params-file', str(path),
                '-p', 'real_time_factor:=0.0']
     result = {'rtf': None, 'publishing': None, 'sim_time': None, 'sim_first': None,
-              'rtf_range': None, 'messages': 0, 'exit': None, 'note': ''}
+              'rtf_range': None, 'windows': [], 'messages': 0, 'exit': None, 'note': ''}
     with tempfile.TemporaryDirectory(prefix='node_speed_') as tmp:
         log_path = Path(tmp) / 'output.log'
         with open(log_path, 'w') as log:
@@ -161,8 +157,10 @@ def measure_node(path: Path, probe, args: argparse.Namespace) -> dict:
             end = start + args.startup_timeout
             while time.monotonic() < end and process.poll() is None:
                 executor.spin_once(timeout_sec=0.1)
-                if received and end > received[0][0] + args.seconds:
-                    end = received[0][0] + args.seconds
+                # one status period (about 1 s) past --seconds: the last window's edge
+                # lies between two statuses
+                if received and end > received[0][0] + args.seconds + STATUS_MARGIN:
+                    end = received[0][0] + args.seconds + STATUS_MARGIN
             if process.poll() is not None:
                 result['note'] = f'exited early with status {process.returncode}'
             elif not received:
@@ -184,7 +182,34 @@ def measure_node(path: Path, probe, args: argparse.Namespace) -> dict:
         factors = [float(values[RTF_KEY]) for _, values in received[1:] if RTF_KEY in values]
         if factors:
             result['rtf_range'] = (min(factors), max(factors))
+        result['windows'] = window_factors(received, args.window)
     return result
+
+
+def window_factors(received: List[tuple], window: float) -> List[float]:
+    """
+    Return the real-time factor over each whole ``window`` (s) from the first status.
+
+    ``received`` holds (wall time, status values) pairs; the simulated time at a window
+    edge is interpolated linearly between the statuses around it.
+    """
+    points = [(wall, float(values[SIM_TIME_KEY])) for wall, values in received
+              if SIM_TIME_KEY in values]
+    if len(points) < 2 or window <= 0.0:
+        return []
+    walls, sims = zip(*points)
+    count = int((walls[-1] - walls[0]) // window)
+    edges = [walls[0] + k * window for k in range(count + 1)]
+    sim_at = [float(numpy.interp(edge, walls, sims)) for edge in edges]
+    return [(b - a) / window for a, b in zip(sim_at[:-1], sim_at[1:])]
+
+
+def window_summary(factors: List[float]) -> str:
+    """Return 'min / median (n windows)' of the window factors, or 'n/a'."""
+    if not factors:
+        return 'n/a'
+    return (f'{min(factors):.3g} / {float(numpy.median(factors)):.3g} '
+            f'({len(factors)})')
 
 
 def measure_stepper(path: Path, args: argparse.Namespace) -> dict:
@@ -223,17 +248,19 @@ def measure_stepper(path: Path, args: argparse.Namespace) -> dict:
 
 def table(rows: List[tuple]) -> str:
     """Return the Markdown table of (file name, node result, Stepper result) rows."""
-    lines = ['| parameter file | degrees of freedom | integrator (auto) | node, r = 0 '
+    lines = ['| parameter file | degrees of freedom | integrator (auto) '
+             '| node r over 10 s windows: min / median (windows) | node r, last 1 s '
              '| node publishing ms/tick | Stepper alone | node simulated time (s) '
              '| node exit |',
-             '|---|---|---|---|---|---|---|---|']
+             '|---|---|---|---|---|---|---|---|---|']
     for name, node, stepper in rows:
         rtf = node['rtf'] if node['rtf'] is not None else 'n/a'
         publishing = node['publishing'] if node['publishing'] is not None else 'n/a'
         sim_time = f'{float(node["sim_time"]):.1f}' if node['sim_time'] is not None else 'n/a'
         rate = ('n/a' if stepper['dof'] == 'n/a' else
                 f'{stepper["rate"]:.3g}' + (' (failed)' if stepper['note'] else ''))
-        lines.append(f'| `{name}` | {stepper["dof"]} | {stepper["method"]} | {rtf} '
+        lines.append(f'| `{name}` | {stepper["dof"]} | {stepper["method"]} '
+                     f'| {window_summary(node["windows"])} | {rtf} '
                      f'| {publishing} | {rate} | {sim_time} | {node["exit"]} |')
     return '\n'.join(lines)
 
@@ -247,9 +274,12 @@ def parse_args(argv=None) -> argparse.Namespace:
     parser.add_argument('--files', nargs='+', type=Path,
                         default=[REPO / 'config' / name for name in CONFIGS],
                         help='parameter files (default: the five of config/)')
-    parser.add_argument('--seconds', type=float, default=25.0,
+    parser.add_argument('--seconds', type=float, default=60.0,
                         help='wall seconds of the node after its first /diagnostics '
-                             '(default 25)')
+                             '(default 60)')
+    parser.add_argument('--window', type=float, default=10.0,
+                        help='wall seconds of each window of the real-time factor '
+                             '(default 10)')
     parser.add_argument('--simulated', type=float, default=20.0,
                         help='simulated seconds of the Stepper run (default 20)')
     parser.add_argument('--tick', type=float, default=0.02,
@@ -289,8 +319,10 @@ def main(argv=None) -> int:
             node = measure_node(path, probe, args)
             spread = ('' if node['rtf_range'] is None else
                       f', range {node["rtf_range"][0]:.3g}-{node["rtf_range"][1]:.3g}')
-            print(f'{path.name}: node r = {node["rtf"]}{spread} over {node["messages"]} '
-                  f'diagnostics, publishing {node["publishing"]} ms/tick, simulated time '
+            print(f'{path.name}: node r over {args.window:g} s windows min / median '
+                  f'{window_summary(node["windows"])}, r = {node["rtf"]}{spread} over '
+                  f'{node["messages"]} diagnostics, publishing {node["publishing"]} ms/tick, '
+                  f'simulated time '
                   f'{node["sim_first"]} -> {node["sim_time"]} s, exit status {node["exit"]}'
                   + (f' ({node["note"]})' if node['note'] else ''), flush=True)
             stepper = measure_stepper(path, args)

@@ -1,4 +1,4 @@
-"""The node's simulation without ROS (buoy_mooring_ros.ros.simulation): inputs and services."""
+"""The simulation layer without ROS (buoy_mooring_ros.simulation): inputs and services."""
 from pathlib import Path
 
 import numpy as np
@@ -6,9 +6,8 @@ import pytest
 
 from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import waves
-
-from buoy_mooring_ros.ros.simulation import FLOOR_LIMIT
-from buoy_mooring_ros.ros.simulation import Simulation
+from buoy_mooring_ros.simulation import FLOOR_LIMIT
+from buoy_mooring_ros.simulation import Simulation
 
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
 OVERRIDES = {'line.a1.masses': 4, 'water.depth': 30.0,

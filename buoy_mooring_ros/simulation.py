@@ -1,0 +1,282 @@
+"""
+The simulation of one run: model, stepper and inputs, without any ROS.
+
+The layer between the physics (:mod:`buoy_mooring_ros.model`) and the front ends
+(:mod:`buoy_mooring_ros.ros`, :mod:`buoy_mooring_ros.offline`): it imports the model only,
+and neither front end is imported by it (test/test_library_imports.py).
+
+:class:`Simulation` owns the :class:`~buoy_mooring_ros.model.assembly.MooringModel` and
+its :class:`~buoy_mooring_ros.model.integrate.Stepper` and applies the node's inputs to
+them between publish ticks: sea state and current (ramped in over ``waves.ramp_time``
+with :class:`~buoy_mooring_ros.model.waves.RampedField`), external wrench, end-point
+samples (:class:`~buoy_mooring_ros.model.trajectory.EndPointTracker`), reset and settle.
+Every input change restarts the stepper, so that no integrator step straddles it.  It is
+used from one thread only (the node's simulation thread, :mod:`buoy_mooring_ros.ros.loop`).
+Units SI, world frame.
+
+Real time: while the node paces against the wall clock (:meth:`Simulation.set_pacing`
+with a real-time factor r > 0), the integrator runs in its bounded-cost mode
+(:mod:`buoy_mooring_ros.model.rosenbrock`): its step floor is set after every tick from
+the measured wall time of a step c, as ``r c / integrator.realtime_budget`` (at least
+``integrator.min_step``, at most :data:`FLOOR_LIMIT`), so that integration takes that share
+of the wall clock however stiff the moment is; steps above the floor are the adaptive
+ones, with their accuracy.
+"""
+
+from typing import Dict, Optional, Sequence, Tuple
+
+import numpy as np
+
+from buoy_mooring_ros.model import assembly
+from buoy_mooring_ros.model import config
+from buoy_mooring_ros.model import equilibrium
+from buoy_mooring_ros.model import integrate
+from buoy_mooring_ros.model import outputs
+from buoy_mooring_ros.model import trajectory
+from buoy_mooring_ros.model import waves
+
+
+FLOOR_LIMIT = 0.05
+"""s: the step floor of the bounded-cost mode is never set above this."""
+
+COST_SMOOTHING = 0.2
+"""Weight of the newest tick in the running mean of the wall time per step."""
+
+
+class StartupError(config.ConfigError):
+    """The initial state cannot be built (the static solve failed)."""
+
+
+class Simulation:
+    """
+    Model, stepper and inputs of one run; see the module docstring.
+
+    Parameters
+    ----------
+    system : SystemConfig
+        The validated configuration (``config.from_params``).
+
+    Raises
+    ------
+    StartupError
+        ``initial_state: equilibrium`` and the static solve does not converge.
+
+    """
+
+    def __init__(self, system: config.SystemConfig) -> None:
+        self.system = system
+        self.model = assembly.MooringModel(system)
+        if system.initial_state == 'equilibrium':
+            try:
+                self.y0 = equilibrium.solve(self.model).state
+            except equilibrium.EquilibriumError as error:
+                raise StartupError('initial_state', str(error)) from None
+        else:
+            self.y0 = self.model.initial_state()
+        self.stepper = integrate.Stepper(self.model, self.y0)
+        self.line_names = [line.name for line in system.lines]
+        self.failure: Optional[str] = None
+        self._trackers: Dict[int, trajectory.EndPointTracker] = {}
+        self._sea = (system.waves.components, system.current, system.waves.theory)
+        self.real_time_factor = 0.0
+        self.step_cost = 0.0
+        """Running mean of the wall time of one integrator step (s)."""
+
+    @property
+    def t(self) -> float:
+        """Return the simulated time (s) reached."""
+        return self.stepper.t
+
+    @property
+    def moved_lines(self) -> Sequence[str]:
+        """Return the names of the lines whose end point follows samples."""
+        return [self.line_names[i] for i in sorted(self._trackers)]
+
+    # ------------------------------------------------------------- stepping
+    def set_pacing(self, real_time_factor: float) -> None:
+        """Pace at ``real_time_factor`` (> 0: against the wall clock, bounded cost; 0: not)."""
+        self.real_time_factor = float(real_time_factor)
+        self._set_floor()
+
+    @property
+    def min_step(self) -> float:
+        """Return the integrator's present step floor (s, 0 for none)."""
+        return self.stepper.min_step
+
+    def _set_floor(self) -> None:
+        settings = self.system.integrator
+        floor = settings.min_step
+        if self.real_time_factor > 0.0:
+            floor = max(floor, self.real_time_factor * self.step_cost
+                        / settings.realtime_budget)
+        self.stepper.set_min_step(min(floor, FLOOR_LIMIT))
+
+    def _restart(self, y: Optional[np.ndarray] = None, t: Optional[float] = None) -> None:
+        """
+        Restart the stepper (after an input change or a jump of the state).
+
+        A state whose derivative overflows (absurd loads, say a wrench of 1e300 N) fails
+        here: an integrator's first step size is not defined for it (ROS2 would take
+        steps of length 0).
+        """
+        with np.errstate(all='ignore'):   # an overflow shows up as a failure
+            self.stepper.reset(y, t)
+            rate = self.model.rhs(self.stepper.t, self.stepper.y)
+            if not np.isfinite(np.dot(rate, rate)):
+                self.failure = (f'the state derivative overflows at t = {self.stepper.t:.6g} '
+                                's (loads too large)')
+
+    def advance(self, t: float) -> outputs.Snapshot:
+        """
+        Integrate to ``t`` (s) and return the snapshot there.
+
+        Raises RuntimeError (and keeps ``failure``) when the integration fails or the
+        state stops being finite; the simulation then holds until :meth:`reset` or
+        :meth:`settle`.
+        """
+        if self.failure:
+            raise RuntimeError(self.failure)
+        try:
+            with np.errstate(all='ignore'):
+                y = self.stepper.advance_to(t)
+                snap = outputs.snapshot(self.model, t, y)
+            self._measure_cost()
+            if not is_finite(snap):
+                raise RuntimeError(f'state is not finite at t = {t:.6g} s')
+        except Exception as error:  # any failure of the model holds the simulation
+            self.failure = str(error) or type(error).__name__
+            raise RuntimeError(self.failure) from None
+        fluid = self.model.fluid
+        if isinstance(fluid, waves.RampedField) and t >= fluid.t_end:
+            self.model.set_fluid(fluid.new)   # same field from t_end on: no restart
+        return snap
+
+    def _measure_cost(self) -> None:
+        """Update the running mean of the wall time per step and the step floor."""
+        steps = self.stepper.last_steps
+        if steps == 0:
+            return
+        cost = self.stepper.last_wall_time / steps
+        self.step_cost = (cost if self.step_cost == 0.0
+                          else (1.0 - COST_SMOOTHING) * self.step_cost + COST_SMOOTHING * cost)
+        if self.real_time_factor > 0.0:
+            self._set_floor()
+
+    def snapshot(self) -> outputs.Snapshot:
+        """Return the snapshot of the present state (raises RuntimeError if not finite)."""
+        with np.errstate(all='ignore'):
+            snap = outputs.snapshot(self.model, self.stepper.t, self.stepper.y)
+        if not is_finite(snap):
+            raise RuntimeError(f'state is not finite at t = {self.stepper.t:.6g} s')
+        return snap
+
+    # --------------------------------------------------------------- inputs
+    def set_sea(self, components: Optional[np.ndarray] = None,
+                current: Optional[Sequence[float]] = None, theory: Optional[str] = None,
+                ramp_time: Optional[float] = None) -> None:
+        """
+        Change waves (k, 4) rows, current (3,) m/s and/or theory; ramp over ``ramp_time``.
+
+        What is not given stays.  ``ramp_time`` defaults to ``waves.ramp_time``; 0 steps.
+        """
+        old_components, old_current, old_theory = self._sea
+        self._sea = (old_components if components is None else np.asarray(components),
+                     old_current if current is None else np.asarray(current, dtype=float),
+                     old_theory if theory is None else theory)
+        water = self.system.water
+        new = waves.FluidField(self._sea[0], self._sea[2], water.depth, water.gravity,
+                               self._sea[1])
+        duration = self.system.waves.ramp_time if ramp_time is None else ramp_time
+        if duration > 0.0:
+            new = waves.RampedField(self.model.fluid, new, self.t, duration)
+        self.model.set_fluid(new)
+        self._restart()
+
+    def set_external(self, force: Sequence[float], torque: Sequence[float],
+                     frame: str) -> None:
+        """Set the external force (N) and torque (N m) at G, in ``frame`` world or buoy."""
+        self.model.set_external_load(force, torque, frame)
+        self._restart()
+
+    def end_point_samples(self, samples: Dict[int, Tuple[np.ndarray, Optional[float]]]
+                          ) -> int:
+        """
+        Take end-point samples {line index: (position (3,) m, stamp s or None)}.
+
+        Returns how many were used (late or repeated ones are not).
+        """
+        used = 0
+        for index, (position, stamp) in samples.items():
+            tracker = self._trackers.get(index)
+            if tracker is None:
+                start = self.model.end_points(self.t)[0][index]
+                speed = self.model.config.lines[index].end_point_max_speed
+                tracker = trajectory.EndPointTracker(self.t, start, speed)
+                self._trackers[index] = tracker
+            if tracker.update(self.t, position, stamp):
+                used += 1
+                self.model.set_end_point(index, motion=tracker)   # its new trajectory
+        if used:
+            self._restart()
+        return used
+
+    def apply_runtime(self, system: config.SystemConfig, names: Sequence[str]) -> None:
+        """Apply the run-time parameters ``names`` that changed, from ``system``."""
+        self.system = system
+        sea = {}
+        if 'waves.components' in names or 'waves.theory' in names:
+            sea.update(components=system.waves.components, theory=system.waves.theory)
+        if 'current' in names:
+            sea.update(current=system.current)
+        if sea:     # what did not change (a sea state from the topic, say) stays
+            self.set_sea(**sea)
+        if any(name.startswith('external.') for name in names):
+            external = system.external
+            self.set_external(external.force, external.torque, external.frame)
+
+    # ------------------------------------------------------------- services
+    def reset(self, system: Optional[config.SystemConfig] = None) -> None:
+        """
+        Go back to the initial state; inputs back to the parameters' values.
+
+        Simulated time goes on (stamps and ``/clock`` never run backwards).  Inputs that
+        came from topics (sea state, current, wrench, end points) are dropped.
+        """
+        system = system or self.system
+        self.system = system
+        self._sea = (system.waves.components, system.current, system.waves.theory)
+        water = system.water
+        self.model.set_fluid(waves.FluidField(system.waves.components, system.waves.theory,
+                                              water.depth, water.gravity, system.current))
+        self.model.set_external_load(system.external.force, system.external.torque,
+                                     system.external.frame)
+        for index, line in enumerate(system.lines):
+            self.model.set_end_point(index, motion=None, position=line.end_point)
+        self._trackers.clear()
+        self.failure = None
+        self._restart(self.y0, self.t)
+
+    def settle(self) -> Tuple[bool, str]:
+        """Jump to the static equilibrium under the present loads; return (ok, message)."""
+        y = self.stepper.y
+        guess = y if np.all(np.isfinite(y)) else self.y0
+        try:
+            with np.errstate(all='ignore'):
+                result = equilibrium.solve(self.model, y_guess=guess, t=self.t)
+        except Exception as error:  # report any failure of the solve, keep the state
+            return False, f'settle failed: {error}'
+        if not (np.isfinite(result.residual) and np.all(np.isfinite(result.state))):
+            return False, (f'settle failed: the static solve gave a non-finite state '
+                           f'(largest force residual {result.residual:.3g} N)')
+        self.failure = None
+        self._restart(result.state, self.t)
+        position = self.snapshot().position
+        return True, (f'settled at t = {self.t:.3f} s: buoy at [{position[0]:.4f}, '
+                      f'{position[1]:.4f}, {position[2]:.4f}] m, largest force residual '
+                      f'{result.residual:.3g} N')
+
+
+def is_finite(snap: outputs.Snapshot) -> bool:
+    """Return True when every number that the node publishes from ``snap`` is finite."""
+    return snap.is_finite() and bool(np.all(np.isfinite(snap.velocity_body))
+                                     and np.all(np.isfinite(snap.angular_velocity_body)))

@@ -45,7 +45,7 @@ setup(
     license='Apache-2.0',
     entry_points={
         'console_scripts': [
-            'mooring_node = buoy_mooring_ros.node:main',
+            'mooring_node = buoy_mooring_ros.ros.node:main',
             'buoy-mooring-sim = buoy_mooring_ros.cli:main',
         ],
     },

@@ -31,7 +31,7 @@ def test_launch_file_starts_mooring_node_with_a_params_file_argument():
     strings = {node.value for node in ast.walk(tree)
                if isinstance(node, ast.Constant) and isinstance(node.value, str)}
     assert {'params_file', 'mooring_node', 'buoy_mooring', 'default.yaml', 'config'} <= strings
-    assert 'mooring_node = buoy_mooring_ros.node:main' in (REPO / 'setup.py').read_text()
+    assert 'mooring_node = buoy_mooring_ros.ros.node:main' in (REPO / 'setup.py').read_text()
 
 
 @pytest.mark.skipif(not launch_available(),

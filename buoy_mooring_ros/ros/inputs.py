@@ -1,0 +1,153 @@
+"""
+The node's input messages: checked, turned into plain values, or rejected and counted.
+
+docs/interface.md, "Subscribed topics" and "Rejected messages".  The subscription
+callbacks run in the executor's threads: each one hands its message to
+:class:`InputChecks`, which returns the values to latch for the simulation thread
+(:class:`~buoy_mooring_ros.ros.loop.SimulationLoop`) or raises
+:class:`~buoy_mooring_ros.ros.messages.InputError` naming the problem, and then to
+:class:`Rejections`, which counts it and logs a warning at most once per
+:data:`WARNING_THROTTLE` per topic and kind of problem.
+
+Threads: both classes are called from any executor thread.  What they share is behind a
+lock of their own: the wave theory of :class:`InputChecks` (a run-time parameter, set by
+the parameter callback), the count and the throttle times of :class:`Rejections` (the
+count is read by the simulation thread for ``/diagnostics``).  Units SI, world frame.
+"""
+
+import math
+import threading
+import time
+from typing import Callable, Dict, Optional, Tuple
+
+import numpy as np
+
+from buoy_mooring_ros.model import waves
+from buoy_mooring_ros.ros import messages
+
+WARNING_THROTTLE = 2.0
+"""A rejected input of one kind on one topic is logged at most once per this (s, wall)."""
+
+
+class InputChecks:
+    """
+    The checks of the four inputs; see the module docstring.
+
+    Parameters
+    ----------
+    world_frame, buoy_frame : str
+        The frame ids (parameters ``world_frame``, ``buoy_frame``).
+    depth : float
+        Water depth (m); an end point below the seabed (z < 0) is refused.
+    gravity : float
+        Gravitational acceleration (m/s^2), to check a sea state as the model builds it.
+    theory : str
+        Present ``waves.theory``; changed with :meth:`set_theory`.
+
+    """
+
+    def __init__(self, world_frame: str, buoy_frame: str, depth: float, gravity: float,
+                 theory: str) -> None:
+        self.world_frame, self.buoy_frame = world_frame, buoy_frame
+        self._depth, self._gravity = float(depth), float(gravity)
+        self._lock = threading.Lock()
+        self._theory = theory
+
+    def set_theory(self, theory: str) -> None:
+        """Check later sea states with ``theory`` (``waves.theory`` changed at run time)."""
+        with self._lock:
+            self._theory = theory
+
+    def waves(self, message) -> np.ndarray:
+        """Return the (k, 4) rows [H m, T s, direction rad, phase rad] of a ``waves`` message."""
+        rows = messages.wave_rows(message)
+        with self._lock:
+            theory = self._theory
+        try:   # the field is built (and so checked) here; the simulation builds its own
+            waves.FluidField(rows, theory, self._depth, self._gravity)
+        except ValueError as error:
+            raise messages.InputError(str(error)) from None
+        return rows
+
+    def current(self, message) -> np.ndarray:
+        """Return the velocity (3,) m/s of a ``current`` message (Vector3Stamped)."""
+        messages.check_frame(message.header.frame_id, [self.world_frame])
+        return messages.vector(message.vector, 'vector')
+
+    def wrench(self, message) -> Tuple[np.ndarray, np.ndarray, str]:
+        """Return (force (3,) N, torque (3,) N m, 'world' or 'buoy') of a ``buoy/wrench``."""
+        frame = messages.check_frame(message.header.frame_id,
+                                     [self.world_frame, self.buoy_frame])
+        force = messages.vector(message.wrench.force, 'wrench.force')
+        torque = messages.vector(message.wrench.torque, 'wrench.torque')
+        return force, torque, 'world' if frame == self.world_frame else 'buoy'
+
+    def end_point(self, message) -> Tuple[np.ndarray, Optional[float]]:
+        """Return (position (3,) m, stamp s or None) of a ``lines/<line>/end_point``."""
+        messages.check_frame(message.header.frame_id, [self.world_frame])
+        position = messages.point(message.point, 'point')
+        if position[2] < 0.0:
+            raise messages.InputError(f'point is below the seabed (z = {position[2]:g} m)')
+        return position, messages.header_seconds(message.header)
+
+
+class Rejections:
+    """
+    Count of the rejected input messages, with throttled warnings.
+
+    Parameters
+    ----------
+    warn : callable
+        ``warn(text)`` logs a warning (the node's logger).
+    resolve : callable
+        ``resolve(topic)`` returns the topic's full name, for the warning.
+    clock : callable
+        Steady clock (s); :func:`time.monotonic`.
+
+    """
+
+    def __init__(self, warn: Callable[[str], None], resolve: Callable[[str], str] = str,
+                 clock: Callable[[], float] = time.monotonic) -> None:
+        self._warn, self._resolve, self._clock = warn, resolve, clock
+        self._lock = threading.Lock()
+        self._count = 0
+        self._warned: Dict[Tuple[str, str], float] = {}
+
+    @property
+    def count(self) -> int:
+        """Return the number of messages rejected since start-up."""
+        with self._lock:
+            return self._count
+
+    def reject(self, topic: str, error: Exception) -> bool:
+        """Count a message on ``topic`` rejected for ``error``; return True if it was logged."""
+        reason = str(error)
+        key = (topic, reason.split(' (got')[0])
+        now = self._clock()
+        with self._lock:
+            self._count += 1
+            log = now - self._warned.get(key, -math.inf) >= WARNING_THROTTLE
+            if log:
+                self._warned[key] = now
+        if log:
+            self._warn(f'rejected a message on {self._resolve(topic)}: {reason}; the '
+                       'simulation goes on with the last good input')
+        return log
+
+
+def checked(check: Callable, rejections: Rejections, topic: str,
+            accept: Callable) -> Callable:
+    """
+    Return a subscription callback: ``accept(check(message))``, or a counted rejection.
+
+    ``check`` is one of :class:`InputChecks`' methods (it raises
+    :class:`~buoy_mooring_ros.ros.messages.InputError` for a bad message).
+    """
+    def callback(message) -> None:
+        try:
+            value = check(message)
+        except messages.InputError as error:
+            rejections.reject(topic, error)
+            return
+        accept(value)
+    return callback

@@ -1,0 +1,379 @@
+"""
+The simulation thread of the node: a paced loop over a Simulation, fed by an inbox.
+
+ROS-free.  docs/interface.md, "Time and pacing" and "Services".
+
+Threads and ownership.  :class:`SimulationLoop` runs in a thread of its own and is the
+only one that touches its :class:`~buoy_mooring_ros.simulation.Simulation`, its
+:class:`~buoy_mooring_ros.ros.pacing.Pacer`, the pause state and the two collaborators
+that it is given (the publisher and the reporter).  The executor's threads reach it only
+through its :class:`Inbox`, which holds, behind one lock:
+
+* *commands* (services, parameter changes): queued in order and run between two ticks;
+  a service waits for its command's result (:meth:`SimulationLoop.call`);
+* *latched inputs* (sea state, current, wrench, one end-point sample per line): a new
+  message replaces the one not yet taken.  They do not wake the loop; it takes them once
+  per tick, just before it integrates (and along with any command, in arrival order), so
+  an input stream costs at most one restart of the integrator per tick whatever its
+  rate.
+
+Each item carries the number of its arrival, so that the loop applies commands and
+inputs in the order in which they came.
+
+A tick: wait until it is due (running the commands that wake the loop), take the
+inbox, report, integrate to the tick's time, publish, account for the wall time.  While
+paused or failed the loop only takes its inbox and reports, every :data:`IDLE_WAIT`.
+"""
+
+from concurrent.futures import Future
+import itertools
+import threading
+import time
+from typing import Any, Callable, Dict, Hashable, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from buoy_mooring_ros.model import config
+from buoy_mooring_ros.ros.pacing import Pacer
+from buoy_mooring_ros.ros.reporting import RunState
+from buoy_mooring_ros.ros.reporting import Tick
+from buoy_mooring_ros.simulation import Simulation
+
+IDLE_WAIT = 0.02
+"""Wall-clock wait (s) of the simulation thread while paused or failed."""
+
+WAKE_CHECK = 0.05
+"""Longest wait (s) of the simulation thread without looking at its stop flag."""
+
+SERVICE_TIMEOUT = 120.0
+"""Longest wait (s) of a service for the simulation thread."""
+
+COMMAND = 'command'
+"""Kind of an :class:`Inbox` item that is a command (the others are latched inputs)."""
+
+
+class Inbox:
+    """
+    Commands and latched inputs for the simulation thread; see the module docstring.
+
+    Any thread puts (:meth:`submit`, :meth:`latch`); the simulation thread takes
+    (:meth:`take`) and waits (:meth:`wait`).
+    """
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self._wake = threading.Event()
+        self._arrivals = itertools.count()
+        self._commands: List[Tuple[int, Callable, Optional[Future]]] = []
+        self._latched: Dict[Hashable, Tuple[int, Any]] = {}
+
+    def submit(self, command: Callable, future: Optional[Future] = None) -> None:
+        """Queue ``command()`` (its result goes to ``future``) and wake the loop."""
+        with self._lock:
+            self._commands.append((next(self._arrivals), command, future))
+        self._wake.set()
+
+    def latch(self, key: Hashable, value: Any) -> None:
+        """Hold ``value`` as the latest input ``key``, replacing one not yet taken."""
+        with self._lock:
+            self._latched.pop(key, None)     # keeps the dictionary in arrival order
+            self._latched[key] = (next(self._arrivals), value)
+
+    def take(self) -> List[Tuple[Hashable, Any]]:
+        """
+        Return and remove everything held, in arrival order.
+
+        Items are (:data:`COMMAND`, (command, future)) or (key, value) of an input.
+        """
+        with self._lock:
+            commands, self._commands = self._commands, []
+            latched, self._latched = self._latched, {}
+        items = [(number, COMMAND, (command, future)) for number, command, future in commands]
+        items += [(number, key, value) for key, (number, value) in latched.items()]
+        items.sort(key=lambda item: item[0])
+        return [(key, value) for _, key, value in items]
+
+    def wake(self) -> None:
+        """Wake the loop from :meth:`wait`."""
+        self._wake.set()
+
+    def wait(self, timeout: float) -> bool:
+        """Wait up to ``timeout`` (s) for a command or :meth:`wake`; return True if woken."""
+        woken = self._wake.wait(timeout)
+        self._wake.clear()
+        return woken
+
+
+class SimulationLoop:
+    """
+    The paced loop of the node; see the module docstring.
+
+    Parameters
+    ----------
+    sim : Simulation
+        The run; from now on touched by the loop's thread only.
+    publish_rate : float
+        Ticks per second (Hz).
+    publisher : StatePublisher
+        :class:`~buoy_mooring_ros.ros.publishing.StatePublisher` or a stand-in with its
+        methods ``start``, ``state``, ``fixed_markers`` and ``clear_markers``.
+    reporter : Reporter
+        :class:`~buoy_mooring_ros.ros.reporting.Reporter`.
+    log_error : callable
+        ``log_error(text)`` logs an error (a failed integration, an input not applied).
+    clock : callable
+        Steady clock (s); :func:`time.monotonic`.
+    alive : callable
+        ``alive()`` is False once the process shuts down: the loop then ends quietly
+        when publishing fails.
+
+    """
+
+    def __init__(self, sim: Simulation, publish_rate: float, publisher, reporter,
+                 log_error: Callable[[str], None] = lambda text: None,
+                 clock: Callable[[], float] = time.monotonic,
+                 alive: Callable[[], bool] = lambda: True) -> None:
+        self.sim = sim
+        self.inbox = Inbox()
+        self._publisher, self._reporter = publisher, reporter
+        self._log_error, self._clock, self._alive = log_error, clock, alive
+        self._pacer = Pacer(publish_rate, sim.real_time_factor, clock(), sim.t)
+        self._paused = False
+        self._moved: Tuple[str, ...] = ()
+        self._logged_failure: Optional[str] = None
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self.run, name='simulation', daemon=True)
+
+    # ------------------------------------------------------------ any thread
+    def start(self) -> None:
+        """Start the simulation thread."""
+        self._thread.start()
+
+    def stop(self, timeout: float = 10.0) -> None:
+        """Stop the simulation thread, wait for it, and fail the commands still queued."""
+        self._stop.set()
+        self.inbox.wake()
+        if self._thread.is_alive() and threading.current_thread() is not self._thread:
+            self._thread.join(timeout)
+        for key, value in self.inbox.take():  # services waiting for the loop answer at once
+            if key == COMMAND and value[1] is not None:
+                value[1].set_exception(RuntimeError('the node is shutting down'))
+
+    @property
+    def stopped(self) -> bool:
+        """Return whether :meth:`stop` was called."""
+        return self._stop.is_set()
+
+    def submit(self, command: Callable[[], Any]) -> None:
+        """Run ``command()`` on the simulation thread between two ticks; do not wait."""
+        self.inbox.submit(command)
+
+    def call(self, command: Callable[[], Tuple[bool, str]],
+             timeout: float = SERVICE_TIMEOUT) -> Tuple[bool, str]:
+        """Run ``command()`` on the simulation thread; return its (success, message)."""
+        future: Future = Future()
+        self.inbox.submit(command, future)
+        deadline = time.monotonic() + timeout
+        while True:
+            try:
+                return future.result(timeout=0.5)
+            except TimeoutError:
+                if self._stop.is_set():
+                    return False, 'failed: the node is shutting down'
+                if time.monotonic() > deadline:
+                    return False, f'failed: no answer within {timeout:g} s'
+            except Exception as error:  # the command failed: report it, do not crash
+                return False, f'failed: {error or type(error).__name__}'
+
+    def latch_waves(self, rows: np.ndarray) -> None:
+        """Take the sea state (k, 4) rows from the next tick on."""
+        self.inbox.latch('waves', rows)
+
+    def latch_current(self, current: np.ndarray) -> None:
+        """Take the current (3,) m/s from the next tick on."""
+        self.inbox.latch('current', current)
+
+    def latch_wrench(self, wrench: Tuple[np.ndarray, np.ndarray, str]) -> None:
+        """Take the external (force N, torque N m, frame 'world' or 'buoy') from the next tick."""
+        self.inbox.latch('wrench', wrench)
+
+    def latch_end_point(self, index: int,
+                        sample: Tuple[np.ndarray, Optional[float]]) -> None:
+        """Take the end-point sample (position (3,) m, stamp s or None) of line ``index``."""
+        self.inbox.latch(('end_point', index), sample)
+
+    def set_parameters(self, system: config.SystemConfig, names: Sequence[str]) -> None:
+        """Apply the run-time parameters ``names`` of ``system`` (validated) between ticks."""
+        self.inbox.submit(lambda: self._apply_parameters(system, names))
+
+    def reset(self) -> Tuple[bool, str]:
+        """``~/reset``: back to the initial state; return (success, message)."""
+        return self.call(self._reset)
+
+    def pause(self, paused: bool) -> Tuple[bool, str]:
+        """``~/pause``: stop (True) or resume (False) simulated time."""
+        return self.call(lambda: self._pause(paused))
+
+    def settle(self) -> Tuple[bool, str]:
+        """``~/settle``: jump to the static equilibrium under the present loads."""
+        return self.call(self._settle)
+
+    # ----------------------------------------------------- simulation thread
+    def run(self) -> None:
+        """:meth:`begin`, then :meth:`tick` until :meth:`stop` (the thread's target)."""
+        try:
+            self.begin()
+            while not self._stop.is_set():
+                self.tick()
+        except Exception as error:  # after shutdown publishing fails: end quietly
+            if self._alive() and not self._stop.is_set():
+                self._log_error(f'simulation thread stopped: {error}')
+                raise
+
+    def begin(self) -> None:
+        """Start the schedule and the reports now, and publish the first state."""
+        now = self._clock()
+        self._pacer.anchor(now, self.sim.t)
+        self._reporter.restart(now, self.sim.t)
+        snap = self.sim.snapshot()
+        self._publisher.start(snap, self.sim.system)
+        self._reporter.published(snap)
+
+    def tick(self) -> None:
+        """Run one tick: wait until due, take the inbox, report, integrate, publish."""
+        sim, pacer = self.sim, self._pacer
+        if self._paused or sim.failure:
+            self._idle()
+            return
+        generation = pacer.generation
+        t, due = pacer.next_tick()
+        while not self._stop.is_set():
+            remaining = due - self._clock()
+            if remaining <= 0.0:
+                break
+            if self.inbox.wait(min(remaining, WAKE_CHECK)):
+                self.take_inbox()
+        self.take_inbox()
+        self._reporter.report(self._clock(), self.run_state())
+        if (self._stop.is_set() or self._paused or sim.failure
+                or pacer.generation != generation or t <= sim.t):
+            return      # a command moved the schedule or the state: plan this tick again
+        start = self._clock()
+        try:
+            snap = sim.advance(t)
+        except RuntimeError:
+            return      # sim.failure is set: logged and reported from the next tick on
+        integrated = self._clock()
+        self._publisher.state(snap, self._moved)
+        now = self._clock()
+        stepper = sim.stepper
+        self._reporter.tick(snap, Tick(
+            steps=stepper.last_steps, floor_steps=stepper.floor_steps,
+            floor_error=stepper.last_floor_error, integration=integrated - start,
+            publishing=now - integrated, overrun=pacer.finished(now)))
+
+    def _idle(self) -> None:
+        """Paused or failed: take the inbox, report, wait a little."""
+        sim = self.sim
+        if sim.failure and sim.failure != self._logged_failure:
+            self._logged_failure = sim.failure
+            self._log_error(f'integration failed, holding the last good state '
+                            f'(call ~/reset or ~/settle): {sim.failure}')
+        self.take_inbox()
+        self._reporter.report(self._clock(), self.run_state())
+        self.inbox.wait(IDLE_WAIT)
+        self._pacer.anchor(self._clock(), sim.t)
+
+    def run_state(self) -> RunState:
+        """Return what a report shows of the run now."""
+        sim, stepper = self.sim, self.sim.stepper
+        return RunState(t=sim.t, failure=sim.failure, paused=self._paused,
+                        real_time_factor=self._pacer.real_time_factor,
+                        overruns=self._pacer.overruns, steps=stepper.n_steps,
+                        rhs_evaluations=stepper.nfev, floor_steps=stepper.floor_steps,
+                        min_step=sim.min_step, step_cost=sim.step_cost)
+
+    def take_inbox(self) -> None:
+        """Apply what the inbox holds, in arrival order: inputs batched, commands one by one."""
+        inputs: Dict[Hashable, Any] = {}
+        for key, value in self.inbox.take():
+            if key == COMMAND:
+                self._apply_inputs(inputs)
+                inputs = {}
+                self._run_command(*value)
+            else:
+                inputs[key] = value
+        self._apply_inputs(inputs)
+
+    def _run_command(self, command: Callable, future: Optional[Future]) -> None:
+        try:
+            result = command()
+        except Exception as error:  # report to the caller, keep simulating
+            if future is None:
+                self._log_error(f'input not applied: {error}')
+            else:
+                future.set_exception(error)
+            return
+        if future is not None:
+            future.set_result(result)
+
+    def _apply_inputs(self, inputs: Dict[Hashable, Any]) -> None:
+        """Apply latched inputs: one sea-state change, one wrench, the end-point samples."""
+        if not inputs:
+            return
+        sim = self.sim
+        sea = {name: inputs[key] for key, name in (('waves', 'components'),
+                                                   ('current', 'current')) if key in inputs}
+        changes = []
+        if sea:
+            changes.append(lambda: sim.set_sea(**sea))
+        if 'wrench' in inputs:
+            changes.append(lambda: sim.set_external(*inputs['wrench']))
+        for change in changes:
+            try:
+                change()
+            except Exception as error:  # a bad input must not stop the simulation
+                self._log_error(f'input not applied: {error}')
+        samples = {key[1]: value for key, value in inputs.items()
+                   if isinstance(key, tuple) and key[0] == 'end_point'}
+        if samples and not sim.failure:
+            sim.end_point_samples(samples)
+            moved = tuple(sim.moved_lines)
+            if moved != self._moved:
+                self._moved = moved
+                self._publisher.fixed_markers(sim.system, moved, sim.t, delete_first=True)
+
+    def _apply_parameters(self, system: config.SystemConfig, names: Sequence[str]) -> None:
+        sim = self.sim
+        if 'real_time_factor' in names:
+            rtf = system.runtime.real_time_factor
+            self._pacer.set_real_time_factor(rtf, self._clock(), sim.t)
+            sim.set_pacing(rtf)
+        sim.apply_runtime(system, names)
+
+    def _after_jump(self, reset_markers: bool) -> None:
+        """Publish the new state at once and restart the schedule (reset, settle)."""
+        sim = self.sim
+        if reset_markers:
+            self._moved = ()
+            self._publisher.clear_markers(sim.system, sim.t)
+        snap = sim.snapshot()
+        self._publisher.state(snap, self._moved)
+        self._reporter.published(snap)
+        self._pacer.anchor(self._clock(), sim.t)
+
+    def _reset(self) -> Tuple[bool, str]:
+        self.sim.reset()
+        self._after_jump(reset_markers=True)
+        return True, f'reset to the initial state at t = {self.sim.t:.3f} s'
+
+    def _pause(self, paused: bool) -> Tuple[bool, str]:
+        self._paused = bool(paused)
+        self._pacer.anchor(self._clock(), self.sim.t)
+        return True, f'{"paused" if self._paused else "running"} at t = {self.sim.t:.3f} s'
+
+    def _settle(self) -> Tuple[bool, str]:
+        ok, text = self.sim.settle()
+        if ok:
+            self._after_jump(reset_markers=False)
+        return ok, text

@@ -1,0 +1,286 @@
+"""
+The ROS 2 node ``buoy_mooring``: the mooring model in paced real time (docs/interface.md).
+
+This module holds the wiring only: parameters (:mod:`buoy_mooring_ros.ros.parameters`),
+publishers, subscriptions, services and ``main()``.  The work is done by collaborators
+that have their own unit tests:
+
+* :class:`~buoy_mooring_ros.ros.loop.SimulationLoop`: the simulation thread, which owns
+  the :class:`~buoy_mooring_ros.simulation.Simulation`, paces it against the steady clock
+  and takes commands and latched inputs from its inbox;
+* :class:`~buoy_mooring_ros.ros.inputs.InputChecks` and
+  :class:`~buoy_mooring_ros.ros.inputs.Rejections`: the input messages checked, or
+  rejected with a throttled warning;
+* :class:`~buoy_mooring_ros.ros.publishing.StatePublisher`: snapshots to messages;
+* :class:`~buoy_mooring_ros.ros.reporting.Reporter`: ``/diagnostics`` and status lines.
+
+Threads: the simulation thread publishes every topic.  A MultiThreadedExecutor in the
+main thread serves subscriptions, services and parameter requests; they never touch the
+simulation: they check their input and hand it to the loop's inbox (services wait for
+the result).  The flat parameter dictionary belongs to the parameter callbacks, behind
+a lock; a change reaches the simulation thread as a validated configuration, in the
+inbox.
+"""
+
+import functools
+from pathlib import Path
+import sys
+import threading
+import time
+from typing import List, Sequence
+
+from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import PointStamped
+from geometry_msgs.msg import PoseArray
+from geometry_msgs.msg import PoseStamped
+from geometry_msgs.msg import Vector3Stamped
+from geometry_msgs.msg import WrenchStamped
+from nav_msgs.msg import Odometry
+from rcl_interfaces.msg import SetParametersResult
+import rclpy
+from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.executors import ExternalShutdownException
+from rclpy.executors import MultiThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy
+from rclpy.qos import HistoryPolicy
+from rclpy.qos import QoSProfile
+from rclpy.qos import ReliabilityPolicy
+from rclpy.qos_overriding_options import QoSOverridingOptions
+from rosgraph_msgs.msg import Clock
+from std_msgs.msg import Float64MultiArray
+from std_srvs.srv import SetBool
+from std_srvs.srv import Trigger
+from visualization_msgs.msg import MarkerArray
+import yaml
+
+from buoy_mooring_ros.model import assembly
+from buoy_mooring_ros.model import config
+from buoy_mooring_ros.ros import parameters
+from buoy_mooring_ros.ros.inputs import checked
+from buoy_mooring_ros.ros.inputs import InputChecks
+from buoy_mooring_ros.ros.inputs import Rejections
+from buoy_mooring_ros.ros.loop import SimulationLoop
+from buoy_mooring_ros.ros.publishing import Publishers
+from buoy_mooring_ros.ros.publishing import StatePublisher
+from buoy_mooring_ros.ros.reporting import Reporter
+from buoy_mooring_ros.simulation import Simulation
+
+NODE_NAME = 'buoy_mooring'
+EXIT_BAD_PARAMETERS = 2
+"""Exit status for a bad parameter file (the offline command's too)."""
+
+STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+                       reliability=ReliabilityPolicy.RELIABLE,
+                       durability=DurabilityPolicy.VOLATILE)
+"""State topics, /clock and /diagnostics: what ``ros2 topic echo`` takes by default."""
+
+FIXED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                       reliability=ReliabilityPolicy.RELIABLE,
+                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
+"""Markers of fixed things (seabed, surface, anchors): latched for late subscribers."""
+
+INPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+                       reliability=ReliabilityPolicy.BEST_EFFORT,
+                       durability=DurabilityPolicy.VOLATILE)
+"""Inputs: best effort matches both reliable and best-effort publishers."""
+
+
+class MooringNode(Node):
+    """
+    The buoy and mooring simulation node; see the module docstring.
+
+    Raises :class:`~buoy_mooring_ros.model.config.ConfigError` (after destroying itself)
+    when the parameters are bad or the initial state cannot be built.
+    """
+
+    def __init__(self, parameter_files: Sequence[str] = (), **kwargs) -> None:
+        super().__init__(NODE_NAME, allow_undeclared_parameters=False,
+                         automatically_declare_parameters_from_overrides=False, **kwargs)
+        try:
+            flat = parameters.from_files(parameter_files, self.get_name())
+            flat.update(parameters.given(self._parameter_overrides))
+            system = config.from_params(flat)
+            parameters.declare(self, flat, [line.name for line in system.lines])
+            self.get_logger().info('preparing the compiled model (numba compiles it on the '
+                                   'first start after an install and caches it)')
+            ready = time.monotonic()
+            sim = Simulation(system)
+            self.get_logger().info(f'model ready in {time.monotonic() - ready:.1f} s')
+            sim.set_pacing(system.runtime.real_time_factor)
+        except config.ConfigError:
+            self.destroy_node()
+            raise
+        self._parameters_lock = threading.Lock()
+        self._flat = flat
+        """Every parameter (flat names); the parameter callbacks' own, behind the lock."""
+        runtime = system.runtime
+        self.rejections = Rejections(self.get_logger().warning, self.resolve_topic_name)
+        self.checks = InputChecks(runtime.world_frame, runtime.buoy_frame, system.water.depth,
+                                  system.water.gravity, system.waves.theory)
+        self.state_publisher = StatePublisher(
+            self._create_publishers(system), runtime.world_frame, runtime.buoy_frame,
+            system.buoy.radius, runtime.publish_clock, time.time(),
+            f'{self.get_fully_qualified_name()}: simulation')
+        self.reporter = Reporter(self.state_publisher.diagnostics, self.get_logger().info,
+                                 lambda: self.rejections.count, time.monotonic(), sim.t)
+        self._log_startup(system, sim)
+        self.loop = SimulationLoop(sim, runtime.publish_rate, self.state_publisher,
+                                   self.reporter, self.get_logger().error,
+                                   alive=self.context.ok)
+        self._create_inputs(system)
+        self.add_on_set_parameters_callback(self._check_parameters)
+        self.add_post_set_parameters_callback(self._apply_parameters)
+        self.loop.start()
+
+    # ---------------------------------------------------------------- set-up
+    def _create_publishers(self, system: config.SystemConfig) -> Publishers:
+        def publisher(kind, topic, qos=STATE_QOS, entity=None):
+            return self.create_publisher(
+                kind, topic, qos, qos_overriding_options=(
+                    QoSOverridingOptions.with_default_policies(entity_id=entity)))
+
+        return Publishers(
+            pose=publisher(PoseStamped, 'buoy/pose'),
+            odom=publisher(Odometry, 'buoy/odom'),
+            mooring_wrench=publisher(WrenchStamped, 'buoy/mooring_wrench'),
+            lines=[(publisher(PoseArray, f'lines/{line.name}/nodes'),
+                    publisher(Float64MultiArray, f'lines/{line.name}/tensions'),
+                    publisher(WrenchStamped, f'lines/{line.name}/fairlead_force'))
+                   for line in system.lines],
+            markers=publisher(MarkerArray, 'markers'),
+            fixed_markers=publisher(MarkerArray, 'markers', FIXED_QOS, 'fixed'),
+            diagnostics=publisher(DiagnosticArray, '/diagnostics'),
+            clock=publisher(Clock, '/clock') if system.runtime.publish_clock else None)
+
+    def _create_inputs(self, system: config.SystemConfig) -> None:
+        """Subscriptions (checked, then latched in the loop's inbox) and services."""
+        def subscription(kind, topic, check, accept):
+            return self.create_subscription(
+                kind, topic, checked(check, self.rejections, topic, accept), INPUT_QOS,
+                qos_overriding_options=QoSOverridingOptions.with_default_policies())
+
+        loop, checks = self.loop, self.checks
+        subscription(Float64MultiArray, 'waves', checks.waves, loop.latch_waves)
+        subscription(Vector3Stamped, 'current', checks.current, loop.latch_current)
+        subscription(WrenchStamped, 'buoy/wrench', checks.wrench, loop.latch_wrench)
+        for index, line in enumerate(system.lines):
+            subscription(PointStamped, f'lines/{line.name}/end_point', checks.end_point,
+                         functools.partial(loop.latch_end_point, index))
+        services = ReentrantCallbackGroup()
+        self.create_service(Trigger, '~/reset', self._on_reset, callback_group=services)
+        self.create_service(SetBool, '~/pause', self._on_pause, callback_group=services)
+        self.create_service(Trigger, '~/settle', self._on_settle, callback_group=services)
+
+    def _log_startup(self, system: config.SystemConfig, sim: Simulation) -> None:
+        lines = ', '.join(f'{line.name}: {line.masses} masses, {line.segment_length.sum():g} m'
+                          for line in system.lines)
+        integrator = system.integrator
+        runtime = system.runtime
+        rtf = runtime.real_time_factor
+        self.get_logger().info(
+            f'simulating a buoy of {system.buoy.mass:g} kg on {len(system.lines)} line(s) '
+            f'({lines}): {assembly.degrees_of_freedom(sim.model)} degrees of freedom, '
+            f'{system.orientation_coordinates} orientation, integrator '
+            f'{sim.stepper.method} (rtol {integrator.rtol:g}, atol {integrator.atol:g}), '
+            f'initial state {system.initial_state}; real-time factor '
+            f'{rtf:g}{" (as fast as possible)" if rtf == 0 else ""}, publishing at '
+            f'{runtime.publish_rate:g} Hz, stamps '
+            f'{"simulated time on /clock" if runtime.publish_clock else "wall time"}')
+
+    # ------------------------------------------------------------ parameters
+    def _check_parameters(self, changed) -> SetParametersResult:
+        with self._parameters_lock:
+            flat = parameters.updated(self._flat, changed)
+        try:
+            config.from_params(flat)
+        except config.ConfigError as error:
+            return SetParametersResult(successful=False, reason=str(error))
+        return SetParametersResult(successful=True)
+
+    def _apply_parameters(self, changed) -> None:
+        names = [parameter.name for parameter in changed]
+        with self._parameters_lock:
+            self._flat = parameters.updated(self._flat, changed)
+            system = config.from_params(self._flat)
+            self.checks.set_theory(system.waves.theory)
+            self.loop.set_parameters(system, names)   # in the order of the changes
+
+    # -------------------------------------------------------------- services
+    def _on_reset(self, request: Trigger.Request, response: Trigger.Response):
+        response.success, response.message = self.loop.reset()
+        return response
+
+    def _on_pause(self, request: SetBool.Request, response: SetBool.Response):
+        response.success, response.message = self.loop.pause(bool(request.data))
+        return response
+
+    def _on_settle(self, request: Trigger.Request, response: Trigger.Response):
+        response.success, response.message = self.loop.settle()
+        return response
+
+    def stop(self) -> None:
+        """Stop the simulation thread, wait for it, and fail the commands still queued."""
+        self.loop.stop()
+
+
+def _one_line(error: Exception) -> str:
+    return ' '.join(str(error).split()) or type(error).__name__
+
+
+def _parameter_files(args) -> List[str]:
+    """Return the ``--params-file`` arguments of the command line ``args``."""
+    return [path for flag, path in zip(args, args[1:]) if flag == '--params-file']
+
+
+def _check_parameter_files(paths) -> None:
+    """
+    Raise ConfigError for a ``--params-file`` that is not readable YAML.
+
+    rcl would refuse it too, but with a message of its own before ours.
+    """
+    for path in paths:
+        try:
+            yaml.safe_load(Path(path).read_text())
+        except OSError as error:
+            raise config.ConfigError(path, f'cannot read parameter file '
+                                           f'({error.strerror})') from None
+        except yaml.YAMLError as error:
+            raise config.ConfigError(path, f'not a valid YAML file ({_one_line(error)})'
+                                     ) from None
+
+
+def main(args=None) -> int:
+    """Run the node until SIGINT; return the exit status (2 for bad parameters)."""
+    files = _parameter_files(sys.argv if args is None else args)
+    try:
+        _check_parameter_files(files)
+    except config.ConfigError as error:
+        print(f'[ERROR] [{NODE_NAME}]: {error}', file=sys.stderr)
+        return EXIT_BAD_PARAMETERS
+    try:
+        rclpy.init(args=args)
+    except Exception as error:  # e.g. a parameter file that rcl cannot parse
+        print(f'[ERROR] [{NODE_NAME}]: {_one_line(error)}', file=sys.stderr)
+        return EXIT_BAD_PARAMETERS
+    try:
+        node = MooringNode(files)
+    except config.ConfigError as error:
+        rclpy.logging.get_logger(NODE_NAME).error(str(error))
+        rclpy.try_shutdown()
+        return EXIT_BAD_PARAMETERS
+    except (KeyboardInterrupt, ExternalShutdownException):
+        rclpy.try_shutdown()
+        return 0
+    executor = MultiThreadedExecutor(num_threads=4)
+    executor.add_node(node)
+    try:
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.stop()
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0

@@ -1,0 +1,136 @@
+"""
+From snapshots to messages: what the node publishes, with one stamp per tick.
+
+docs/interface.md, "Published topics".  :class:`StatePublisher` turns a
+:class:`~buoy_mooring_ros.model.outputs.Snapshot` into the state topics of a tick (the
+serialized_* functions of :mod:`buoy_mooring_ros.ros.messages`), all with one header;
+keeps the markers' bookkeeping (the tension colour scale, fixed markers published again
+with ``DELETEALL`` when an end point starts to move or on a reset); stamps (the simulated
+time on ``/clock``, else the wall time at the start plus the simulated time); and sends
+the diagnostic status that :class:`~buoy_mooring_ros.ros.reporting.Reporter` makes.
+
+It only calls ``publish(message)`` on the objects of :class:`Publishers` (rclpy
+publishers in the node, recording fakes in the unit tests), from the simulation thread
+only.  Units SI, world frame.
+"""
+
+from dataclasses import dataclass
+from typing import Any, Dict, Iterable, Optional, Sequence, Tuple
+
+import numpy as np
+from rosgraph_msgs.msg import Clock
+from std_msgs.msg import Header
+
+from buoy_mooring_ros.model import config
+from buoy_mooring_ros.model import outputs
+from buoy_mooring_ros.ros import messages
+
+
+@dataclass(frozen=True)
+class Publishers:
+    """Where each topic goes: objects with ``publish(message)``."""
+
+    pose: Any
+    odom: Any
+    mooring_wrench: Any
+    lines: Sequence[Tuple[Any, Any, Any]]
+    """Per line, in the order of the parameter ``lines``: (nodes, tensions, fairlead_force)."""
+    markers: Any
+    """Moving markers (volatile)."""
+    fixed_markers: Any
+    """Fixed markers (transient local)."""
+    diagnostics: Any
+    clock: Optional[Any] = None
+    """``/clock``, with ``publish_clock`` only."""
+
+
+class StatePublisher:
+    """
+    Publishing of the node's state; see the module docstring.
+
+    Parameters
+    ----------
+    publishers : Publishers
+        The topics.
+    world_frame, buoy_frame : str
+        Frame ids of the headers and of the odometry's child frame.
+    buoy_radius : float
+        Radius (m) of the buoy's marker.
+    publish_clock : bool
+        Stamps are the simulated time (and go on ``/clock``); else ``wall_start`` + it.
+    wall_start : float
+        Wall-clock time (s since the epoch) at simulated time 0.
+    status_name : str
+        Name of the diagnostic status (``<node's full name>: simulation``).
+
+    """
+
+    def __init__(self, publishers: Publishers, world_frame: str, buoy_frame: str,
+                 buoy_radius: float, publish_clock: bool, wall_start: float,
+                 status_name: str) -> None:
+        self.publishers = publishers
+        self.world_frame, self.buoy_frame = world_frame, buoy_frame
+        self.buoy_radius = float(buoy_radius)
+        self.publish_clock = publish_clock
+        self.wall_start = float(wall_start)
+        self.status_name = status_name
+        self.tension_reference = 1.0
+        """Tension (N) at the red end of the colour scale: twice the largest at start-up."""
+
+    def stamp_seconds(self, t: float) -> float:
+        """Return the stamp (s) of simulated time ``t`` (s)."""
+        return t if self.publish_clock else self.wall_start + t
+
+    def header(self, t: float) -> Header:
+        """Return the header of the messages of simulated time ``t`` (s)."""
+        return Header(stamp=messages.stamp(self.stamp_seconds(t)), frame_id=self.world_frame)
+
+    def start(self, snap: outputs.Snapshot, system: config.SystemConfig) -> None:
+        """Set the colour scale from the first state ``snap``; publish the fixed markers and it."""
+        self.tension_reference = max(
+            1.0, 2.0 * max(float(np.max(line.tensions)) for line in snap.lines.values()))
+        self.fixed_markers(system, (), snap.t, delete_first=False)
+        self.state(snap, ())
+
+    def state(self, snap: outputs.Snapshot, moved: Iterable[str]) -> None:
+        """Publish one consistent state: every state topic with one stamp."""
+        header = self.header(snap.t)
+        publishers = self.publishers
+        publishers.pose.publish(messages.serialized_pose_stamped(snap, header))
+        publishers.odom.publish(messages.serialized_odometry(snap, header, self.buoy_frame))
+        publishers.mooring_wrench.publish(messages.serialized_wrench(
+            snap.mooring_force, snap.mooring_moment, header))
+        for (nodes, tensions, fairlead), line in zip(publishers.lines, snap.lines.values()):
+            nodes.publish(messages.serialized_node_poses(line.nodes, header))
+            tensions.publish(messages.serialized_tensions(line.tensions))
+            fairlead.publish(messages.serialized_wrench(line.fairlead_force, np.zeros(3),
+                                                        header))
+        publishers.markers.publish(messages.serialized_state_markers(
+            snap, header, self.buoy_radius, self.tension_reference, moved))
+        if publishers.clock is not None:
+            publishers.clock.publish(Clock(clock=header.stamp))
+
+    def fixed_markers(self, system: config.SystemConfig, moved: Iterable[str], t: float,
+                      delete_first: bool) -> None:
+        """
+        Publish the seabed, the surface and the anchors of the lines not in ``moved``.
+
+        ``delete_first`` starts with ``DELETEALL`` (an end point started to move, a reset).
+        """
+        moved = set(moved)
+        anchors = {line.name: line.end_point for line in system.lines if line.name not in moved}
+        reach = [np.hypot(*point[:2]) for point in
+                 [line.end_point for line in system.lines] + [system.buoy.position]]
+        extent = max(5.0, messages.SEABED_SIZE * max(reach))
+        self.publishers.fixed_markers.publish(messages.fixed_markers(
+            self.header(t), anchors, system.water.depth, extent, delete_first))
+
+    def clear_markers(self, system: config.SystemConfig, t: float) -> None:
+        """Clear every marker (a reset): ``DELETEALL`` on both, then the fixed ones again."""
+        self.publishers.markers.publish(messages.delete_all(self.header(t)))
+        self.fixed_markers(system, (), t, delete_first=True)
+
+    def diagnostics(self, t: float, level: int, text: str, values: Dict[str, str]) -> None:
+        """Publish the diagnostic status: ``level`` 0 OK, 1 WARN, 2 ERROR, at simulated ``t``."""
+        self.publishers.diagnostics.publish(messages.diagnostics(
+            self.header(t), self.status_name, bytes([level]), text, values))

@@ -48,5 +48,7 @@ setup(
             'mooring_node = buoy_mooring_ros.ros.node:main',
             'buoy-mooring-sim = buoy_mooring_ros.cli:main',
         ],
+        # Fixtures for tests that start the node (README.md, "Testing with the node").
+        'pytest11': ['buoy_mooring_ros.testing = buoy_mooring_ros.testing'],
     },
 )

@@ -9,12 +9,12 @@ arguments.  The snapshots are made up (seeded random numbers, slack segments inc
 so the tests do not depend on the model.
 """
 
-from conftest import ros_context
 import numpy as np
 import pytest
 
 from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.ros import messages
+from buoy_mooring_ros.testing import ros_context
 
 WORLD, BUOY = 'world', 'buoy'
 RADIUS = 0.75           # m

@@ -7,25 +7,27 @@ times), in 30 m of water so that waves reach the buoy.  Each test starts with
 ``~/reset`` (state and inputs back to the parameters').
 """
 import math
+from pathlib import Path
 import re
 
-from conftest import ros_context
-from conftest import running_node
 import numpy as np
 import pytest
-from test_node_support import all_finite
-from test_node_support import call
-from test_node_support import CONFIG
-from test_node_support import Recorder
-from test_node_support import stamp_seconds
-from test_node_support import START_TIMEOUT
 
+from buoy_mooring_ros.testing import all_finite
+from buoy_mooring_ros.testing import call
+from buoy_mooring_ros.testing import Recorder
+from buoy_mooring_ros.testing import ros_context
+from buoy_mooring_ros.testing import running_node
+from buoy_mooring_ros.testing import stamp_seconds
+from buoy_mooring_ros.testing import START_TIMEOUT
+from buoy_mooring_ros.testing import wait_matched
+
+CONFIG = Path(__file__).resolve().parents[1] / 'config'
 BASE = 'paper_10_1_catenary.yaml'
 ROS_ARGS = ['-p', 'line.a1.masses:=4', '-p', 'real_time_factor:=0.0', '-p',
             'publish_clock:=true', '-p', 'initial_state:=equilibrium', '-p',
             'water.depth:=30.0', '-p', 'waves.ramp_time:=2.0']
 WAIT = 60.0  # s, wall: longest wait for a condition of simulated time
-MATCH_TIME = 1.0  # s: the publisher sees the subscriber before the subscriber sees it
 
 
 def topic_types():
@@ -66,9 +68,7 @@ class Inputs:
         """Publish ``message``; the first time, wait until both ends have matched."""
         publisher = self.publishers[name]
         if name not in self.matched:
-            recorder.wait(lambda: publisher.get_subscription_count() > 0, 10.0, node,
-                          f'subscriber of {publisher.topic_name}')
-            recorder.spin(MATCH_TIME)
+            wait_matched(recorder.probe, publisher, recorder=recorder)
             self.matched.add(name)
         publisher.publish(message)
         recorder.spin(0.05)

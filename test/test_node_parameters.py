@@ -5,24 +5,27 @@ The bad-file cases run the installed node without talking to it (it must exit by
 the others share one node on §10.1's file (four masses, as fast as possible).
 """
 import math
+from pathlib import Path
 import re
 import subprocess
 import time
 
-from conftest import clean_env
-from conftest import ros_context
-from conftest import running_node
-from conftest import venv_executable
 import pytest
-from test_node_support import CONFIG
-from test_node_support import params_file
-from test_node_support import Recorder
-from test_node_support import REMOVE
-from test_node_support import REPO
-from test_node_support import set_parameters
-from test_node_support import stamp_seconds
-from test_node_support import START_TIMEOUT
 
+from buoy_mooring_ros.testing import call
+from buoy_mooring_ros.testing import clean_env
+from buoy_mooring_ros.testing import installed_executable
+from buoy_mooring_ros.testing import Recorder
+from buoy_mooring_ros.testing import REMOVE
+from buoy_mooring_ros.testing import ros_context
+from buoy_mooring_ros.testing import running_node
+from buoy_mooring_ros.testing import set_parameters
+from buoy_mooring_ros.testing import stamp_seconds
+from buoy_mooring_ros.testing import START_TIMEOUT
+from buoy_mooring_ros.testing import write_params
+
+REPO = Path(__file__).resolve().parents[1]
+CONFIG = REPO / 'config'
 BASE = 'paper_10_1_catenary.yaml'
 EXIT_TIMEOUT = 60.0  # s: imports and start-up, no simulation
 STARTED = {}  # wall time (s, 'wall') just before the module's node was started
@@ -48,7 +51,7 @@ BAD_FILES = {
 
 def run_to_exit(params, *ros_args):
     """Run the node until it exits by itself; return (exit status, output)."""
-    command = [str(venv_executable('mooring_node')), '--ros-args', '--params-file',
+    command = [str(installed_executable('mooring_node')), '--ros-args', '--params-file',
                str(params), *ros_args]
     result = subprocess.run(command, env=clean_env(), stdin=subprocess.DEVNULL,
                             capture_output=True, text=True, timeout=EXIT_TIMEOUT)
@@ -58,7 +61,7 @@ def run_to_exit(params, *ros_args):
 @pytest.mark.parametrize('case', sorted(BAD_FILES))
 def test_bad_parameter_file_exits_nonzero_with_one_message(case, tmp_path):
     changes, parameter, reason = BAD_FILES[case]
-    status, output = run_to_exit(params_file(tmp_path, BASE, changes))
+    status, output = run_to_exit(write_params(tmp_path, CONFIG / BASE, changes))
     assert status != 0, f'{case}: exit status 0\n{output}'
     lines = output.splitlines()
     assert len(lines) == 1, f'{case}: expected one message, got:\n{output}'
@@ -120,7 +123,6 @@ def test_without_clock_stamps_are_the_start_wall_time_plus_simulated_time(node):
 
 def describe(probe, recorder, names):
     from rcl_interfaces.srv import DescribeParameters
-    from test_node_support import call
 
     request = DescribeParameters.Request(names=names)
     return call(probe, DescribeParameters, '/buoy_mooring/describe_parameters', request,
@@ -155,7 +157,6 @@ def test_every_schema_parameter_is_declared_with_unit_and_range(node):
 def test_undeclared_line_parameters_are_not_there(node):
     process, probe, recorder = node
     from rcl_interfaces.srv import ListParameters
-    from test_node_support import call
 
     names = call(probe, ListParameters, '/buoy_mooring/list_parameters',
                  ListParameters.Request(), recorder=recorder).result.names

@@ -4,19 +4,21 @@ Services of the node (``~/pause``, ``~/reset``, ``~/settle``) and two nodes side
 The services share one node: §10.1 from the paper's start (the buoy rises from 13 m as
 the line stretches), four masses, as fast as possible, with ``/clock``.
 """
+from pathlib import Path
 import re
 import time
 
-from conftest import ros_context
-from conftest import running_node
 import numpy as np
 import pytest
-from test_node_support import call
-from test_node_support import CONFIG
-from test_node_support import Recorder
-from test_node_support import stamp_seconds
-from test_node_support import START_TIMEOUT
 
+from buoy_mooring_ros.testing import call
+from buoy_mooring_ros.testing import Recorder
+from buoy_mooring_ros.testing import ros_context
+from buoy_mooring_ros.testing import running_node
+from buoy_mooring_ros.testing import stamp_seconds
+from buoy_mooring_ros.testing import START_TIMEOUT
+
+CONFIG = Path(__file__).resolve().parents[1] / 'config'
 BASE = 'paper_10_1_catenary.yaml'
 OVERRIDES = {'line.a1.masses': 4, 'real_time_factor': 0.0}
 ROS_ARGS = ['-p', 'line.a1.masses:=4', '-p', 'real_time_factor:=0.0', '-p',

@@ -5,17 +5,19 @@ One node for the module: §10.1 (one line, the paper's start) with four masses, 
 as possible, with ``/clock``, so that stamps are simulated times and the published
 state can be compared with the library run offline on the same parameters.
 """
+from pathlib import Path
 
-from conftest import ros_context
-from conftest import running_node
 import numpy as np
 import pytest
-from test_node_support import all_finite
-from test_node_support import CONFIG
-from test_node_support import Recorder
-from test_node_support import stamp_seconds
-from test_node_support import START_TIMEOUT
 
+from buoy_mooring_ros.testing import all_finite
+from buoy_mooring_ros.testing import Recorder
+from buoy_mooring_ros.testing import ros_context
+from buoy_mooring_ros.testing import running_node
+from buoy_mooring_ros.testing import stamp_seconds
+from buoy_mooring_ros.testing import START_TIMEOUT
+
+CONFIG = Path(__file__).resolve().parents[1] / 'config'
 BASE = 'paper_10_1_catenary.yaml'
 MASSES = 4
 OVERRIDES = {'line.a1.masses': MASSES, 'real_time_factor': 0.0, 'publish_clock': True}

@@ -14,11 +14,12 @@ import sys
 from types import SimpleNamespace
 import xml.etree.ElementTree as ElementTree
 
-from conftest import clean_env
-from conftest import ros_context
-from conftest import running_node
-from conftest import wait_for_message
 import pytest
+
+from buoy_mooring_ros.testing import clean_env
+from buoy_mooring_ros.testing import ros_context
+from buoy_mooring_ros.testing import running_node
+from buoy_mooring_ros.testing import wait_for_message
 
 PACKAGE = 'buoy_mooring_ros'
 REPO = Path(__file__).resolve().parents[1]

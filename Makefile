@@ -29,8 +29,12 @@ unexport PYTHONPATH LD_LIBRARY_PATH AMENT_PREFIX_PATH _ROS_WHEELS_BOOTSTRAP_COMP
 
 # setuptools builds in the source tree; stale copies in build/lib would end up in the wheel.
 SETUPTOOLS_LEFTOVERS := build/lib build/bdist.* buoy_mooring_ros.egg-info
+# Always through a wheel (--use-pep517): without it a pip older than 23.1 (Debian 12's
+# python3.11 venvs have 23.0.1) falls back to `setup.py install`, which follows setup.cfg's
+# colcon setting and puts the console scripts in lib/buoy_mooring_ros/ only, not in bin/.
 INSTALL_PACKAGE := rm -rf $(SETUPTOOLS_LEFTOVERS) \
-	&& $(BIN)/python -m pip install --quiet --no-deps --force-reinstall . \
+	&& $(BIN)/python -m pip install --quiet --use-pep517 --no-warn-script-location \
+		--no-deps --force-reinstall . \
 	&& rm -rf $(SETUPTOOLS_LEFTOVERS)
 
 .PHONY: run test bench check-python clean

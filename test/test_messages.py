@@ -14,6 +14,7 @@ import pytest
 
 from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.ros import messages
+from buoy_mooring_ros.ros import templates
 from buoy_mooring_ros.testing import ros_context
 
 WORLD, BUOY = 'world', 'buoy'
@@ -213,7 +214,7 @@ def test_serialized_messages_are_the_builders_messages(seed):
                   (messages.serialized_tensions(line.tensions),
                    messages.tensions(line.tensions))]
     for serialized, message in pairs:
-        assert messages.same_message(serialized, message), type(message).__name__
+        assert templates.same_message(serialized, message), type(message).__name__
 
 
 def test_a_template_is_not_changed_by_filling_it():
@@ -256,13 +257,13 @@ def test_locate_refuses_a_block_that_is_not_where_it_is_put():
 
     def more_than_the_block(message, values):
         """Put the values, and change another field too: the block does not map to it."""
-        messages._put(message.pose.position, messages.POINT_FIELDS, values.tolist())
+        templates.put(message.pose.position, messages.POINT_FIELDS, values.tolist())
         message.pose.orientation.w = 0.5
 
     def make(h):
         return PoseStamped(header=h)
 
-    template = messages.locate(make, WORLD, 1, [(lambda m, v: messages._put(
+    template = messages.locate(make, WORLD, 1, [(lambda m, v: templates.put(
         m.pose.position, messages.POINT_FIELDS, v.tolist()), (3,), np.dtype(np.float64))])
     assert len(template.stamps) == 1 and len(template.blocks) == 1
     with pytest.raises(messages.LayoutError, match='found 0 times'):

@@ -14,8 +14,8 @@ import pytest
 
 from buoy_mooring_ros.ros import inputs
 from buoy_mooring_ros.ros.inputs import InputChecks
+from buoy_mooring_ros.ros.inputs import InputError
 from buoy_mooring_ros.ros.inputs import Rejections
-from buoy_mooring_ros.ros.messages import InputError
 
 
 def checks():

@@ -5,7 +5,7 @@ docs/interface.md, "Subscribed topics" and "Rejected messages".  The subscriptio
 callbacks run in the executor's threads: each one hands its message to
 :class:`InputChecks`, which returns the values to latch for the simulation thread
 (:class:`~buoy_mooring_ros.ros.loop.SimulationLoop`) or raises
-:class:`~buoy_mooring_ros.ros.messages.InputError` naming the problem, and then to
+:class:`~buoy_mooring_ros.ros.InputError` naming the problem, and then to
 :class:`Rejections`, which counts it and logs a warning at most once per
 :data:`WARNING_THROTTLE` per topic and kind of problem.
 
@@ -18,15 +18,80 @@ count is read by the simulation thread for ``/diagnostics``).  Units SI, world f
 import math
 import threading
 import time
-from typing import Callable, Dict, Optional, Tuple
+from typing import Callable, Dict, Optional, Sequence, Tuple
 
+from geometry_msgs.msg import Point
+from geometry_msgs.msg import Vector3
 import numpy as np
+from std_msgs.msg import Float64MultiArray
+from std_msgs.msg import Header
 
+from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import waves
-from buoy_mooring_ros.ros import messages
 
 WARNING_THROTTLE = 2.0
 """A rejected input of one kind on one topic is logged at most once per this (s, wall)."""
+
+WAVE_FIELDS = 4
+"""Columns of a ``waves`` row: height H (m), period T (s), direction (rad), phase (rad)."""
+
+
+class InputError(ValueError):
+    """An input message is malformed; ``str(error)`` says what is wrong."""
+
+
+def _finite(values: np.ndarray, what: str) -> np.ndarray:
+    if not np.all(np.isfinite(values)):
+        raise InputError(f'{what} must be finite (got {values.tolist()})')
+    return values
+
+
+def vector(v: Vector3, what: str) -> np.ndarray:
+    """Return a Vector3 as a finite array (3,), or raise InputError naming ``what``."""
+    return _finite(np.array([v.x, v.y, v.z], dtype=float), what)
+
+
+def point(p: Point, what: str) -> np.ndarray:
+    """Return a Point as a finite array (3,), or raise InputError naming ``what``."""
+    return _finite(np.array([p.x, p.y, p.z], dtype=float), what)
+
+
+def check_frame(frame_id: str, allowed: Sequence[str]) -> str:
+    """Return ``frame_id`` if it is one of ``allowed``, else raise InputError."""
+    if frame_id not in allowed:
+        raise InputError(f'unknown frame_id "{frame_id}" (expected '
+                         + ' or '.join(f'"{f}"' for f in allowed) + ')')
+    return frame_id
+
+
+def wave_rows(message: Float64MultiArray) -> np.ndarray:
+    """
+    Return the sea state of a ``waves`` message as a validated (k, 4) array.
+
+    ``layout.dim`` must be [component (k), field (4)] with ``data`` holding exactly
+    k * 4 values after ``layout.data_offset``; the rows are checked like the parameter
+    ``waves.components`` (finite, H >= 0 m, T > 0 s).
+    """
+    dims = message.layout.dim
+    if len(dims) != 2 or dims[1].size != WAVE_FIELDS:
+        shape = [(d.label, d.size) for d in dims]
+        raise InputError(f'layout.dim must be [component (k), field (4)] (got {shape})')
+    data = np.asarray(message.data, dtype=float)[message.layout.data_offset:]
+    rows = dims[0].size
+    if data.size != rows * WAVE_FIELDS:
+        raise InputError(f'{rows} components need {rows * WAVE_FIELDS} values after '
+                         f'data_offset (got {data.size})')
+    try:
+        return config.wave_table('waves', data)
+    except config.ConfigError as error:
+        raise InputError(str(error)) from None
+
+
+def header_seconds(header: Header) -> Optional[float]:
+    """Return the header stamp in seconds, or None when it is zero (not set)."""
+    if header.stamp.sec == 0 and header.stamp.nanosec == 0:
+        return None
+    return header.stamp.sec + 1e-9 * header.stamp.nanosec
 
 
 class InputChecks:
@@ -60,35 +125,34 @@ class InputChecks:
 
     def waves(self, message) -> np.ndarray:
         """Return the (k, 4) rows [H m, T s, direction rad, phase rad] of a ``waves`` message."""
-        rows = messages.wave_rows(message)
+        rows = wave_rows(message)
         with self._lock:
             theory = self._theory
         try:   # the field is built (and so checked) here; the simulation builds its own
             waves.FluidField(rows, theory, self._depth, self._gravity)
         except ValueError as error:
-            raise messages.InputError(str(error)) from None
+            raise InputError(str(error)) from None
         return rows
 
     def current(self, message) -> np.ndarray:
         """Return the velocity (3,) m/s of a ``current`` message (Vector3Stamped)."""
-        messages.check_frame(message.header.frame_id, [self.world_frame])
-        return messages.vector(message.vector, 'vector')
+        check_frame(message.header.frame_id, [self.world_frame])
+        return vector(message.vector, 'vector')
 
     def wrench(self, message) -> Tuple[np.ndarray, np.ndarray, str]:
         """Return (force (3,) N, torque (3,) N m, 'world' or 'buoy') of a ``buoy/wrench``."""
-        frame = messages.check_frame(message.header.frame_id,
-                                     [self.world_frame, self.buoy_frame])
-        force = messages.vector(message.wrench.force, 'wrench.force')
-        torque = messages.vector(message.wrench.torque, 'wrench.torque')
+        frame = check_frame(message.header.frame_id, [self.world_frame, self.buoy_frame])
+        force = vector(message.wrench.force, 'wrench.force')
+        torque = vector(message.wrench.torque, 'wrench.torque')
         return force, torque, 'world' if frame == self.world_frame else 'buoy'
 
     def end_point(self, message) -> Tuple[np.ndarray, Optional[float]]:
         """Return (position (3,) m, stamp s or None) of a ``lines/<line>/end_point``."""
-        messages.check_frame(message.header.frame_id, [self.world_frame])
-        position = messages.point(message.point, 'point')
+        check_frame(message.header.frame_id, [self.world_frame])
+        position = point(message.point, 'point')
         if position[2] < 0.0:
-            raise messages.InputError(f'point is below the seabed (z = {position[2]:g} m)')
-        return position, messages.header_seconds(message.header)
+            raise InputError(f'point is below the seabed (z = {position[2]:g} m)')
+        return position, header_seconds(message.header)
 
 
 class Rejections:
@@ -141,12 +205,12 @@ def checked(check: Callable, rejections: Rejections, topic: str,
     Return a subscription callback: ``accept(check(message))``, or a counted rejection.
 
     ``check`` is one of :class:`InputChecks`' methods (it raises
-    :class:`~buoy_mooring_ros.ros.messages.InputError` for a bad message).
+    :class:`~buoy_mooring_ros.ros.InputError` for a bad message).
     """
     def callback(message) -> None:
         try:
             value = check(message)
-        except messages.InputError as error:
+        except InputError as error:
             rejections.reject(topic, error)
             return
         accept(value)

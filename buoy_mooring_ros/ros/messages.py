@@ -1,18 +1,16 @@
 """
-Messages of the node's contract (docs/interface.md, "Published topics", "Subscribed topics").
+Outgoing messages of the node's contract (docs/interface.md, "Published topics").
 
-Outgoing: one :class:`~buoy_mooring_ros.model.outputs.Snapshot` becomes the state topics
-(all with one header), the RViz markers and the diagnostics; the serialized_* functions
-return the state topics of a tick already serialized, the cheap form for the node's tick
-(see "outgoing, serialized" below).  Incoming: each input message is checked (shape,
-finiteness, frame, ranges) and turned into plain arrays, or rejected with
-:class:`InputError` naming what is wrong.  Units SI; world frame unless said.
+One :class:`~buoy_mooring_ros.model.outputs.Snapshot` becomes the state topics (all with
+one header), the RViz markers and the diagnostics; the serialized_* functions return
+the state topics of a tick already serialized, the cheap form for the node's tick (see
+"outgoing, serialized" below, and :mod:`buoy_mooring_ros.ros.templates`).  The incoming
+messages are checked in :mod:`buoy_mooring_ros.ros.inputs`.  Units SI; world frame
+unless said.
 """
 
 import array
-from dataclasses import dataclass
 import functools
-import struct
 from types import SimpleNamespace
 from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, Tuple, Union
 import warnings
@@ -30,8 +28,6 @@ from geometry_msgs.msg import Vector3
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 import numpy as np
-from rclpy.serialization import deserialize_message
-from rclpy.serialization import serialize_message
 from std_msgs.msg import ColorRGBA
 from std_msgs.msg import Float64MultiArray
 from std_msgs.msg import Header
@@ -39,11 +35,12 @@ from std_msgs.msg import MultiArrayDimension
 from visualization_msgs.msg import Marker
 from visualization_msgs.msg import MarkerArray
 
-from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model.outputs import Snapshot
-
-WAVE_FIELDS = 4
-"""Columns of a ``waves`` row: height H (m), period T (s), direction (rad), phase (rad)."""
+from buoy_mooring_ros.ros.templates import BlockSpec
+from buoy_mooring_ros.ros.templates import LayoutError
+from buoy_mooring_ros.ros.templates import locate
+from buoy_mooring_ros.ros.templates import rows
+from buoy_mooring_ros.ros.templates import Template
 
 LINE_WIDTH = 0.05
 """Width (m) of the line strips in RViz (the real diameters are a few mm)."""
@@ -57,10 +54,6 @@ TOWING_COLOR = (0.9, 0.1, 0.9, 1.0)
 SEABED_COLOR = (0.55, 0.45, 0.3, 0.6)
 SURFACE_COLOR = (0.2, 0.5, 0.9, 0.15)
 SLACK_COLOR = (0.6, 0.6, 0.6, 1.0)
-
-
-class InputError(ValueError):
-    """An input message is malformed; ``str(error)`` says what is wrong."""
 
 
 # ------------------------------------------------------------------ outgoing
@@ -237,20 +230,10 @@ def diagnostics(header: Header, name: str, level: int, message: str,
 
 
 # ------------------------------------------------------- outgoing, serialized
-# The state topics of a tick go out as their serialized bytes (Publisher.publish sends
-# bytes as they are, without converting a message object field by field): a template,
-# the middleware's serialization of what the builders above return for placeholder
-# values, is copied and the numbers that change from tick to tick (stamps, positions,
-# velocities, forces, tensions, colours) are written into the copy with numpy, at byte
-# offsets found once per layout (frames, line sizes, moved lines, buoy radius) and
-# cached.  Each offset is found in a serialization with distinct values in that field
-# alone, and the filled template must deserialize to the message object with the same
-# values (:func:`locate`), so subscribers receive what the builders above return for the
-# same arguments (test/test_messages.py).  When a layout cannot be mapped so
+# The state topics of a tick go out as their serialized bytes, from templates
+# (:mod:`buoy_mooring_ros.ros.templates`) of what the builders above return: equal to
+# those messages (test/test_messages.py).  When a layout cannot be mapped
 # (:class:`LayoutError`), the serialized_* functions return that message object instead.
-
-SENTINEL_STAMP = (1_234_567_891, 987_654_321)
-"""(sec, nanosec) of the placeholder stamp whose bytes mark the headers in a template."""
 
 TEMPLATE_CACHE = 64
 """Templates kept per kind of message (least recently used ones are dropped)."""
@@ -264,146 +247,12 @@ COLOR_FIELDS = ('r', 'g', 'b', 'a')
 IDENTITY = (0.0, 0.0, 0.0, 1.0)
 """Quaternion [x, y, z, w] of the poses in ``lines/<line>/nodes``."""
 
-_STAMP = struct.Struct('=iI')
 _F8 = np.dtype(np.float64)
 _F4 = np.dtype(np.float32)
 
 Outgoing = Union[bytes, PoseStamped, Odometry, WrenchStamped, PoseArray,
                  Float64MultiArray, MarkerArray]
 """What the serialized_* functions return, all accepted by ``Publisher.publish``."""
-
-
-class LayoutError(RuntimeError):
-    """A field was not found, exactly once, in the serialization of a message."""
-
-
-@dataclass(frozen=True)
-class Block:
-    """Numbers of a template: an array of ``shape`` and ``dtype`` at byte ``offset``."""
-
-    offset: int
-    shape: Tuple[int, ...]
-    dtype: np.dtype
-
-
-@dataclass(frozen=True)
-class Template:
-    """
-    The serialization of one message layout and where its changing numbers lie.
-
-    ``stamps`` are the byte offsets of the headers' stamps (int32 sec, uint32 nanosec),
-    ``blocks`` those of the arrays that :meth:`fill` takes, in its order.
-    """
-
-    base: bytes
-    stamps: Tuple[int, ...]
-    blocks: Tuple[Block, ...]
-
-    def fill(self, header: Optional[Header], *values: np.ndarray) -> bytes:
-        """Return the message with ``header``'s stamp and ``values``, one array per block."""
-        if len(values) != len(self.blocks):
-            raise ValueError(f'{len(self.blocks)} arrays expected, got {len(values)}')
-        buffer = bytearray(self.base)
-        if self.stamps:
-            when = header.stamp
-            stamp = _STAMP.pack(when.sec, when.nanosec)
-            for offset in self.stamps:
-                buffer[offset:offset + _STAMP.size] = stamp
-        for block, value in zip(self.blocks, values):
-            data = np.asarray(value, dtype=block.dtype)
-            if data.shape != block.shape:
-                raise ValueError(f'array of shape {block.shape} expected, got {data.shape}')
-            buffer[block.offset:block.offset + data.nbytes] = data.tobytes()
-        return bytes(buffer)
-
-
-BlockSpec = Tuple[Callable[[Any, np.ndarray], None], Tuple[int, ...], np.dtype]
-"""(put, shape, dtype): ``put(message, values)`` writes such an array into the object."""
-
-
-def _put(item: Any, paths: Sequence[str], values: Sequence[float]) -> None:
-    """Set the dotted attributes ``paths`` ('position.x', ...) of ``item`` to ``values``."""
-    for path, value in zip(paths, values):
-        *parents, name = path.split('.')
-        target = item
-        for parent in parents:
-            target = getattr(target, parent)
-        setattr(target, name, value)
-
-
-def _rows(paths: Sequence[str], items: Callable[[Any], Sequence[Any]]) -> Callable:
-    """Return ``put(message, values)``: row i of values into ``paths`` of ``items(message)[i]``."""
-    def put(message: Any, values: np.ndarray) -> None:
-        rows = np.reshape(values, (-1, len(paths))).tolist()
-        for item, row in zip(items(message), rows):
-            _put(item, paths, row)
-    return put
-
-
-def _find(data: bytes, pattern: bytes) -> List[int]:
-    """Return every byte offset of ``pattern`` in ``data``."""
-    found, offset = [], data.find(pattern)
-    while offset >= 0:
-        found.append(offset)
-        offset = data.find(pattern, offset + 1)
-    return found
-
-
-def same_message(serialized: bytes, message: Any) -> bool:
-    """
-    Return whether ``serialized`` holds ``message``, field by field as sent.
-
-    Both are compared deserialized (float32 fields rounded as on the wire); padding
-    bytes, which a serialization does not always write, do not count.
-    """
-    kind = type(message)
-    return (deserialize_message(serialized, kind)
-            == deserialize_message(serialize_message(message), kind))
-
-
-def _sentinel(shape: Tuple[int, ...], dtype: np.dtype) -> np.ndarray:
-    """Return distinct values of ``shape``, exact in ``dtype``, that no placeholder has."""
-    return -(1000.5 + np.arange(int(np.prod(shape)), dtype=dtype)).reshape(shape)
-
-
-def locate(make: Callable[[Header], Any], frame_id: str, headers: int,
-           blocks: Sequence[BlockSpec]) -> Template:
-    """
-    Return the :class:`Template` of the messages that ``make(header)`` builds.
-
-    ``make`` builds the message object with placeholder values and ``header`` (frame
-    ``frame_id``) in each of its ``headers`` headers; each block is found in the
-    serialization of a new object with :func:`_sentinel` values put in that block only.
-    Raises :class:`LayoutError` unless every stamp and block is found exactly once, with
-    the length unchanged, and the template filled with another stamp and the sentinels
-    deserializes to the object with them.  (Padding bytes of a serialization are not
-    always written, so bytes are compared only where the fields lie.)
-    """
-    header = Header(stamp=Time(sec=SENTINEL_STAMP[0], nanosec=SENTINEL_STAMP[1]),
-                    frame_id=frame_id)
-    base = serialize_message(make(header))
-    stamps = _find(base, _STAMP.pack(*SENTINEL_STAMP))
-    if len(stamps) != headers:
-        raise LayoutError(f'{len(stamps)} stamps found in the serialization, '
-                          f'{headers} expected')
-    located, sentinels = [], []
-    for put, shape, dtype in blocks:
-        message = make(header)
-        sentinels.append(_sentinel(shape, dtype))
-        put(message, sentinels[-1])
-        marked = serialize_message(message)
-        found = _find(marked, sentinels[-1].tobytes())
-        if len(found) != 1 or len(marked) != len(base):
-            raise LayoutError(f'a block of shape {shape} found {len(found)} times')
-        located.append(Block(found[0], tuple(shape), dtype))
-    template = Template(base, tuple(stamps), tuple(located))
-    check_header = Header(stamp=Time(sec=1, nanosec=2), frame_id=frame_id)
-    expected = make(check_header)
-    for (put, _, _), values in zip(blocks, sentinels):
-        put(expected, values)
-    if not same_message(template.fill(check_header, *sentinels), expected):
-        raise LayoutError('the filled template is not the message with those values')
-    return template
 
 
 def _template(make: Callable[[Header], Any], frame_id: str, headers: int,
@@ -431,29 +280,29 @@ def _placeholder(lines: Sequence[Tuple[str, int]] = ()) -> Any:
 def pose_stamped_template(frame_id: str) -> Optional[Template]:
     """Return the template of ``buoy/pose``: one block, the pose (7,)."""
     return _template(lambda header: pose_stamped(_placeholder(), header), frame_id, 1,
-                     [(_rows(POSE_FIELDS, lambda m: [m.pose]), (7,), _F8)])
+                     [(rows(POSE_FIELDS, lambda m: [m.pose]), (7,), _F8)])
 
 
 @functools.lru_cache(maxsize=TEMPLATE_CACHE)
 def odometry_template(frame_id: str, buoy_frame: str) -> Optional[Template]:
     """Return the template of ``buoy/odom``: blocks pose (7,) and twist (6,)."""
     return _template(lambda header: odometry(_placeholder(), header, buoy_frame), frame_id, 1,
-                     [(_rows(POSE_FIELDS, lambda m: [m.pose.pose]), (7,), _F8),
-                      (_rows(TWIST_FIELDS, lambda m: [m.twist.twist]), (6,), _F8)])
+                     [(rows(POSE_FIELDS, lambda m: [m.pose.pose]), (7,), _F8),
+                      (rows(TWIST_FIELDS, lambda m: [m.twist.twist]), (6,), _F8)])
 
 
 @functools.lru_cache(maxsize=TEMPLATE_CACHE)
 def wrench_template(frame_id: str) -> Optional[Template]:
     """Return the template of a WrenchStamped: one block, force and torque (6,)."""
     return _template(lambda header: wrench(np.zeros(3), np.zeros(3), header), frame_id, 1,
-                     [(_rows(WRENCH_FIELDS, lambda m: [m.wrench]), (6,), _F8)])
+                     [(rows(WRENCH_FIELDS, lambda m: [m.wrench]), (6,), _F8)])
 
 
 @functools.lru_cache(maxsize=TEMPLATE_CACHE)
 def node_poses_template(frame_id: str, count: int) -> Optional[Template]:
     """Return the template of ``lines/<line>/nodes`` of ``count`` nodes: poses (count, 7)."""
     return _template(lambda header: node_poses(np.zeros((count, 3)), header), frame_id, 1,
-                     [(_rows(POSE_FIELDS, lambda m: m.poses), (count, 7), _F8)])
+                     [(rows(POSE_FIELDS, lambda m: m.poses), (count, 7), _F8)])
 
 
 def _put_data(message: Float64MultiArray, values: np.ndarray) -> None:
@@ -472,16 +321,16 @@ def _marker_blocks(lines: Sequence[Tuple[str, int]], moved: Sequence[bool]) -> L
     """Return the blocks of :func:`state_markers`' MarkerArray, in its order of markers."""
     def marker(index: int) -> Callable[[Any], Any]:
         return lambda m: m.markers[index]
-    blocks = [(_rows(POSE_FIELDS, lambda m: [m.markers[0].pose]), (7,), _F8)]
+    blocks = [(rows(POSE_FIELDS, lambda m: [m.markers[0].pose]), (7,), _F8)]
     index = 1
     for (_, count), is_moved in zip(lines, moved):
         strip = marker(index)
-        blocks.append((_rows(POINT_FIELDS, lambda m, s=strip: s(m).points), (count, 3), _F8))
-        blocks.append((_rows(COLOR_FIELDS, lambda m, s=strip: s(m).colors), (count, 4), _F4))
+        blocks.append((rows(POINT_FIELDS, lambda m, s=strip: s(m).points), (count, 3), _F8))
+        blocks.append((rows(COLOR_FIELDS, lambda m, s=strip: s(m).colors), (count, 4), _F4))
         index += 1
         if is_moved:
             point = marker(index)
-            blocks.append((_rows(POINT_FIELDS, lambda m, p=point: [p(m).pose.position]),
+            blocks.append((rows(POINT_FIELDS, lambda m, p=point: [p(m).pose.position]),
                            (3,), _F8))
             index += 1
     return blocks
@@ -569,58 +418,3 @@ def serialized_state_markers(snap: Snapshot, header: Header, buoy_radius: float,
         if is_moved:
             values.append(line.nodes[-1])
     return template.fill(header, *values)
-
-
-# ------------------------------------------------------------------ incoming
-def _finite(values: np.ndarray, what: str) -> np.ndarray:
-    if not np.all(np.isfinite(values)):
-        raise InputError(f'{what} must be finite (got {values.tolist()})')
-    return values
-
-
-def vector(v: Vector3, what: str) -> np.ndarray:
-    """Return a Vector3 as a finite array (3,), or raise InputError naming ``what``."""
-    return _finite(np.array([v.x, v.y, v.z], dtype=float), what)
-
-
-def point(p: Point, what: str) -> np.ndarray:
-    """Return a Point as a finite array (3,), or raise InputError naming ``what``."""
-    return _finite(np.array([p.x, p.y, p.z], dtype=float), what)
-
-
-def check_frame(frame_id: str, allowed: Sequence[str]) -> str:
-    """Return ``frame_id`` if it is one of ``allowed``, else raise InputError."""
-    if frame_id not in allowed:
-        raise InputError(f'unknown frame_id "{frame_id}" (expected '
-                         + ' or '.join(f'"{f}"' for f in allowed) + ')')
-    return frame_id
-
-
-def wave_rows(message: Float64MultiArray) -> np.ndarray:
-    """
-    Return the sea state of a ``waves`` message as a validated (k, 4) array.
-
-    ``layout.dim`` must be [component (k), field (4)] with ``data`` holding exactly
-    k * 4 values after ``layout.data_offset``; the rows are checked like the parameter
-    ``waves.components`` (finite, H >= 0 m, T > 0 s).
-    """
-    dims = message.layout.dim
-    if len(dims) != 2 or dims[1].size != WAVE_FIELDS:
-        shape = [(d.label, d.size) for d in dims]
-        raise InputError(f'layout.dim must be [component (k), field (4)] (got {shape})')
-    data = np.asarray(message.data, dtype=float)[message.layout.data_offset:]
-    rows = dims[0].size
-    if data.size != rows * WAVE_FIELDS:
-        raise InputError(f'{rows} components need {rows * WAVE_FIELDS} values after '
-                         f'data_offset (got {data.size})')
-    try:
-        return config.wave_table('waves', data)
-    except config.ConfigError as error:
-        raise InputError(str(error)) from None
-
-
-def header_seconds(header: Header) -> Optional[float]:
-    """Return the header stamp in seconds, or None when it is zero (not set)."""
-    if header.stamp.sec == 0 and header.stamp.nanosec == 0:
-        return None
-    return header.stamp.sec + 1e-9 * header.stamp.nanosec

@@ -10,7 +10,11 @@
   <maintainer email="maintainers@users.noreply.buoymooringros.example">buoy_mooring_ros maintainers</maintainer>
   <license>Apache-2.0</license>
 
+  <!-- What the code imports (test_packaging.py checks the list against the imports). -->
+  <!-- The node (buoy_mooring_ros/ros/). -->
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>nav_msgs</exec_depend>
@@ -18,15 +22,25 @@
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
+  <!-- The launch file, and the pytest plugin (buoy_mooring_ros/testing.py) in a colcon install. -->
+  <exec_depend>ament_index_python</exec_depend>
+  <exec_depend>launch</exec_depend>
+  <exec_depend>launch_ros</exec_depend>
+  <!-- The model and the parameter files. -->
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-numba</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <!-- Optional: imported only when `buoy-mooring-sim run` draws a figure (offline/plots.py); the
+       node and the rest of the offline command run without it. Listed so that rosdep
+       installs it with the package (pip: the extra `buoy_mooring_ros[plot]`). -->
   <exec_depend>python3-matplotlib</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>
+  <!-- The tests, and the users of the pytest plugin buoy_mooring_ros.testing. -->
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-pytest-timeout</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

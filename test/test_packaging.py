@@ -151,6 +151,37 @@ def test_package_xml_matches_installed_distribution():
     assert root.findtext('version') == importlib.metadata.version(PACKAGE)
 
 
+ROSDEP_KEYS = {'yaml': 'python3-yaml', 'numpy': 'python3-numpy', 'scipy': 'python3-scipy',
+               'numba': 'python3-numba', 'matplotlib': 'python3-matplotlib',
+               'pytest': 'python3-pytest'}
+"""rosdep keys of the Python modules whose key is not the module's name."""
+
+
+def imported_modules(paths) -> set:
+    """Return the top-level names of the modules that the files ``paths`` import."""
+    import ast
+
+    names = set()
+    for path in paths:
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Import):
+                names.update(alias.name.split('.')[0] for alias in node.names)
+            elif isinstance(node, ast.ImportFrom) and node.level == 0:
+                names.add(node.module.split('.')[0])
+    return names - set(sys.stdlib_module_names) - {PACKAGE}
+
+
+def test_package_xml_declares_every_package_the_code_imports():
+    root = ElementTree.parse(REPO / 'package.xml').getroot()
+    declared = {element.text for element in root.iter()
+                if element.tag in ('depend', 'exec_depend', 'test_depend')}
+    sources = sorted((REPO / PACKAGE).rglob('*.py')) + sorted((REPO / 'launch').glob('*.py'))
+    needed = {ROSDEP_KEYS.get(name, name) for name in imported_modules(sources)}
+    assert needed - declared == set(), 'imported but not declared in package.xml'
+    unused = declared - needed - {'ament_flake8', 'ament_pep257', 'python3-pytest-timeout'}
+    assert unused == set(), 'declared in package.xml but imported nowhere'
+
+
 def test_python_version_is_supported():
     version = sys.version_info[:2]
     assert version in SUPPORTED_PYTHONS, (

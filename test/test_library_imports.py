@@ -1,21 +1,119 @@
-"""The physics library imports numpy, scipy and PyYAML only: never rclpy or matplotlib."""
+"""
+The import graph of the package: model -> simulation -> (ros | offline), no arrow back.
+
+- ``buoy_mooring_ros.model``: the physics; imports numpy, scipy and PyYAML only, never
+  rclpy or matplotlib, and nothing of the package outside model/;
+- ``buoy_mooring_ros.simulation``: the run above the model, ROS-free;
+- the front ends, side by side and blind to each other: ``buoy_mooring_ros.ros`` (the
+  node) and the offline command (``buoy_mooring_ros.offline`` and ``buoy_mooring_ros.cli``,
+  which imports no ROS);
+- ``buoy_mooring_ros.testing``: the pytest plugin, above everything, imported by nothing.
+
+The arrows are read from the source (every ``import``, also inside functions); the
+absence of ROS is also checked by importing the modules in a fresh interpreter.
+"""
+import ast
+from pathlib import Path
 import pkgutil
 import subprocess
 import sys
 
 import buoy_mooring_ros.model
 
+PACKAGE = 'buoy_mooring_ros'
+ROOT = Path(__file__).resolve().parents[1] / PACKAGE
+"""The package's source (the arrows are those of the code under review)."""
+ALLOWED = {
+    'model': {'model'},
+    'simulation': {'model'},
+    'ros': {'ros', 'simulation', 'model'},
+    'offline': {'offline', 'simulation', 'model'},
+    'testing': {'ros', 'offline', 'simulation', 'model'},
+    'package': set(),
+}
+"""Layer -> the layers that its modules may import."""
+
+
+def layer(module: str) -> str:
+    """Return the layer of the package's module ``module`` (dotted name)."""
+    parts = module.split('.')
+    if parts == [PACKAGE]:
+        return 'package'
+    first = parts[1]
+    return {'cli': 'offline'}.get(first, first)
+
+
+def package_modules():
+    """Return {dotted name: path} of every module of the package's source."""
+    modules = {}
+    for path in sorted(ROOT.rglob('*.py')):
+        parts = list(path.relative_to(ROOT.parent).with_suffix('').parts)
+        if parts[-1] == '__init__':
+            parts.pop()
+        modules['.'.join(parts)] = path
+    return modules
+
+
+def imports_of(module: str, path: Path):
+    """Return the package's modules that ``module`` imports (absolute or relative)."""
+    found = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            found.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ''
+            if node.level:
+                package = module.split('.')
+                if path.name != '__init__.py':
+                    package = package[:-1]
+                base = '.'.join(package[:len(package) - node.level + 1] + [base])
+            found.add(base.rstrip('.'))
+    return {name for name in found if name == PACKAGE or name.startswith(PACKAGE + '.')}
+
+
+def test_every_import_goes_down_the_layers_and_never_across_the_front_ends():
+    modules = package_modules()
+    assert {'model', 'simulation', 'ros', 'offline', 'testing'} <= {layer(m) for m in modules}
+    wrong = []
+    for module, path in modules.items():
+        for target in imports_of(module, path):
+            if layer(target) not in ALLOWED[layer(module)]:
+                wrong.append(f'{module} imports {target}')
+    assert wrong == [], 'arrows against model -> simulation -> (ros | offline):\n' + '\n'.join(
+        wrong)
+
+
+def test_the_layer_check_sees_a_wrong_arrow(tmp_path):
+    path = tmp_path / 'bad.py'
+    path.write_text('def f():\n    from buoy_mooring_ros.ros import node\n'
+                    'from ..simulation import Simulation\n')
+    targets = imports_of('buoy_mooring_ros.model.bad', path)
+    assert targets == {'buoy_mooring_ros.ros', 'buoy_mooring_ros.simulation'}
+    assert not {layer(t) for t in targets} <= ALLOWED['model']
+
+
+def loaded_after_import(names) -> list:
+    """Import ``names`` in a fresh interpreter; return the rclpy and matplotlib modules."""
+    code = ('import importlib, sys\n'
+            f'for name in {sorted(names)!r}:\n'
+            '    importlib.import_module(name)\n'
+            'print(sorted({m.split(".")[0] for m in sys.modules if m.split(".")[0] in '
+            '("rclpy", "matplotlib")}))\n')
+    result = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
+                            check=True)
+    return result.stdout.strip()
+
 
 def test_model_modules_import_no_ros_and_no_plotting():
     """Importing every module of buoy_mooring_ros.model loads neither rclpy nor matplotlib."""
     names = [f'buoy_mooring_ros.model.{m.name}'
              for m in pkgutil.iter_modules(buoy_mooring_ros.model.__path__)]
-    code = ('import importlib, sys\n'
-            f'for name in {names!r}:\n'
-            '    importlib.import_module(name)\n'
-            'print(sorted(m for m in sys.modules if m.split(".")[0] in '
-            '("rclpy", "matplotlib")))\n')
-    result = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
-                            check=True)
-    assert result.stdout.strip() == '[]', result.stdout
     assert len(names) >= 15, names
+    assert loaded_after_import(names) == '[]'
+
+
+def test_the_simulation_and_the_offline_command_import_no_ros():
+    names = ['buoy_mooring_ros.simulation', 'buoy_mooring_ros.cli'] + [
+        name for name in package_modules() if layer(name) == 'offline']
+    assert loaded_after_import(set(names) - {'buoy_mooring_ros.offline.plots'}) == '[]'
+    assert loaded_after_import({'buoy_mooring_ros.offline.plots'}) in ('[]', "['matplotlib']")

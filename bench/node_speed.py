@@ -53,7 +53,7 @@ from buoy_mooring_ros.model import assembly  # noqa: E402
 from buoy_mooring_ros.model import config  # noqa: E402
 from buoy_mooring_ros.model import integrate  # noqa: E402
 from buoy_mooring_ros.ros import parameters  # noqa: E402
-from buoy_mooring_ros.ros.simulation import Simulation  # noqa: E402
+from buoy_mooring_ros.simulation import Simulation  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 CONFIGS = ('default.yaml', 'paper_10_1_catenary.yaml', 'paper_10_2_three_lines.yaml',

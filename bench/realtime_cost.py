@@ -4,7 +4,7 @@ What the bounded-cost mode of the integrator costs in accuracy on snap loads.
 The node, while it paces against the wall clock, puts a floor under the integrator's
 step (docs/model.md, "Real time"): a step at the floor is accepted whatever its error
 estimate.  This benchmark measures, offline and on the node's own simulation layer
-(:class:`buoy_mooring_ros.ros.simulation.Simulation`, end-point samples included), what
+(:class:`buoy_mooring_ros.simulation.Simulation`, end-point samples included), what
 each floor costs against the adaptive reference:
 
 * cases: §11 from equilibrium in the file's waves (``paper_11``), and the towing case of
@@ -42,7 +42,7 @@ import report  # noqa: E402
 import tension_events  # noqa: E402
 
 from buoy_mooring_ros.model import config  # noqa: E402
-from buoy_mooring_ros.ros.simulation import Simulation  # noqa: E402
+from buoy_mooring_ros.simulation import Simulation  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 CASES = {

@@ -29,7 +29,9 @@ of some topics), :func:`wait_matched` (before publishing an input), :func:`call`
 (parameter files), :func:`stamp_seconds`, :func:`all_finite`.
 
 rclpy is imported only inside the helpers, so loading the plugin costs nothing in a
-pytest run that does not use it.
+pytest run that does not use it.  (One module of about 470 lines, half of them
+docstrings: a plugin is the one module that its entry point names, and its users read
+its helpers on one page.)
 """
 
 import contextlib

@@ -121,7 +121,7 @@ def stop(process: subprocess.Popen, timeout: float) -> int:
 
 def measure_node(path: Path, probe, args: argparse.Namespace) -> dict:
     """
-    Run the node on ``path`` at real_time_factor 0 and return its last diagnostics.
+    Run the node on ``path`` at ``--real-time-factor``; return its last diagnostics.
 
     Keys: ``rtf``, ``publishing`` and ``sim_time`` (strings as the node sends them, or
     None without diagnostics), ``sim_first`` (simulated time of the first message),
@@ -143,7 +143,8 @@ def measure_node(path: Path, probe, args: argparse.Namespace) -> dict:
     executor = SingleThreadedExecutor(context=probe.context)
     executor.add_node(probe)
     command = [str(node_executable()), '--ros-args', '--params-file', str(path),
-               '-p', 'real_time_factor:=0.0']
+               '-p', f'real_time_factor:={args.real_time_factor:g}']
+    tow = towing_publisher(probe, args.tow)
     result = {'rtf': None, 'publishing': None, 'sim_time': None, 'sim_first': None,
               'rtf_range': None, 'windows': [], 'messages': 0, 'exit': None, 'note': ''}
     with tempfile.TemporaryDirectory(prefix='node_speed_') as tmp:
@@ -155,8 +156,12 @@ def measure_node(path: Path, probe, args: argparse.Namespace) -> dict:
         try:
             start = time.monotonic()
             end = start + args.startup_timeout
+            next_sample = time.monotonic()
             while time.monotonic() < end and process.poll() is None:
-                executor.spin_once(timeout_sec=0.1)
+                executor.spin_once(timeout_sec=0.01 if tow else 0.1)
+                if tow and received and time.monotonic() >= next_sample:
+                    tow()       # as `ros2 topic pub -r 20`, once the node is up
+                    next_sample += TOW_PERIOD
                 # one status period (about 1 s) past --seconds: the last window's edge
                 # lies between two statuses
                 if received and end > received[0][0] + args.seconds + STATUS_MARGIN:
@@ -184,6 +189,28 @@ def measure_node(path: Path, probe, args: argparse.Namespace) -> dict:
             result['rtf_range'] = (min(factors), max(factors))
         result['windows'] = window_factors(received, args.window)
     return result
+
+
+TOW_PERIOD = 0.05
+"""s between the towing samples (20 Hz, as in issue 10's towing case)."""
+
+
+def towing_publisher(probe, tow: Optional[list]):
+    """Return a function that publishes the towing point ``tow`` (line, x, y, z), or None."""
+    if not tow:
+        return None
+    from geometry_msgs.msg import PointStamped
+
+    line, point = tow[0], [float(value) for value in tow[1:]]
+    publisher = probe.create_publisher(PointStamped, f'/lines/{line}/end_point', 10)
+    message = PointStamped()
+    message.header.frame_id = 'world'
+    message.point.x, message.point.y, message.point.z = point
+
+    def publish() -> None:
+        message.header.stamp = probe.get_clock().now().to_msg()
+        publisher.publish(message)
+    return publish
 
 
 def window_factors(received: List[tuple], window: float) -> List[float]:
@@ -268,7 +295,7 @@ def table(rows: List[tuple]) -> str:
 def parse_args(argv=None) -> argparse.Namespace:
     """Return the command-line options."""
     parser = argparse.ArgumentParser(
-        description='Real-time factor of the installed node at real_time_factor 0 and '
+        description='Real-time factor of the installed node (real_time_factor 0 by default) and '
                     'simulated seconds per wall second of the bare Stepper, per '
                     'parameter file.')
     parser.add_argument('--files', nargs='+', type=Path,
@@ -284,6 +311,11 @@ def parse_args(argv=None) -> argparse.Namespace:
                         help='simulated seconds of the Stepper run (default 20)')
     parser.add_argument('--tick', type=float, default=0.02,
                         help='simulated time per Stepper.advance_to, s (default 0.02, 50 Hz)')
+    parser.add_argument('--real-time-factor', type=float, default=0.0,
+                        help="the node's real_time_factor (default 0: as fast as possible)")
+    parser.add_argument('--tow', nargs=4, metavar=('LINE', 'X', 'Y', 'Z'),
+                        help="publish LINE's end point at X Y Z (m, world) at 20 Hz once "
+                             'the node is up (the towing case of issue 10: a1 15 0 0)')
     parser.add_argument('--domain', type=int, default=87,
                         help='ROS_DOMAIN_ID of this process and the node (default 87)')
     parser.add_argument('--startup-timeout', type=float, default=120.0,
@@ -299,7 +331,8 @@ def main(argv=None) -> int:
     args = parse_args(argv)
     load = ', '.join(f'{value:.2f}' for value in os.getloadavg())
     print(f'load average {load} ({os.cpu_count()} CPUs)')
-    print(f'node: {args.seconds:g} s wall after its first /diagnostics, real_time_factor 0, '
+    print(f'node: {args.seconds:g} s wall after its first /diagnostics, real_time_factor '
+          f'{args.real_time_factor:g}{", towing " + " ".join(args.tow) if args.tow else ""}, '
           f'ROS_DOMAIN_ID {args.domain}; Stepper: {args.simulated:g} s simulated in '
           f'{args.tick:g} s ticks', flush=True)
 

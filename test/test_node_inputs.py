@@ -274,10 +274,16 @@ def test_bad_messages_are_rejected_with_a_warning_and_the_state_goes_on(node):
     for name, factory, _, _ in BAD_MESSAGES:
         inputs.send(recorder, name, factory(), process)
     wait_sim_time(recorder, process, 5.0)
+    patterns = [re.compile(rf'WARN.*rejected a message on {re.escape(topic)}: .*'
+                           rf'{re.escape(reason)}') for _, _, topic, reason in BAD_MESSAGES]
+    # On a loaded machine the executor may take the last messages after those 5 s.
+    try:
+        recorder.wait(lambda: all(p.search(process.output()) for p in patterns), WAIT, process,
+                      'a warning for each bad message')
+    except AssertionError:
+        pass        # the assertions below name the missing one
     log = process.output()
-    for name, _, topic, reason in BAD_MESSAGES:
-        pattern = re.compile(rf'WARN.*rejected a message on {re.escape(topic)}: .*'
-                             rf'{re.escape(reason)}')
+    for (name, _, topic, reason), pattern in zip(BAD_MESSAGES, patterns):
         assert pattern.search(log), f'no warning on {topic} naming "{reason}"\n{log[-4000:]}'
     # The inputs stayed those of the parameters: the buoy is still at rest.
     np.testing.assert_allclose(position(recorder.messages['/buoy/pose'][-1]), position(first),

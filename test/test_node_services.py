@@ -95,7 +95,10 @@ def test_reset_goes_back_to_the_initial_state_and_time_goes_on(node):
     before = len(recorder.messages['/buoy/pose'])
     response = service(node, Trigger, 'reset', Trigger.Request())
     assert response.success, response.message
-    recorder.wait_count('/buoy/pose', 1, WAIT, process)
+    # The reset's state may already have come in while the service call was spinning.
+    recorder.wait(lambda: any(np.array_equal(position(m), [0.0, 0.0, 13.0])
+                              for m in recorder.messages['/buoy/pose'][before:]), WAIT,
+                  process, 'the state at the reset')
     assert service(node, SetBool, 'pause', SetBool.Request(data=False)).success
     recorder.wait_count('/buoy/pose', 1, WAIT, process)
     after = recorder.messages['/buoy/pose'][before:]

@@ -29,7 +29,7 @@ SUPPORTED_PYTHONS = ((3, 11), (3, 12))
 IN_VENV = sys.prefix != sys.base_prefix
 VENV_BIN = Path(sys.executable).parent
 COLCON_TIMEOUT = 240.0  # s, below pytest-timeout's 300 s (setup.cfg)
-POSE_TIMEOUT = 60.0  # s, from process start to the first buoy/pose (imports, set-up)
+POSE_TIMEOUT = 180.0  # s, process start to the first buoy/pose: a fresh install compiles the model
 
 needs_venv = pytest.mark.skipif(not IN_VENV, reason='the venv route only (make test)')
 

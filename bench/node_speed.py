@@ -144,6 +144,8 @@ def measure_node(path: Path, probe, args: argparse.Namespace) -> dict:
     executor.add_node(probe)
     command = [str(node_executable()), '--ros-args', '--params-file', str(path),
                '-p', f'real_time_factor:={args.real_time_factor:g}']
+    for assignment in args.param:
+        command += ['-p', assignment]
     tow = towing_publisher(probe, args.tow)
     result = {'rtf': None, 'publishing': None, 'sim_time': None, 'sim_first': None,
               'rtf_range': None, 'windows': [], 'messages': 0, 'exit': None, 'note': ''}
@@ -316,6 +318,9 @@ def parse_args(argv=None) -> argparse.Namespace:
     parser.add_argument('--tow', nargs=4, metavar=('LINE', 'X', 'Y', 'Z'),
                         help="publish LINE's end point at X Y Z (m, world) at 20 Hz once "
                              'the node is up (the towing case of issue 10: a1 15 0 0)')
+    parser.add_argument('--param', action='append', default=[], metavar='NAME:=VALUE',
+                        help='one more parameter of the node (repeatable), e.g. '
+                             'initial_state:=equilibrium')
     parser.add_argument('--domain', type=int, default=87,
                         help='ROS_DOMAIN_ID of this process and the node (default 87)')
     parser.add_argument('--startup-timeout', type=float, default=120.0,

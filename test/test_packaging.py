@@ -29,7 +29,8 @@ SUPPORTED_PYTHONS = ((3, 11), (3, 12))
 IN_VENV = sys.prefix != sys.base_prefix
 VENV_BIN = Path(sys.executable).parent
 COLCON_TIMEOUT = 240.0  # s, below pytest-timeout's 300 s (setup.cfg)
-POSE_TIMEOUT = 180.0  # s, process start to the first buoy/pose: a fresh install compiles the model
+POSE_TIMEOUT = 300.0  # s, process start to the first buoy/pose: a fresh install compiles
+# the model (measured 163 s for the colcon install on the shared 2-core machine, load 3.9)
 
 needs_venv = pytest.mark.skipif(not IN_VENV, reason='the venv route only (make test)')
 
@@ -83,6 +84,7 @@ def test_colcon_build_leaves_source_tree_clean(colcon_install):
     assert colcon_install.repo_after == colcon_install.repo_before
 
 
+@pytest.mark.timeout(POSE_TIMEOUT + 120.0)
 def test_colcon_installed_node_publishes_pose_and_stops_on_sigint(colcon_install):
     from geometry_msgs.msg import PoseStamped
 

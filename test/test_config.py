@@ -108,3 +108,306 @@ def test_unreadable_files_name_the_file(tmp_path):
     other.write_text('other_node:\n  ros__parameters: {a: 1}\n')
     with pytest.raises(config.ConfigError, match='no "buoy_mooring: ros__parameters:"'):
         config.load_parameter_file(other)
+
+
+# ------------------------------------------------------------ physical limits
+def with_waves(rows, theory='airy', depth=25.0) -> dict:
+    """Return §11's flat parameters with sea state ``rows`` (flat list), ``depth`` m."""
+    flat = params()
+    flat.update({'waves.components': rows, 'waves.theory': theory, 'water.depth': depth})
+    return flat
+
+
+def refusal(flat: dict) -> config.ConfigError:
+    """Return the ConfigError that from_params raises for ``flat``."""
+    with pytest.raises(config.ConfigError) as error:
+        config.from_params(flat)
+    return error.value
+
+
+def test_breaking_limit_is_miche_in_deep_water_and_mccowan_in_shallow_water():
+    """
+    H <= 0.142 L tanh(kh) (Miche 1944) and H <= 0.78 h (McCowan 1894).
+
+    Deep water, T = 3 s in 25 m (kh = 11): L = g T^2 / (2 pi) = 14.05 m, so the limit is
+    1.995 m (L / 7.04).  Shallow water, T = 60 s in 18 m (kh = 0.14): Miche's limit would
+    be 0.89 h; McCowan's 0.78 h = 14.04 m applies.
+    """
+    deep = 0.142 * 9.81 * 3.0**2 / (2.0 * math.pi)
+    config.from_params(with_waves([0.999 * deep, 3.0, 0.0, 0.0]))
+    error = refusal(with_waves([1.001 * deep, 3.0, 0.0, 0.0]))
+    assert error.parameter == 'waves.components[0]' and 'breaking limit 2 m' in error.reason
+    config.from_params(with_waves([14.03, 60.0, 0.0, 0.0], depth=18.0))
+    error = refusal(with_waves([14.05, 60.0, 0.0, 0.0], depth=18.0))
+    assert 'breaking limit 14 m' in error.reason, error.reason
+
+
+def test_stokes_second_order_within_its_ursell_number_only_for_a_single_wave():
+    """Ur = H L^2 / h^3 <= 8 pi^2 / 3: checked for one stokes2 wave, not for airy or a sea."""
+    wave = [3.0, 25.0, 0.0, 0.0]            # 25 m deep: L = 385 m, Ur = 28 (no breaking)
+    error = refusal(with_waves(wave, 'stokes2'))
+    assert error.parameter == 'waves.components[0]' and 'Ursell number' in error.reason
+    config.from_params(with_waves(wave, 'airy'))
+    config.from_params(with_waves(wave + [0.1, 6.0, 0.0, 0.0], 'stokes2'))
+    config.from_params(with_waves([2.5, 25.0, 0.0, 0.0], 'stokes2'))     # Ur = 23
+
+
+@pytest.mark.parametrize('period, accepted', [
+    (0.99, False), (1.0, True), (300.0, True), (300.5, False), (1e9, False)])
+def test_wave_periods_within_what_a_sea_has(period, accepted):
+    flat = with_waves([0.01, period, 0.0, 0.0])
+    if accepted:
+        config.from_params(flat)
+    else:
+        assert 'outside 1-300 s' in refusal(flat).reason
+
+
+def test_the_waves_topic_checks_rows_alone_or_with_the_depth():
+    """wave_table without a depth (the topic's call) checks rows and periods only."""
+    rows = config.wave_table('waves', [50.0, 10.0, 0.0, 0.0])
+    assert rows.shape == (1, 4)
+    with pytest.raises(config.ConfigError, match=r'^waves\[0\]: height 50 m is beyond'):
+        config.wave_table('waves', [50.0, 10.0, 0.0, 0.0], depth=25.0, gravity=9.81)
+
+
+@pytest.mark.parametrize('z, parameter', [
+    (0.0, None), (25.0, None), (25.01, 'line.a1.end_point'), (-0.01, 'line.a1.end_point')])
+def test_end_points_in_the_water_column(z, parameter):
+    flat = params()
+    flat['water.depth'] = 25.0
+    flat['line.a1.end_point'] = [12.0, 0.0, z]
+    flat['buoy.position'] = [0.0, 0.0, 16.0]
+    if parameter is None:
+        config.from_params(flat)
+    else:
+        assert refusal(flat).parameter == parameter
+
+
+@pytest.mark.parametrize('density, accepted', [
+    (4.9, False), (5.0, True), (20000.0, True), (20001.0, False)])
+def test_buoy_mass_within_the_densities_of_buoys(density, accepted):
+    flat = params()
+    volume = 4.0 / 3.0 * math.pi * flat['buoy.radius'] ** 3
+    flat['buoy.mass'] = density * volume * (1.0 + 1e-9 if density < 10 else 1.0 - 1e-9)
+    if accepted:
+        config.from_params(flat)
+    else:
+        error = refusal(flat)
+        assert error.parameter == 'buoy.mass' and 'average density' in error.reason
+
+
+def test_external_load_within_what_the_moorings_hold():
+    """
+    |F^0| <= sum E A max_strain + |rho V - M| g; |T^0| <= that times max(R_B, |p|).
+
+    §11: three lines of E A = 6.369e8 Pa x pi (0.0099975 m)^2 / 4 = 49 997 N, strain 1,
+    and a sphere of 0.75 m and 1611 kg (net buoyancy 1968 N); attachments at G.
+    """
+    flat = params()
+    ea = 6.369e8 * math.pi * 0.0099975**2 / 4.0
+    buoyancy = abs(1025.0 * 4.0 / 3.0 * math.pi * 0.75**3 - 1611.0) * 9.81
+    force = 3.0 * ea + buoyancy
+    system = config.from_params(flat)
+    limits = config.load_limits(system.water, system.buoy, system.lines)
+    assert limits.force == pytest.approx(force, rel=1e-12)
+    assert limits.torque == pytest.approx(0.75 * force, rel=1e-12)
+    for name, limit in (('external.force', force), ('external.torque', 0.75 * force)):
+        within, beyond = dict(flat), dict(flat)
+        within[name] = [0.0, 0.6 * limit, 0.8 * limit * 0.999]
+        beyond[name] = [0.0, 0.6 * limit, 0.8 * limit * 1.001]
+        config.from_params(within)
+        assert refusal(beyond).parameter == name
+
+
+def test_current_speed_at_most_any_at_sea():
+    flat = params()
+    flat['current'] = [0.0, 12.0, 0.0]
+    config.from_params(flat)
+    flat['current'] = [9.0, 8.0, 0.0]        # 12.04 m/s
+    assert refusal(flat).parameter == 'current'
+
+
+def test_number_of_lines_and_masses_within_what_starts_in_seconds():
+    flat = params()
+    flat['line.a2.masses'] = config.MAX_MASSES
+    config.from_params(flat)
+    flat['line.a2.masses'] = config.MAX_MASSES + 1
+    assert refusal(flat).parameter == 'line.a2.masses'
+    names = [f'l{i}' for i in range(config.MAX_LINES + 1)]
+    many = {'lines': names, 'water.depth': 25.0, 'buoy.radius': 0.75, 'buoy.mass': 1611.0,
+            'buoy.position': [0.0, 0.0, 16.0]}
+    for i, name in enumerate(names):
+        many.update({f'line.{name}.{key}': value for key, value in (
+            ('end_point', [12.0 * math.cos(i), 12.0 * math.sin(i), 0.0]), ('length', 20.0),
+            ('diameter', 0.01), ('youngs_modulus', 6e8), ('mass_per_length', 0.09))})
+    error = refusal(many)
+    assert error.parameter == 'lines' and 'at most 16 lines' in error.reason
+    del many['line.l16.end_point'], many['line.l16.length'], many['line.l16.diameter']
+    del many['line.l16.youngs_modulus'], many['line.l16.mass_per_length']
+    many['lines'] = names[:-1]
+    assert len(config.from_params(many).lines) == config.MAX_LINES
+
+
+def test_limits_are_stated_in_the_parameter_descriptions():
+    specs = {spec.name: spec for spec in config.GLOBAL_PARAMETERS + config.LINE_PARAMETERS}
+    assert specs['masses'].maximum == config.MAX_MASSES
+    assert specs['water.depth'].maximum == config.MAX_DEPTH
+    assert specs['water.gravity'].maximum == config.MAX_GRAVITY
+    stated = {
+        'masses': [f'{config.MAX_MASSES}'],
+        'lines': [f'{config.MAX_LINES}', f'{config.MAX_LINE_NAME}'],
+        'current': [f'{config.MAX_CURRENT:g} m/s'],
+        'waves.components': ['1-300 s', 'Miche', 'McCowan', '0.142', '0.78', 'Ursell'],
+        'buoy.mass': ['5-20 000 kg/m^3'], 'external.force': ['max_strain'],
+        'end_point': ['0 <= z <= water.depth'], 'buoy.position': ['0 < z < water.depth']}
+    for name, words in stated.items():
+        for word in words:
+            assert word in specs[name].description, f'{name}: "{word}" not in the description'
+    assert config.WAVE_PERIOD_RANGE == (1.0, 300.0)
+    assert config.BUOY_DENSITY_RANGE == (5.0, 20000.0)
+
+
+# ---------------------------------------------------------------- line names
+NAMES = ['a1', 'A_1', '_a', 'a__b', 'mooring_line_3', 'a 1', '1a', 'a-1', 'a.1', 'a/1',
+         'ä', '~a', '{a}', '', 'a' * 64, 'a' * 65]
+
+
+@pytest.mark.parametrize('name', NAMES)
+def test_line_names_are_ros_topic_name_tokens(name):
+    """
+    The rule is rcl's for a name token, and no stricter than it where it need not be.
+
+    Every name that config accepts is a valid topic lines/<name>/end_point for rclpy's
+    own validator (when rclpy is importable); config also refuses '/', '{}' and '~',
+    which rclpy reads as namespaces and substitutions, and '.', which separates
+    parameter names.
+    """
+    accepted = bool(config.LINE_NAME.fullmatch(name)) and len(name) <= config.MAX_LINE_NAME
+    flat = {key.replace('line.a1.', f'line.{name}.'): value for key, value in params().items()}
+    flat['lines'] = [name, 'a2', 'a3']
+    if accepted:
+        assert config.from_params(flat).lines[0].name == name
+    else:
+        with pytest.raises(config.ConfigError, match='^lines: '):
+            config.from_params(flat)
+    try:
+        from rclpy.validate_topic_name import validate_topic_name
+    except ImportError:
+        return
+    if accepted:
+        assert validate_topic_name(f'lines/{name}/end_point')
+
+
+# ------------------------------------------------------- reading parameter files
+def write(tmp_path, name: str, body: str, node: str = 'buoy_mooring') -> Path:
+    """Write a parameter file ``name`` with ``body`` (indented under ros__parameters)."""
+    path = tmp_path / name
+    path.write_text(f'{node}:\n  ros__parameters:\n' + ''.join(
+        f'    {line}\n' for line in body.splitlines()))
+    return path
+
+
+@pytest.mark.parametrize('body, parameter, reason', [
+    ('a: [0.0, 0.0, 16]', 'a', 'mixing integers and doubles'),
+    ('a: [a1, 2]', 'a', 'mixing integer and string'),
+    ('a: [true, x]', 'a', 'mixing bool and string'),
+    ('a: [[1.0, 2.0]]', 'a', 'list of lists'),
+    ('b: {a: }', 'b.a', 'has no value'),
+])
+def test_ros_rules_refuse_what_rcl_refuses(tmp_path, body, parameter, reason):
+    path = write(tmp_path, 'p.yaml', body)
+    with pytest.raises(config.ConfigError) as error:
+        config.load_parameter_file(path, ros_rules=True)
+    assert error.value.parameter == parameter and reason in error.value.reason
+
+
+def test_without_ros_rules_mixed_lists_are_read_as_yaml(tmp_path):
+    """The library (bench/) reads [0.0, 0.0, 16] as numbers; a key without value never."""
+    path = write(tmp_path, 'p.yaml', 'a: [0.0, 0.0, 16]')
+    assert config.load_parameter_file(path) == {'a': [0.0, 0.0, 16]}
+    path = write(tmp_path, 'q.yaml', 'a:')
+    with pytest.raises(config.ConfigError, match='^a: has no value'):
+        config.load_parameter_file(path)
+
+
+def test_anchors_empty_files_and_misspelt_sections_name_the_file(tmp_path):
+    anchors = write(tmp_path, 'anchors.yaml', 'a: &x 1.0\nb: *x')
+    assert config.load_parameter_file(anchors) == {'a': 1.0, 'b': 1.0}
+    with pytest.raises(config.ConfigError, match='anchors and aliases'):
+        config.load_parameter_file(anchors, ros_rules=True)
+    empty = tmp_path / 'empty.yaml'
+    empty.write_text('# nothing\n')
+    with pytest.raises(config.MissingSectionError, match=f'^{empty}: empty file'):
+        config.load_parameter_file(empty)
+    misspelt = write(tmp_path, 'misspelt.yaml', 'a: 1.0', node='buoy_moring')
+    with pytest.raises(config.MissingSectionError, match=r'\(sections: buoy_moring\)'):
+        config.load_parameter_file(misspelt)
+    hollow = tmp_path / 'hollow.yaml'
+    hollow.write_text('buoy_mooring:\n  ros__parameter:\n    a: 1.0\n')
+    with pytest.raises(config.ConfigError, match='section "buoy_mooring" holds no param'):
+        config.load_parameter_file(hollow)
+    binary = tmp_path / 'binary.yaml'
+    binary.write_bytes(b'\xff\xfe\x00')
+    with pytest.raises(config.ConfigError, match='not UTF-8'):
+        config.load_parameter_file(binary)
+
+
+def test_several_files_as_the_node_reads_them(tmp_path):
+    """Other nodes' files are skipped; no file for the node gives the first one's reason."""
+    other = write(tmp_path, 'other.yaml', 'x: 1.0', node='other_node')
+    ours = write(tmp_path, 'ours.yaml', 'water: {depth: 30.0}')
+    assert config.load_parameter_files([other, ours]) == {'water.depth': 30.0}
+    assert config.load_parameter_files([]) == {}
+    empty = tmp_path / 'empty.yaml'
+    empty.write_text('')
+    with pytest.raises(config.MissingSectionError, match=f'^{empty}: empty file'):
+        config.load_parameter_files([empty, other])
+    broken = tmp_path / 'broken.yaml'
+    broken.write_text('a: [1, 2\n')
+    with pytest.raises(config.ConfigError, match='not a valid YAML file'):
+        config.load_parameter_files([ours, broken])
+
+
+RCL_CASES = {
+    # case: (YAML under ros__parameters, rcl reads it, config reads it with ros_rules)
+    'mixed numbers': ('a: [1, 2.5]', False, False),
+    'mixed names': ('a: [a1, 2]', False, False),
+    'lists of lists': ('a: [[1, 2], [3, 4]]', False, False),
+    'no value': ('a:', False, False),
+    'alias': ('a: &x 1\nb: *x', False, False),
+    'empty list': ('a: []', True, True),
+    'plain': ('a: [1.0, 2.5]\nb: {c: text}', True, True),
+    'integer list': ('a: [1, 2]', True, True),
+    # Stricter than rcl, whose readings are quirks: [[1, 2]] is read as [1, 2] and
+    # [{b: 1}] as a parameter a.b = [1]; config refuses both.
+    'one list in a list': ('a: [[1, 2]]', True, False),
+    'mapping in a list': ('a: [{b: 1}]', True, False),
+}
+
+
+@pytest.mark.parametrize('case', sorted(RCL_CASES))
+def test_ros_rules_refuse_all_that_rcl_refuses(tmp_path, case):
+    """
+    Where rclpy is importable: what rcl refuses, ros_rules refuses (and a little more).
+
+    So the node, checking its files with the same rules before rcl reads them, reports
+    what the offline command reports.
+    """
+    rclpy = pytest.importorskip('rclpy')
+    from rclpy.context import Context
+
+    text, rcl_reads, config_reads = RCL_CASES[case]
+    path = write(tmp_path, 'p.yaml', text)
+    try:
+        config.load_parameter_file(path, ros_rules=True)
+        ours = True
+    except config.ConfigError:
+        ours = False
+    context = Context()
+    try:
+        rclpy.init(args=['node', '--ros-args', '--params-file', str(path)], context=context)
+        theirs = True
+        rclpy.shutdown(context=context)
+    except Exception:  # rclpy's RCLError, from its C extension
+        theirs = False
+    assert (theirs, ours) == (rcl_reads, config_reads), case

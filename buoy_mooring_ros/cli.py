@@ -18,9 +18,10 @@ the RMS and largest differences of a run against a reference CSV
 (:mod:`buoy_mooring_ros.offline.compare`).  Exit status: 0 on success; 1 when the model
 fails (the static solve of ``equilibrium`` does not converge, an integration stops) or a
 compare tolerance is exceeded; 2 for a bad option or file, including a start-up static
-solve of ``run`` that does not converge (``initial_state``), as for the node: one line
+solve of ``run`` that fails (``initial_state``), as for the node: one line
 ``<parameter>: <reason>`` on stderr, the node's messages; 130 after Ctrl-C (a run still
-writes what it computed).
+writes what it computed).  No input ends in a traceback: an unforeseen error is one line
+``buoy-mooring-sim: internal error (...)`` and status 1.
 """
 
 import argparse
@@ -33,6 +34,7 @@ import signal
 import sys
 import threading
 from typing import List, Optional, Sequence
+import warnings
 
 import numpy as np
 import yaml
@@ -85,15 +87,45 @@ def parse_overrides(items: Optional[Sequence[str]]) -> dict:
 
 
 def _model(args) -> assembly.MooringModel:
-    """Return the model of the parameter file and ``--set`` overrides of ``args``."""
-    system = config.load_system(args.params, parse_overrides(args.set))
+    """
+    Return the model of the parameter file and ``--set`` overrides of ``args``.
+
+    The file is read with ROS 2's rules (``ros_rules``), so that this command refuses
+    what the node refuses, with the same message.
+    """
+    system = config.load_system(args.params, parse_overrides(args.set), ros_rules=True)
     return assembly.MooringModel(system)
+
+
+STATIC_SOLVE_FAILURES = (RuntimeError, ValueError, ArithmeticError)
+"""What the static solve raises besides EquilibriumError: the catenary start guess
+(RuntimeError "elastic catenary not solved", ValueError for a non-finite span), a sparse
+factorization, an overflow."""
+
+
+def _static_state(model: assembly.MooringModel) -> np.ndarray:
+    """
+    Return the static equilibrium state of ``model``.
+
+    Raises :class:`equilibrium.EquilibriumError` with a one-line message for any failure
+    of the solve, its catenary start guess included; numpy's floating-point warnings
+    are not printed (a failure is reported by the exception).
+    """
+    try:
+        with np.errstate(all='ignore'), warnings.catch_warnings():
+            warnings.simplefilter('ignore', RuntimeWarning)
+            return equilibrium.solve(model).state
+    except equilibrium.EquilibriumError:
+        raise
+    except STATIC_SOLVE_FAILURES as error:
+        text = ' '.join(str(error).split()) or type(error).__name__
+        raise equilibrium.EquilibriumError(f'static solve failed: {text}') from None
 
 
 def cmd_equilibrium(args) -> int:
     """Print the static equilibrium of the file as one JSON snapshot."""
     model = _model(args)
-    state = equilibrium.solve(model).state
+    state = _static_state(model)
     print(json.dumps(outputs.snapshot(model, 0.0, state).to_dict()))
     return 0
 
@@ -130,13 +162,14 @@ def _initial_state(model: assembly.MooringModel) -> np.ndarray:
     """
     Return the state the file asks to start from (``initial_state``).
 
-    A static solve that does not converge is a bad start-up parameter, as for the node:
-    raises ConfigError naming ``initial_state``.
+    A static solve that fails (it does not converge, or its catenary start guess has no
+    solution) is a bad start-up parameter, as for the node: raises ConfigError naming
+    ``initial_state``.
     """
     if model.config.initial_state != 'equilibrium':
         return model.initial_state()
     try:
-        return equilibrium.solve(model).state
+        return _static_state(model)
     except equilibrium.EquilibriumError as error:
         raise config.ConfigError('initial_state', str(error)) from None
 
@@ -192,12 +225,13 @@ def cmd_run(args) -> int:
     times = output_times(args.duration, args.output_step)
     snapshots: List[outputs.Snapshot] = []
     status, message = 0, ''
-    stepper = integrate.Stepper(model, _initial_state(model))
+    with np.errstate(all='ignore'):   # a failure is an exception, not a warning line
+        stepper = integrate.Stepper(model, _initial_state(model))
     writer = series.CsvWriter(args.csv) if args.csv else None
     progress = Progress(args.duration, enabled=not args.quiet)
     interrupt = HeldInterrupt()
     try:
-        with interrupt.installed():
+        with interrupt.installed(), np.errstate(all='ignore'):
             for t in times:
                 state = stepper.advance_to(t)
                 with interrupt.held():
@@ -339,6 +373,10 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except KeyboardInterrupt:
         print('interrupted', file=sys.stderr)
         return EXIT_INTERRUPTED
+    except Exception as error:  # no traceback for any input: one line, status 1
+        text = ' '.join(str(error).split())
+        print(f'{PROGRAM}: internal error ({type(error).__name__}: {text})', file=sys.stderr)
+        return EXIT_FAILED
 
 
 if __name__ == '__main__':

@@ -374,3 +374,55 @@ def test_compare_without_time_columns_goes_row_by_row(tmp_path):
     done = sim('compare', run, reference)
     assert done.returncode == 2
     assert 'the same number of rows' in done.stderr
+
+
+@pytest.mark.parametrize('command, status, start', [
+    ('run', 2, 'initial_state: static solve failed: elastic catenary not solved'),
+    ('equilibrium', 1, 'static solve failed: elastic catenary not solved'),
+])
+def test_a_failed_catenary_start_guess_is_one_line(monkeypatch, capsys, command, status,
+                                                   start):
+    """
+    The static solve's catenary guess can fail (RuntimeError, issue 11: a 1e6 m/s current).
+
+    ``run`` reports it as a bad start-up parameter (2), ``equilibrium`` as a failed model
+    (1), in one line without a traceback.  The failure is injected: the limits of the
+    configuration now refuse the currents that caused it.
+    """
+    from buoy_mooring_ros import cli
+    from buoy_mooring_ros.model import equilibrium
+
+    def fail(model, *args, **kwargs):
+        raise RuntimeError('elastic catenary not solved for a = 1.3e8 m,\nb = 4.8 m')
+
+    monkeypatch.setattr(equilibrium, 'solve', fail)
+    args = [command, str(CONFIG / 'paper_10_1_catenary.yaml'), '--set', 'line.a1.masses=2',
+            '--set', 'initial_state=equilibrium']
+    if command == 'run':
+        args += ['--duration', '0.1', '--quiet']
+    assert cli.main(args) == status
+    captured = capsys.readouterr()
+    assert captured.out == ''
+    assert captured.err.startswith(start) and captured.err.count('\n') == 1, captured.err
+
+
+def test_an_unforeseen_error_is_one_line_with_status_1(monkeypatch, capsys):
+    from buoy_mooring_ros import cli
+
+    def broken(system):
+        raise KeyError('a bug')
+
+    monkeypatch.setattr(cli.assembly, 'MooringModel', broken)
+    assert cli.main(['equilibrium', str(CONFIG / 'paper_10_1_catenary.yaml')]) == 1
+    err = capsys.readouterr().err
+    assert err == "buoy-mooring-sim: internal error (KeyError: 'a bug')\n"
+
+
+def test_the_file_is_read_with_ros_rules(tmp_path):
+    """A list of an integer and doubles is refused offline, as rcl refuses it for the node."""
+    text = (CONFIG / 'paper_10_1_catenary.yaml').read_text()
+    assert 'position: [0.0, 0.0, 13.0]' in text
+    (tmp_path / 'p.yaml').write_text(text.replace('[0.0, 0.0, 13.0]', '[0, 0.0, 13.0]'))
+    done = sim('equilibrium', tmp_path / 'p.yaml')
+    assert done.returncode == 2
+    assert done.stderr.startswith('buoy.position: a list mixing integers and doubles')

@@ -1,0 +1,3 @@
+# expect: <file>
+# reason: empty file
+# Only comments: an empty parameter file.

@@ -1,0 +1,111 @@
+"""
+The bad-parameter-file corpus (test/bad_parameter_files/): each file is refused by name.
+
+Every file of the corpus is a complete parameter file (three §11 lines of four masses)
+with one thing wrong, and says in its header what the refusal must name::
+
+    # expect: line.a1.end_point        (the parameter; <file> for the file's own path)
+    # reason: above the still water level   (words of the reason)
+    # stage: startup                   (optional: refused at start-up, not by the schema)
+
+Each file goes through ``config.load_system`` with ROS 2's rules (as the offline command
+reads it, fast); a sample, one file per category and every start-up one, goes through
+the real ``buoy-mooring-sim`` process, which must exit with status 2 and one line on
+stderr, ``<parameter>: <reason>``, without a traceback, within a few seconds.  The node
+reads the files through the same ``config.from_params``; its own runs of bad files are
+in test_node_parameters.py.
+"""
+from pathlib import Path
+import re
+import subprocess
+import sys
+import time
+
+import pytest
+
+from buoy_mooring_ros.model import config
+
+CORPUS = Path(__file__).resolve().parent / 'bad_parameter_files'
+FILES = sorted(CORPUS.glob('*.yaml'))
+SCRIPT = Path(sys.executable).parent / 'buoy-mooring-sim'
+CATEGORIES = ('water_column', 'waves', 'masses', 'lines', 'loads', 'values', 'file')
+"""File name prefixes: what the corpus covers (issue 11, "Bad parameter files")."""
+START_UP_LIMIT = 20.0
+"""s: a refusal takes ~2-4 s here (interpreter, imports, numba's cache; a start-up static
+solve); 20 s leaves room for a loaded 2-core machine while still catching a hang."""
+
+
+def header(path: Path) -> dict:
+    """Return the ``# key: value`` lines at the top of a corpus file (expect, reason, ...)."""
+    text = path.read_bytes().decode('utf-8', errors='replace')
+    return dict(re.findall(r'^# (expect|reason|stage): (.*)$', text, re.M))
+
+
+def expected_parameter(path: Path) -> str:
+    """Return the name that the message of ``path`` must start with."""
+    expect = header(path)['expect']
+    return str(path) if expect == '<file>' else expect
+
+
+def category(path: Path) -> str:
+    """Return the category of a corpus file (the prefix of its name)."""
+    return next(c for c in CATEGORIES if path.stem.startswith(c + '_'))
+
+
+def command() -> list:
+    """Return the command line of buoy-mooring-sim: the installed script, else the module."""
+    if SCRIPT.exists():
+        return [str(SCRIPT)]
+    return [sys.executable, '-m', 'buoy_mooring_ros.cli']
+
+
+def sample() -> list:
+    """Return the files run as processes: the first of each category, every start-up one."""
+    chosen = {}
+    for path in FILES:
+        chosen.setdefault(category(path), path)
+    startup = [p for p in FILES if header(p).get('stage') == 'startup']
+    return sorted(set(chosen.values()) | set(startup))
+
+
+def test_the_corpus_covers_the_kinds_of_bad_file():
+    assert len(FILES) >= 40, f'{len(FILES)} files in {CORPUS}'
+    counts = {c: sum(category(p) == c for p in FILES) for c in CATEGORIES}
+    assert all(n >= 3 for n in counts.values()), counts
+    for path in FILES:
+        fields = header(path)
+        assert {'expect', 'reason'} <= set(fields), f'{path.name}: header {fields}'
+    names = {p.stem for p in FILES}
+    for case in ('file_empty', 'file_misspelt_node_name', 'file_unclosed_bracket'):
+        assert case in names, f'{case} is missing from the corpus'
+
+
+@pytest.mark.parametrize('path', FILES, ids=[p.stem for p in FILES])
+def test_each_file_is_refused_naming_its_parameter(path):
+    fields = header(path)
+    if fields.get('stage') == 'startup':
+        config.load_system(path, ros_rules=True)   # valid for the schema; refused later
+        return
+    with pytest.raises(config.ConfigError) as error:
+        config.load_system(path, ros_rules=True)
+    message = str(error.value)
+    assert error.value.parameter == expected_parameter(path), message
+    assert message.startswith(expected_parameter(path) + ': '), message
+    assert fields['reason'] in error.value.reason, message
+    assert '\n' not in message, message
+
+
+@pytest.mark.parametrize('path', sample(), ids=[p.stem for p in sample()])
+def test_the_offline_command_refuses_with_one_line(path):
+    start = time.monotonic()
+    done = subprocess.run(command() + ['run', str(path), '--duration', '0.1', '--quiet'],
+                          capture_output=True, text=True, timeout=120.0)
+    elapsed = time.monotonic() - start
+    assert done.returncode == 2, f'{path.name}: status {done.returncode}\n{done.stderr}'
+    assert done.stdout == ''
+    lines = done.stderr.splitlines()
+    assert len(lines) == 1 and 'Traceback' not in done.stderr, done.stderr
+    assert lines[0].startswith(expected_parameter(path) + ': '), lines[0]
+    if header(path).get('stage') != 'startup':
+        assert header(path)['reason'] in lines[0], lines[0]
+    assert elapsed < START_UP_LIMIT, f'{path.name}: refused after {elapsed:.1f} s'

@@ -95,7 +95,7 @@ def test_reports_are_due_once_a_second_and_status_lines_every_ten():
     reporter, published, logged = make()
     reporter.published(snapshot(0.0))
     for now in np.arange(100.0, 121.0, 0.25):
-        reporter.report(now, RUNNING)
+        reporter.report(now, lambda: RUNNING)
     assert len(published) == 21          # at 100, 101, ..., 120 s
     assert len(logged) == 2              # at 110 and 120 s
     assert all(STATUS_LINE.fullmatch(line) for line in logged), logged

@@ -86,6 +86,8 @@ class Inbox:
         Items are (:data:`COMMAND`, (command, future)) or (key, value) of an input.
         """
         with self._lock:
+            if not (self._commands or self._latched):
+                return []
             commands, self._commands = self._commands, []
             latched, self._latched = self._latched, {}
         items = [(number, COMMAND, (command, future)) for number, command, future in commands]
@@ -254,7 +256,7 @@ class SimulationLoop:
             if self.inbox.wait(min(remaining, WAKE_CHECK)):
                 self.take_inbox()
         self.take_inbox()
-        self._reporter.report(self._clock(), self.run_state())
+        self._reporter.report(self._clock(), self.run_state)
         if (self._stop.is_set() or self._paused or sim.failure
                 or pacer.generation != generation or t <= sim.t):
             return      # a command moved the schedule or the state: plan this tick again
@@ -280,7 +282,7 @@ class SimulationLoop:
             self._log_error(f'integration failed, holding the last good state '
                             f'(call ~/reset or ~/settle): {sim.failure}')
         self.take_inbox()
-        self._reporter.report(self._clock(), self.run_state())
+        self._reporter.report(self._clock(), self.run_state)
         self.inbox.wait(IDLE_WAIT)
         self._pacer.anchor(self._clock(), sim.t)
 

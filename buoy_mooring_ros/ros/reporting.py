@@ -143,14 +143,19 @@ class Reporter:
         counters.overruns += tick.overrun
         self._floor_error = max(self._floor_error, tick.floor_error)
 
-    def report(self, now: float, state: RunState) -> None:
-        """Publish the diagnostics and log the status line when they are due at ``now``."""
+    def report(self, now: float, state: Callable[[], RunState]) -> None:
+        """
+        Publish the diagnostics and log the status line when they are due at ``now``.
+
+        ``state()`` returns the run's state; it is called only when something is due.
+        """
         if now >= self._next_diagnostics:
             self._next_diagnostics = now + DIAGNOSTICS_PERIOD
-            self._publish(state.t, *self.diagnostics(now, state))
+            run = state()
+            self._publish(run.t, *self.diagnostics(now, run))
         if now >= self._next_status:
             self._next_status = now + STATUS_PERIOD
-            self._info(self.status_line(state))
+            self._info(self.status_line(state()))
 
     def status_line(self, state: RunState) -> str:
         """Return the status line: simulated time, real-time factor, tensions at the buoy."""

@@ -23,6 +23,7 @@ of the wall clock however stiff the moment is; steps above the floor are the ada
 ones, with their accuracy.
 """
 
+import time
 from typing import Dict, Optional, Sequence, Tuple
 
 import numpy as np
@@ -38,6 +39,14 @@ from buoy_mooring_ros.model import waves
 
 FLOOR_LIMIT = 0.05
 """s: the step floor of the bounded-cost mode is never set above this."""
+
+STEP_EVALUATIONS = 8
+"""A first estimate of a step's cost, in right-hand sides: four stages, the end point,
+and the Jacobian and factorization, before the first tick has measured it (the start of
+a run may be its stiffest moment: the paper's release from straight lines)."""
+
+RHS_SAMPLES = 20
+"""Right-hand sides timed for that estimate."""
 
 COST_SMOOTHING = 0.2
 """Weight of the newest tick in the running mean of the wall time per step."""
@@ -79,8 +88,15 @@ class Simulation:
         self._trackers: Dict[int, trajectory.EndPointTracker] = {}
         self._sea = (system.waves.components, system.current, system.waves.theory)
         self.real_time_factor = 0.0
-        self.step_cost = 0.0
-        """Running mean of the wall time of one integrator step (s)."""
+        self.step_cost = STEP_EVALUATIONS * self._rhs_cost()
+        """Running mean of the wall time of one integrator step (s); at first an estimate."""
+
+    def _rhs_cost(self) -> float:
+        """Return the wall time (s) of one right-hand side at the initial state (measured)."""
+        start = time.perf_counter()
+        for _ in range(RHS_SAMPLES):
+            self.model.rhs(0.0, self.y0)
+        return (time.perf_counter() - start) / RHS_SAMPLES
 
     @property
     def t(self) -> float:

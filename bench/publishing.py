@@ -2,9 +2,9 @@
 Cost of the node's publishing per tick: building the state messages and publishing them.
 
 It measures the node's own publish path as the source tree has it now: a
-:class:`~buoy_mooring_ros.node.MooringNode` is created in this process on a parameter
+:class:`~buoy_mooring_ros.ros.node.MooringNode` is created in this process on a parameter
 file (default config/default.yaml: 3 lines of 10 masses), its simulation thread is
-stopped at once, and ``MooringNode._publish`` (everything the node sends on a tick: buoy
+stopped at once, and its ``state_publisher.state`` (everything the node sends on a tick: buoy
 pose, odometry and mooring wrench, each line's nodes, tensions and fairlead force, the
 moving markers, ``/clock`` when enabled) is called here on a Snapshot of the same file at
 its static equilibrium (``config.load_system``, ``assembly.MooringModel``,
@@ -76,7 +76,7 @@ def no_publish(publisher, message) -> None:
 
 def measure(node, snap: outputs.Snapshot, rate: float, args: argparse.Namespace) -> dict:
     """
-    Time ``node._publish`` tick by tick, with and without the publish calls.
+    Time ``node.state_publisher.state`` tick by tick, with and without the publish calls.
 
     Returns ``build`` and ``total`` (arrays of wall times per tick, s), ``publishes`` (calls
     of ``Publisher.publish`` in one tick) and ``subscriptions`` (matched subscriptions of
@@ -85,18 +85,22 @@ def measure(node, snap: outputs.Snapshot, rate: float, args: argparse.Namespace)
     from rclpy.publisher import Publisher
 
     ticks = args.warmup + args.ticks
+
+    def publish(snapshot: outputs.Snapshot) -> None:
+        node.state_publisher.state(snapshot, ())
+
     snaps = [dataclasses.replace(snap, t=k / rate) for k in range(1, ticks + 1)]
     build: List[np.ndarray] = []
     total: List[np.ndarray] = []
     for start in range(0, ticks, args.block):
         block = snaps[start:start + args.block]
         with mock.patch.object(Publisher, 'publish', no_publish):
-            build.append(time_ticks(node._publish, block))
-        total.append(time_ticks(node._publish, block))
+            build.append(time_ticks(publish, block))
+        total.append(time_ticks(publish, block))
     calls = []
     with mock.patch.object(Publisher, 'publish', lambda publisher, message: calls.append(
             publisher.topic_name)):
-        node._publish(snaps[-1])
+        publish(snaps[-1])
     subscriptions = sum(publisher.get_subscription_count() for publisher in node.publishers)
     return {'build': np.concatenate(build)[args.warmup:],
             'total': np.concatenate(total)[args.warmup:],
@@ -112,7 +116,7 @@ def summary(name: str, times: np.ndarray) -> str:
 def parse_args(argv=None) -> argparse.Namespace:
     """Return the command-line options."""
     parser = argparse.ArgumentParser(
-        description="Wall time per tick of the node's publishing (MooringNode._publish): "
+        description="Wall time per tick of the node's publishing (StatePublisher.state): "
                     'building the messages, and building and publishing them with no '
                     'subscribers.')
     parser.add_argument('--file', type=Path, default=DEFAULT_FILE,
@@ -146,7 +150,7 @@ def main(argv=None) -> int:
     from rclpy.context import Context
     from rclpy.signals import SignalHandlerOptions
 
-    from buoy_mooring_ros.node import MooringNode
+    from buoy_mooring_ros.ros.node import MooringNode
 
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     os.environ['ROS_DOMAIN_ID'] = str(args.domain)

@@ -19,7 +19,6 @@ from pathlib import Path
 import re
 import subprocess
 import sys
-import time
 
 import pytest
 
@@ -30,9 +29,10 @@ FILES = sorted(CORPUS.glob('*.yaml'))
 SCRIPT = Path(sys.executable).parent / 'buoy-mooring-sim'
 CATEGORIES = ('water_column', 'waves', 'masses', 'lines', 'loads', 'values', 'file')
 """File name prefixes: what the corpus covers (issue 11, "Bad parameter files")."""
-START_UP_LIMIT = 20.0
+HANG_LIMIT = 120.0
 """s: a refusal takes ~2-4 s here (interpreter, imports, numba's cache; a start-up static
-solve); 20 s leaves room for a loaded 2-core machine while still catching a hang."""
+solve); a run still going after this hangs (as 100000 masses did, for minutes).  A
+liveness bound, not a speed assertion: it leaves room for a loaded 2-core machine."""
 
 
 def header(path: Path) -> dict:
@@ -97,10 +97,8 @@ def test_each_file_is_refused_naming_its_parameter(path):
 
 @pytest.mark.parametrize('path', sample(), ids=[p.stem for p in sample()])
 def test_the_offline_command_refuses_with_one_line(path):
-    start = time.monotonic()
     done = subprocess.run(command() + ['run', str(path), '--duration', '0.1', '--quiet'],
-                          capture_output=True, text=True, timeout=120.0)
-    elapsed = time.monotonic() - start
+                          capture_output=True, text=True, timeout=HANG_LIMIT)
     assert done.returncode == 2, f'{path.name}: status {done.returncode}\n{done.stderr}'
     assert done.stdout == ''
     lines = done.stderr.splitlines()
@@ -108,4 +106,3 @@ def test_the_offline_command_refuses_with_one_line(path):
     assert lines[0].startswith(expected_parameter(path) + ': '), lines[0]
     if header(path).get('stage') != 'startup':
         assert header(path)['reason'] in lines[0], lines[0]
-    assert elapsed < START_UP_LIMIT, f'{path.name}: refused after {elapsed:.1f} s'

@@ -75,7 +75,7 @@ def heave_oscillator(model: MooringModel, snap: outputs.Snapshot) -> dict:
     k = 1.0 / np.sum(1.0 / layout.stiffness[layout.is_segment])
     heights = snap.lines['a1'].nodes[1:-1, 2]
     share = heights / snap.position[2]
-    mass = model.buoy_translational_mass[2] + np.sum(
+    mass = model.buoy.translational_mass[2] + np.sum(
         layout.point_mass[layout.mass_index] * share**2)
     return {'k': k, 'mass': mass, 'period': 2.0 * math.pi * math.sqrt(mass / k)}
 

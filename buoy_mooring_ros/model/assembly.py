@@ -321,22 +321,6 @@ def evaluate(t: float, y: np.ndarray, layout: LineLayout, blocks: MassBlocks,
     ydot[k + 2] = v[2] - (omega[0] * og[1] - omega[1] * og[0])
 
 
-class LoadState(NamedTuple):
-    """
-    Intermediate results of one evaluation, in the buoy frame (what outputs need).
-
-    Shapes: P points, P - 1 rows.
-    """
-
-    rotation: np.ndarray          # (3, 3) C = [N C B]
-    points: np.ndarray            # (P, 3) OP . b_i, m (2.12)
-    velocities: np.ndarray        # (P, 3) xi, m/s (7.1)
-    tension: np.ndarray           # (P - 1,) B_k, N
-    length: np.ndarray            # (P - 1,) Z_4,k, m
-    point_forces: np.ndarray      # (P, 3) line loads on every point, N
-    accelerations: np.ndarray     # (m,) du/dt of all generalized speeds
-
-
 def workspace(layout: LineLayout) -> Workspace:
     """Return fresh scratch arrays for a model of ``layout``."""
     n_points, n_lines = layout.n_points, layout.attachment_index.size
@@ -404,21 +388,6 @@ class MooringModel:
                                config.external.frame)
         self._end_positions = np.array([line.end_point for line in config.lines], float)
         self._end_motions: list = [None] * len(config.lines)
-
-    @property
-    def buoy_translational_mass(self) -> np.ndarray:
-        """Return the buoy's translational mass with the added mass (3,), kg (8.11)."""
-        return self.buoy.translational_mass
-
-    @property
-    def buoy_inertia(self) -> np.ndarray:
-        """Return the buoy's principal moments of inertia about G (3,), kg m^2."""
-        return self.buoy.inertia
-
-    @property
-    def buoy_net_weight(self) -> float:
-        """Return the buoy's weight less its buoyancy, N (5.1)."""
-        return self.buoy.net_weight
 
     # ----------------------------------------------------------------- inputs
     def set_fluid(self, fluid) -> None:
@@ -537,15 +506,6 @@ class MooringModel:
         evaluate(float(t), np.ascontiguousarray(y, dtype=float), self.layout,
                  self.mass_blocks, self.buoy, self.inputs, ydot, self.work)
         return ydot
-
-    def evaluate(self, t: float, y: np.ndarray) -> tuple:
-        """Return ``(dy/dt, LoadState)`` at time ``t`` (s) for state ``y``."""
-        ydot = self.rhs(t, y)
-        work = self.work
-        return ydot, LoadState(self.rotation_matrix(y), work.points.copy(),
-                               work.velocities.copy(), work.tension.copy(),
-                               work.length.copy(), work.forces.copy(),
-                               ydot[self.n_q:].copy())
 
     def external_load(self, c: np.ndarray) -> tuple:
         """Return F^0 and T^0 (3,) in buoy components for orientation ``c`` (8.46)-(8.47)."""

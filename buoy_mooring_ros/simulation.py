@@ -78,8 +78,12 @@ class Simulation:
         if system.initial_state == 'equilibrium':
             try:
                 self.y0 = equilibrium.solve(self.model).state
-            except equilibrium.EquilibriumError as error:
-                raise StartupError('initial_state', str(error)) from None
+            except (equilibrium.EquilibriumError, RuntimeError, ValueError) as error:
+                # No static solution, or none of its catenary start (RuntimeError,
+                # ValueError): one line naming the parameter, as from the offline command.
+                raise StartupError('initial_state', f'static solve failed: {error}'
+                                   if not isinstance(error, equilibrium.EquilibriumError)
+                                   else str(error)) from None
         else:
             self.y0 = self.model.initial_state()
         self.stepper = integrate.Stepper(self.model, self.y0)

@@ -149,3 +149,17 @@ def test_the_bounded_cost_floor_caps_the_steps_through_snaps():
     assert sim.stepper.n_steps <= 1.0 / 0.005 + 1
     assert sim.stepper.floor_steps > 0
     assert free.stepper.n_steps > 1.0 / 0.005 + 1      # the floor was what bounded it
+
+
+def test_a_catenary_start_that_fails_is_a_startup_error_naming_initial_state(monkeypatch):
+    """A failure inside the static solve's catenary start is one line, not a traceback."""
+    from buoy_mooring_ros.model import catenary
+    from buoy_mooring_ros.simulation import StartupError
+
+    def fail(*args, **kwargs):
+        raise RuntimeError('elastic catenary not solved')
+
+    monkeypatch.setattr(catenary, 'node_positions', fail)
+    with pytest.raises(StartupError) as error:
+        Simulation(config.load_system(CONFIG / 'default.yaml'))
+    assert str(error.value).startswith('initial_state: static solve failed: elastic catenary')

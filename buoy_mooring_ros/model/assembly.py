@@ -28,7 +28,6 @@ configuration and keeps the inputs; ``rhs`` is pure (inputs are set between call
 
 from typing import NamedTuple, Optional, Sequence
 
-import numba
 import numpy as np
 
 from buoy_mooring_ros.model import drag
@@ -38,6 +37,8 @@ from buoy_mooring_ros.model import rotation
 from buoy_mooring_ros.model import tension
 from buoy_mooring_ros.model import trajectory
 from buoy_mooring_ros.model import waves
+from buoy_mooring_ros.model.compiled import helper
+from buoy_mooring_ros.model.compiled import kernel
 from buoy_mooring_ros.model.config import SystemConfig
 from buoy_mooring_ros.model.fluid_inertia import MassBlocks
 from buoy_mooring_ros.model.layout import build_layout
@@ -96,7 +97,7 @@ class Workspace(NamedTuple):
     buoy: np.ndarray            # (21,) the buoy's loads and fluid at G (see evaluate)
 
 
-@numba.njit(cache=True)
+@kernel
 def line_loads(layout: LineLayout, points: np.ndarray, velocities: np.ndarray,
                up: np.ndarray, arms: np.ndarray, density: float, seabed_stiffness: float,
                work: Workspace) -> None:
@@ -115,19 +116,22 @@ def line_loads(layout: LineLayout, points: np.ndarray, velocities: np.ndarray,
     frame; ``density`` rho_f kg/m^3, ``seabed_stiffness`` k_E N/m.
     """
     tension.segment_geometry(points, work.length, work.tangent)
-    tension.axial_forces(layout, velocities, work.length, work.tangent, work.tension,
-                         work.on_start)
+    tension.axial_forces(layout.length, layout.stiffness, layout.damping, velocities,
+                         work.length, work.tangent, work.tension, work.on_start)
     distributed = work.distributed
     for r in range(distributed.shape[0]):
         for d in range(3):
             distributed[r, d] = 0.0
             work.relative[r, d] = (0.5 * (velocities[r + 1, d] + velocities[r, d])
                                    - work.fluid_velocity[r, d])
-    fluid_inertia.add_segment_fluid_inertia(layout, density, work.tangent, work.fluid_accel,
-                                            distributed)
-    drag.add_segment_drag(layout, work.tangent, work.relative, distributed)
+    fluid_inertia.add_segment_fluid_inertia(layout.volume, layout.inertia_normal,
+                                            layout.inertia_tangential, density, work.tangent,
+                                            work.fluid_accel, distributed)
+    drag.add_segment_drag(layout.drag_tangential, layout.drag_normal, work.tangent,
+                          work.relative, distributed)
     forces = work.forces
-    gravity.point_forces(layout, points, up, seabed_stiffness, forces)
+    gravity.point_forces(layout.point_weight, layout.mass_index, points, up, seabed_stiffness,
+                         forces)
     for r in range(distributed.shape[0]):
         left, right = layout.to_left[r], layout.to_right[r]
         for d in range(3):
@@ -145,7 +149,7 @@ def line_loads(layout: LineLayout, points: np.ndarray, velocities: np.ndarray,
         wrench[5] += p[0] * f[1] - p[1] * f[0]
 
 
-@numba.njit(cache=True)
+@kernel
 def buoy_loads(buoy: BuoyData, inputs: Inputs, c: np.ndarray, relative_velocity: np.ndarray,
                omega: np.ndarray, fluid_accel: np.ndarray, force: np.ndarray,
                torque: np.ndarray, scratch: np.ndarray) -> None:
@@ -173,7 +177,7 @@ def buoy_loads(buoy: BuoyData, inputs: Inputs, c: np.ndarray, relative_velocity:
         torque[d] = external_torque + drag_torque[d]
 
 
-@numba.njit(cache=True)
+@kernel
 def end_points(inputs: Inputs, t: float, ends: np.ndarray) -> None:
     """Write the end points' positions (m) and velocities (m/s) at ``t`` (s), (nu, 6), world."""
     for line in range(ends.shape[0]):
@@ -182,7 +186,7 @@ def end_points(inputs: Inputs, t: float, ends: np.ndarray) -> None:
                              ends[line])
 
 
-@numba.njit(cache=True)
+@helper
 def point_positions(y: np.ndarray, layout: LineLayout, c: np.ndarray, k: int,
                     ends: np.ndarray, points: np.ndarray) -> None:
     """
@@ -209,7 +213,7 @@ def point_positions(y: np.ndarray, layout: LineLayout, c: np.ndarray, k: int,
             points[end, d] = e[0] * c[0, d] + e[1] * c[1, d] + e[2] * c[2, d]
 
 
-@numba.njit(cache=True)
+@kernel
 def evaluate(t: float, y: np.ndarray, layout: LineLayout, blocks: MassBlocks,
              buoy: BuoyData, inputs: Inputs, ydot: np.ndarray, work: Workspace) -> None:
     """

@@ -18,34 +18,36 @@ segment's end points by :mod:`buoy_mooring_ros.model.layout`'s weights (7.17).
 
 import math
 
-import numba
 import numpy as np
 
-from buoy_mooring_ros.model.layout import LineLayout
+from buoy_mooring_ros.model.compiled import helper
 
 
-@numba.njit(cache=True)
-def add_segment_drag(layout: LineLayout, tangent: np.ndarray, relative_velocity: np.ndarray,
+@helper
+def add_segment_drag(drag_tangential: np.ndarray, drag_normal: np.ndarray,
+                     tangent: np.ndarray, relative_velocity: np.ndarray,
                      distributed: np.ndarray) -> None:
     """
     Add the drag force F_D of eq. (7.16) of every row to ``distributed`` (P - 1, 3), N.
 
-    ``tangent`` (P - 1, 3) unit tangents; ``relative_velocity`` (P - 1, 3) midpoint
-    velocity minus fluid velocity, m/s (7.25)-(7.28).
+    ``drag_tangential``, ``drag_normal`` (P - 1,) the layout's 1/2 rho_f A_T C_DT and
+    1/2 rho_f A_N C_DN, kg/m; ``tangent`` (P - 1, 3) unit tangents;
+    ``relative_velocity`` (P - 1, 3) midpoint velocity minus fluid velocity, m/s
+    (7.25)-(7.28).
     """
     for r in range(tangent.shape[0]):
         t0, t1, t2 = tangent[r, 0], tangent[r, 1], tangent[r, 2]
         v0, v1, v2 = relative_velocity[r, 0], relative_velocity[r, 1], relative_velocity[r, 2]
         along = v0 * t0 + v1 * t1 + v2 * t2
         n0, n1, n2 = v0 - along * t0, v1 - along * t1, v2 - along * t2
-        normal = layout.drag_normal[r] * math.sqrt(n0 * n0 + n1 * n1 + n2 * n2)
-        tangential = layout.drag_tangential[r] * abs(along) * along
+        normal = drag_normal[r] * math.sqrt(n0 * n0 + n1 * n1 + n2 * n2)
+        tangential = drag_tangential[r] * abs(along) * along
         distributed[r, 0] -= tangential * t0 + normal * n0
         distributed[r, 1] -= tangential * t1 + normal * n1
         distributed[r, 2] -= tangential * t2 + normal * n2
 
 
-@numba.njit(cache=True)
+@helper
 def buoy_drag(relative_velocity: np.ndarray, omega: np.ndarray, coefficient: np.ndarray,
               rotational_coefficient: float, isotropic: bool, torque: np.ndarray,
               force: np.ndarray) -> None:

@@ -15,24 +15,27 @@ like the drag (8.19)-(8.22); the segment added mass ``[A^S] = rho_f V^S (C_a,n (
 
 from typing import NamedTuple
 
-import numba
 import numpy as np
 
+from buoy_mooring_ros.model.compiled import helper
 from buoy_mooring_ros.model.layout import LineLayout
 
 
-@numba.njit(cache=True)
-def add_segment_fluid_inertia(layout: LineLayout, fluid_density: float, tangent: np.ndarray,
-                              fluid_acceleration: np.ndarray, distributed: np.ndarray) -> None:
+@helper
+def add_segment_fluid_inertia(volume: np.ndarray, inertia_normal: np.ndarray,
+                              inertia_tangential: np.ndarray, fluid_density: float,
+                              tangent: np.ndarray, fluid_acceleration: np.ndarray,
+                              distributed: np.ndarray) -> None:
     """
     Add ``[E^S] a_F`` of eq. (8.16) of every row to ``distributed`` (P - 1, 3), N.
 
-    ``tangent`` (P - 1, 3); ``fluid_acceleration`` (P - 1, 3) Du/Dt at the midpoints, m/s^2;
-    ``fluid_density`` rho_f, kg/m^3.
+    ``volume``, ``inertia_normal``, ``inertia_tangential`` (P - 1,) the layout's V^S (m^3),
+    rho_f V C_a,n and rho_f V C_a,t (kg); ``tangent`` (P - 1, 3); ``fluid_acceleration``
+    (P - 1, 3) Du/Dt at the midpoints, m/s^2; ``fluid_density`` rho_f, kg/m^3.
     """
     for r in range(tangent.shape[0]):
-        isotropic = fluid_density * layout.volume[r] + layout.inertia_normal[r]
-        axial = layout.inertia_tangential[r] - layout.inertia_normal[r]
+        isotropic = fluid_density * volume[r] + inertia_normal[r]
+        axial = inertia_tangential[r] - inertia_normal[r]
         along = (fluid_acceleration[r, 0] * tangent[r, 0]
                  + fluid_acceleration[r, 1] * tangent[r, 1]
                  + fluid_acceleration[r, 2] * tangent[r, 2])
@@ -71,7 +74,7 @@ def mass_blocks(layout: LineLayout) -> MassBlocks:
                       shrink=b1 / (a + b1))
 
 
-@numba.njit(cache=True)
+@helper
 def mass_matrix(blocks: MassBlocks, tangent: np.ndarray, j: int, out: np.ndarray) -> None:
     """
     Write the 3x3 mass block ``m_j [I] + [Q^{P_j}]`` of lumped mass ``j`` into ``out``, kg.
@@ -87,7 +90,7 @@ def mass_matrix(blocks: MassBlocks, tangent: np.ndarray, j: int, out: np.ndarray
         out[r, r] += blocks.a[j]
 
 
-@numba.njit(cache=True)
+@helper
 def solve_masses(blocks: MassBlocks, tangent: np.ndarray, forces: np.ndarray,
                  mass_index: np.ndarray, out: np.ndarray) -> None:
     """

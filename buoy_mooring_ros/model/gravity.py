@@ -8,29 +8,29 @@ not touch down.  Vectors are in whichever frame ``up`` (N_3) is given in: ``C[2]
 buoy frame, ``(0, 0, 1)`` in the world frame.
 """
 
-import numba
 import numpy as np
 
-from buoy_mooring_ros.model.layout import LineLayout
+from buoy_mooring_ros.model.compiled import helper
 
 
-@numba.njit(cache=True)
-def point_forces(layout: LineLayout, points: np.ndarray, up: np.ndarray,
-                 seabed_stiffness: float, forces: np.ndarray) -> None:
+@helper
+def point_forces(point_weight: np.ndarray, mass_index: np.ndarray, points: np.ndarray,
+                 up: np.ndarray, seabed_stiffness: float, forces: np.ndarray) -> None:
     """
     Write chi_j N_3 of eq. (5.3) on every point into ``forces`` (P, 3), N.
 
     Lumped masses get net weight and seabed reaction; the attachment points P_0 get the
     net weight of the line mass lumped there (``half`` lumping), which acts on the buoy;
     the end points, whose motion is prescribed, get their share too but it is unused.
-    ``points`` (P, 3) in m; ``up`` (3,) is N_3 in the frame of ``points``;
-    ``seabed_stiffness`` k_E in N/m.
+    ``point_weight`` (P,) the layout's net weights (m_j - rho_f V_j) g, N, and
+    ``mass_index`` (M,) its points of the lumped masses; ``points`` (P, 3) in m; ``up``
+    (3,) is N_3 in the frame of ``points``; ``seabed_stiffness`` k_E in N/m.
     """
     for p in range(points.shape[0]):
-        chi = -layout.point_weight[p]
+        chi = -point_weight[p]
         for d in range(3):
             forces[p, d] = chi * up[d]
-    for p in layout.mass_index:
+    for p in mass_index:
         height = points[p, 0] * up[0] + points[p, 1] * up[1] + points[p, 2] * up[2]
         if height < 0.0:
             push = -seabed_stiffness * height

@@ -36,7 +36,6 @@ Jacobian as a sparse matrix, for checks.
 
 from typing import NamedTuple
 
-import numba
 import numpy as np
 from scipy import sparse
 
@@ -48,6 +47,8 @@ from buoy_mooring_ros.model.assembly import BuoyData
 from buoy_mooring_ros.model.assembly import Inputs
 from buoy_mooring_ros.model.assembly import MooringModel
 from buoy_mooring_ros.model.assembly import Workspace
+from buoy_mooring_ros.model.compiled import helper
+from buoy_mooring_ros.model.compiled import kernel
 from buoy_mooring_ros.model.fluid_inertia import MassBlocks
 from buoy_mooring_ros.model.layout import LineLayout
 from buoy_mooring_ros.model.vector import skew
@@ -105,7 +106,10 @@ class Factorization(NamedTuple):
 
 
 # ---------------------------------------------------------------- small blocks
-@numba.njit(cache=True)
+# Compiled once each, eagerly, for 2-D arrays of any layout ('A'): the blocks passed are
+# whole C-contiguous blocks and strided slices of scratch arrays, and every combination of
+# layouts (and of a literal ``accumulate``) would otherwise be one more compilation.
+@helper('void(f8[:, :], f8[:, :], f8[:, :], f8, b1)')
 def _matmul(a: np.ndarray, b: np.ndarray, out: np.ndarray, scale: float,
             accumulate: bool) -> None:
     """``out (+)= scale a @ b`` for small matrices (out must not alias a or b)."""
@@ -117,7 +121,7 @@ def _matmul(a: np.ndarray, b: np.ndarray, out: np.ndarray, scale: float,
             out[i, j] = out[i, j] + scale * s if accumulate else scale * s
 
 
-@numba.njit(cache=True)
+@helper('void(f8[:, :], f8[:], f8[:], f8, b1)')
 def _matvec(a: np.ndarray, x: np.ndarray, out: np.ndarray, scale: float,
             accumulate: bool) -> None:
     """``out (+)= scale a @ x`` for a small matrix and vector."""
@@ -128,7 +132,7 @@ def _matvec(a: np.ndarray, x: np.ndarray, out: np.ndarray, scale: float,
         out[i] = out[i] + scale * s if accumulate else scale * s
 
 
-@numba.njit(cache=True)
+@helper('void(f8[:], f8[:, :])')
 def _skew(r: np.ndarray, out: np.ndarray) -> None:
     """Write the cross-product matrix [r]x (3, 3) of r (3,) into ``out``."""
     out[0, 0], out[0, 1], out[0, 2] = 0.0, -r[2], r[1]
@@ -136,7 +140,7 @@ def _skew(r: np.ndarray, out: np.ndarray) -> None:
     out[2, 0], out[2, 1], out[2, 2] = -r[1], r[0], 0.0
 
 
-@numba.njit(cache=True)
+@helper('void(f8[:, :], f8[:, :])')
 def _inverse3(a: np.ndarray, out: np.ndarray) -> None:
     """Write the inverse of a 3x3 matrix (cofactors) into ``out``."""
     c00 = a[1, 1] * a[2, 2] - a[1, 2] * a[2, 1]
@@ -154,7 +158,7 @@ def _inverse3(a: np.ndarray, out: np.ndarray) -> None:
     out[2, 2] = (a[0, 0] * a[1, 1] - a[0, 1] * a[1, 0]) / det
 
 
-@numba.njit(cache=True)
+@helper('void(f8[:, :], i8[:])')
 def _lu(a: np.ndarray, pivots: np.ndarray) -> None:
     """Factor a small square matrix in place, LU with partial pivoting (as LAPACK getrf)."""
     n = a.shape[0]
@@ -173,7 +177,7 @@ def _lu(a: np.ndarray, pivots: np.ndarray) -> None:
                 a[i, j] -= a[i, k] * a[k, j]
 
 
-@numba.njit(cache=True)
+@helper('void(f8[:, :], i8[:], f8[:])')
 def _lu_solve(lu: np.ndarray, pivots: np.ndarray, b: np.ndarray) -> None:
     """Solve in place ``A x = b`` (b (n,)) with the factors of :func:`_lu`."""
     n = lu.shape[0]
@@ -190,19 +194,23 @@ def _lu_solve(lu: np.ndarray, pivots: np.ndarray, b: np.ndarray) -> None:
         b[i] /= lu[i, i]
 
 
-@numba.njit(cache=True)
+@helper('void(f8[:, :], f8[:, :], f8[:, :])')
 def _inverse(a: np.ndarray, out: np.ndarray, scratch: np.ndarray) -> None:
     """Write the inverse of a small square matrix into ``out`` (``scratch`` like ``a``)."""
     n = a.shape[0]
-    scratch[:, :] = a
+    for i in range(n):
+        for j in range(n):
+            scratch[i, j] = a[i, j]
     pivots = np.empty(n, np.int64)
     _lu(scratch, pivots)
     column = np.empty(n)
     for j in range(n):
-        column[:] = 0.0
+        for i in range(n):
+            column[i] = 0.0
         column[j] = 1.0
         _lu_solve(scratch, pivots, column)
-        out[:, j] = column
+        for i in range(n):
+            out[i, j] = column[i]
 
 
 # ------------------------------------------------------------------ the blocks
@@ -245,23 +253,28 @@ def empty_factorization(model: MooringModel) -> Factorization:
         small=np.zeros((8, 6, 6)))
 
 
-@numba.njit(cache=True)
-def _segment_blocks(layout: LineLayout, work: Workspace, row: int, slack_as_taut: bool,
+@helper
+def _segment_blocks(unstretched: np.ndarray, stiffness: np.ndarray, damping: np.ndarray,
+                    length: np.ndarray, tangent: np.ndarray, row: int, slack_as_taut: bool,
                     stiff: np.ndarray, damp: np.ndarray) -> None:
     """
     Write K and D (3, 3) of ``row``, see the module docstring.
+
+    ``unstretched``, ``stiffness``, ``damping`` (P - 1,) are the layout's ``length``,
+    ``stiffness`` and ``damping``; ``length`` (P - 1,) and ``tangent`` (P - 1, 3) the
+    present lengths and unit tangents.
 
     A slack segment has none, unless ``slack_as_taut``: then it gets the axial blocks
     ``k t t^T`` and ``C^S t t^T`` of a segment just taut, so that W stays implicit in
     the segments that snap taut within a step (what keeps steps far longer than the
     axial period stable; the W-method's order does not depend on the choice).
     """
-    taut = work.length[row] > layout.length[row]
-    t = work.tangent[row]
+    taut = length[row] > unstretched[row]
+    t = tangent[row]
     on = taut or slack_as_taut
-    ratio = layout.length[row] / work.length[row] if taut else 1.0
-    k = layout.stiffness[row] if on else 0.0
-    cs = layout.damping[row] if on else 0.0
+    ratio = unstretched[row] / length[row] if taut else 1.0
+    k = stiffness[row] if on else 0.0
+    cs = damping[row] if on else 0.0
     for i in range(3):
         for j in range(3):
             outer = t[i] * t[j]
@@ -270,7 +283,7 @@ def _segment_blocks(layout: LineLayout, work: Workspace, row: int, slack_as_taut
         stiff[i, i] += k * (1.0 - ratio)
 
 
-@numba.njit(cache=True)
+@kernel
 def linearize(t: float, y: np.ndarray, layout: LineLayout, blocks: MassBlocks,
               buoy: BuoyData, inputs: Inputs, st: Structure, slack_as_taut: bool,
               lin: Linearization, work: Workspace) -> None:
@@ -290,21 +303,25 @@ def linearize(t: float, y: np.ndarray, layout: LineLayout, blocks: MassBlocks,
         lin.og[d] = y[k + d]
         lin.omega[d] = y[n_q + d]
     stiff, damp, mass, inverse = lin.scratch[0], lin.scratch[1], lin.scratch[2], lin.scratch[3]
+    unstretched, stiffness, damping = layout.length, layout.stiffness, layout.damping
+    length, tangent = work.length, work.tangent
     for j in range(n_masses):
-        fluid_inertia.mass_matrix(blocks, work.tangent, j, mass)
+        fluid_inertia.mass_matrix(blocks, tangent, j, mass)
         _inverse3(mass, inverse)
-        _segment_blocks(layout, work, blocks.before[j], slack_as_taut, stiff, damp)
+        _segment_blocks(unstretched, stiffness, damping, length, tangent, blocks.before[j],
+                        slack_as_taut, stiff, damp)
         _matmul(inverse, stiff, lin.k_before[j], 1.0, False)
         _matmul(inverse, damp, lin.d_before[j], 1.0, False)
-        _segment_blocks(layout, work, blocks.after[j], slack_as_taut, stiff, damp)
+        _segment_blocks(unstretched, stiffness, damping, length, tangent, blocks.after[j],
+                        slack_as_taut, stiff, damp)
         _matmul(inverse, stiff, lin.k_after[j], 1.0, False)
         _matmul(inverse, damp, lin.d_after[j], 1.0, False)
         p = layout.attachment[layout.mass_line[j]]
         for d in range(3):
             lin.arms[j, d] = p[d] + y[k + 3 + 3 * j + d]
     for line in range(st.first_row.size):
-        _segment_blocks(layout, work, st.first_row[line], slack_as_taut, lin.k1[line],
-                        lin.d1[line])
+        _segment_blocks(unstretched, stiffness, damping, length, tangent, st.first_row[line],
+                        slack_as_taut, lin.k1[line], lin.d1[line])
     if not buoy.angles:
         q = y[:4]
         norm = np.sqrt(q[0] ** 2 + q[1] ** 2 + q[2] ** 2 + q[3] ** 2)
@@ -333,37 +350,43 @@ def linearize(t: float, y: np.ndarray, layout: LineLayout, blocks: MassBlocks,
 
 
 # --------------------------------------------------------------- factorization
-@numba.njit(cache=True)
-def _thomas_solve(st: Structure, fac: Factorization, b: np.ndarray) -> None:
-    """Solve in place the masses' speed system A x = b, b (M, 3, w), by its block LU."""
+@helper
+def _thomas_solve(has_previous: np.ndarray, has_next: np.ndarray, lower: np.ndarray,
+                  upper: np.ndarray, pivot_inverse: np.ndarray, b: np.ndarray) -> None:
+    """
+    Solve in place the masses' speed system A x = b, b (M, 3, w), by its block LU.
+
+    ``has_previous``, ``has_next`` of the :class:`Structure`; ``lower``, ``upper`` and
+    ``pivot_inverse`` of the :class:`Factorization`.
+    """
     n, width = b.shape[0], b.shape[2]
     column = np.empty(3)
     for j in range(n):                 # forward: z_j = D_j'^-1 (b_j - L_j z_{j-1})
-        if st.has_previous[j]:
+        if has_previous[j]:
             for w in range(width):
                 for i in range(3):
                     s = 0.0
                     for m in range(3):
-                        s += fac.lower[j, i, m] * b[j - 1, m, w]
+                        s += lower[j, i, m] * b[j - 1, m, w]
                     b[j, i, w] -= s
         for w in range(width):
             for i in range(3):
                 column[i] = b[j, i, w]
             for i in range(3):
-                b[j, i, w] = (fac.pivot_inverse[j, i, 0] * column[0]
-                              + fac.pivot_inverse[j, i, 1] * column[1]
-                              + fac.pivot_inverse[j, i, 2] * column[2])
+                b[j, i, w] = (pivot_inverse[j, i, 0] * column[0]
+                              + pivot_inverse[j, i, 1] * column[1]
+                              + pivot_inverse[j, i, 2] * column[2])
     for j in range(n - 2, -1, -1):     # backward: x_j = z_j - (D_j'^-1 U_j) x_{j+1}
-        if st.has_next[j]:
+        if has_next[j]:
             for w in range(width):
                 for i in range(3):
                     s = 0.0
                     for m in range(3):
-                        s += fac.upper[j, i, m] * b[j + 1, m, w]
+                        s += upper[j, i, m] * b[j + 1, m, w]
                     b[j, i, w] -= s
 
 
-@numba.njit(cache=True)
+@kernel
 def factor(lin: Linearization, st: Structure, c: float, angles: bool,
            fac: Factorization) -> None:
     """Factor ``I - c J`` (``c`` s) into ``fac``: see the module docstring."""
@@ -439,7 +462,8 @@ def factor(lin: Linearization, st: Structure, c: float, angles: bool,
             _matmul(lin.k_after[j], lin.end_turn[line], e34, 1.0, False)
             _matmul(e34, fac.p, f34, 1.0, False)
             _matmul(f34, lin.rate, border[j, :, :3], -c2, True)
-    _thomas_solve(st, fac, border)
+    _thomas_solve(st.has_previous, st.has_next, fac.lower, fac.upper, fac.pivot_inverse,
+                  border)
     # Buoy rows: I - c J_BB - c^2 sum K_q R [S_f | -I] ... and C on the first masses.
     schur = fac.schur
     schur[:, :] = 0.0
@@ -476,7 +500,7 @@ def factor(lin: Linearization, st: Structure, c: float, angles: bool,
     _lu(schur, fac.pivots)
 
 
-@numba.njit(cache=True)
+@kernel
 def solve(lin: Linearization, st: Structure, fac: Factorization, angles: bool,
           b: np.ndarray, x: np.ndarray) -> None:
     """Write x with (I - c J) x = b (both (size,)), from the factors of :func:`factor`."""
@@ -509,7 +533,8 @@ def solve(lin: Linearization, st: Structure, fac: Factorization, angles: bool,
             _matvec(fac.p, b[:4], p_b, 1.0, False)
             _matvec(lin.end_turn[line], p_b, e3, 1.0, False)
             _matvec(lin.k_after[j], e3, y[j], c, True)
-    _thomas_solve(st, fac, y.reshape((n, 3, 1)))
+    _thomas_solve(st.has_previous, st.has_next, fac.lower, fac.upper, fac.pivot_inverse,
+                  y.reshape((n, 3, 1)))
     x_b = fac.small[2, 0, :6]
     for i in range(6):
         x_b[i] = b[n_q + i]

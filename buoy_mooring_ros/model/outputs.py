@@ -15,7 +15,6 @@ from dataclasses import dataclass
 from dataclasses import field
 from typing import Optional
 
-import numba
 import numpy as np
 
 from buoy_mooring_ros.model import assembly
@@ -24,6 +23,8 @@ from buoy_mooring_ros.model.assembly import BuoyData
 from buoy_mooring_ros.model.assembly import Inputs
 from buoy_mooring_ros.model.assembly import MooringModel
 from buoy_mooring_ros.model.assembly import Workspace
+from buoy_mooring_ros.model.compiled import helper
+from buoy_mooring_ros.model.compiled import kernel
 from buoy_mooring_ros.model.fluid_inertia import MassBlocks
 from buoy_mooring_ros.model.layout import LineLayout
 
@@ -89,7 +90,7 @@ class Snapshot:
         }
 
 
-@numba.njit(cache=True)
+@kernel
 def offsets(n_points: int, n_lines: int) -> tuple:
     """Return where nodes, tensions, fairlead forces and moments start, and the size."""
     tensions = NODES + 3 * n_points
@@ -98,14 +99,14 @@ def offsets(n_points: int, n_lines: int) -> tuple:
     return NODES, tensions, forces, moments, moments + 3 * n_lines
 
 
-@numba.njit(cache=True)
+@helper
 def _rotate(c: np.ndarray, x: np.ndarray, out: np.ndarray) -> None:
     """Write C x (3,) into ``out``: buoy-frame components to world ones (2.10)."""
     for d in range(3):
         out[d] = c[d, 0] * x[0] + c[d, 1] * x[1] + c[d, 2] * x[2]
 
 
-@numba.njit(cache=True)
+@kernel
 def world_outputs(t: float, y: np.ndarray, layout: LineLayout, blocks: MassBlocks,
                   buoy: BuoyData, inputs: Inputs, ydot: np.ndarray, work: Workspace,
                   out: np.ndarray) -> None:
@@ -121,12 +122,16 @@ def world_outputs(t: float, y: np.ndarray, layout: LineLayout, blocks: MassBlock
     assembly.evaluate(t, y, layout, blocks, buoy, inputs, ydot, work)
     c = rotation.orientation_matrix(y[:k], buoy.angles)
     _rotate(c, y[k:k + 3], out[POSITION:POSITION + 3])
-    out[ORIENTATION:ORIENTATION + 4] = rotation.quaternion_from_matrix(c)
+    q = rotation.quaternion_from_matrix(c)
+    for d in range(4):
+        out[ORIENTATION + d] = q[d]
     _rotate(c, y[n_q + 3:n_q + 6], out[VELOCITY:VELOCITY + 3])
     _rotate(c, y[n_q:n_q + 3], out[ANGULAR_VELOCITY:ANGULAR_VELOCITY + 3])
-    out[ANGULAR_VELOCITY_BODY:ANGULAR_VELOCITY_BODY + 3] = y[n_q:n_q + 3]
-    out[VELOCITY_BODY:VELOCITY_BODY + 3] = y[n_q + 3:n_q + 6]
-    out[ANGLES:ANGLES + 3] = rotation.angles_from_matrix(c)
+    theta = rotation.angles_from_matrix(c)
+    for d in range(3):
+        out[ANGULAR_VELOCITY_BODY + d] = y[n_q + d]
+        out[VELOCITY_BODY + d] = y[n_q + 3 + d]
+        out[ANGLES + d] = theta[d]
     n_points, n_lines = work.points.shape[0], layout.attachment_index.size
     nodes, tensions, forces, moments, _ = offsets(n_points, n_lines)
     for p in range(n_points):
@@ -137,7 +142,8 @@ def world_outputs(t: float, y: np.ndarray, layout: LineLayout, blocks: MassBlock
         if layout.is_segment[r] and work.length[r] <= layout.length[r]:
             slack += 1
     out[SLACK] = slack
-    out[MOORING_FORCE:MOORING_MOMENT + 3] = 0.0
+    for d in range(MOORING_MOMENT + 3 - MOORING_FORCE):
+        out[MOORING_FORCE + d] = 0.0
     arm = np.empty(3)
     for line in range(n_lines):
         f = out[forces + 3 * line:forces + 3 * line + 3]

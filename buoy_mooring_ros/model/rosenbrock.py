@@ -39,14 +39,17 @@ accuracy is reported (docs/model.md, "Real time").
 
 The whole step loop is one numba kernel, :func:`advance`, over the arrays of
 :class:`Tableau`, :class:`Controls` and :class:`SolverState`; Python enters it once per
-publish tick.  :class:`Rosenbrock` is the same integrator as a scipy ``OdeSolver``, for
+publish tick.  :func:`step` is inlined into it (numba links the code of every kernel
+a kernel calls into its own and optimizes it again, so a separately compiled step would
+carry the right-hand side and the Jacobian's kernels twice), and it calls each of
+:func:`jacobian.linearize`, :func:`jacobian.factor` and :func:`jacobian.solve` at one
+place.  :class:`Rosenbrock` is the same integrator as a scipy ``OdeSolver``, for
 ``solve_ivp``.
 """
 
 import math
 from typing import NamedTuple
 
-import numba
 import numpy as np
 from scipy.integrate import DenseOutput
 from scipy.integrate import OdeSolver
@@ -57,6 +60,8 @@ from buoy_mooring_ros.model.assembly import BuoyData
 from buoy_mooring_ros.model.assembly import Inputs
 from buoy_mooring_ros.model.assembly import MooringModel
 from buoy_mooring_ros.model.assembly import Workspace
+from buoy_mooring_ros.model.compiled import helper
+from buoy_mooring_ros.model.compiled import kernel
 from buoy_mooring_ros.model.fluid_inertia import MassBlocks
 from buoy_mooring_ros.model.jacobian import Factorization
 from buoy_mooring_ros.model.jacobian import Linearization
@@ -175,19 +180,21 @@ METHODS = {'ROS2': _ros2(), 'ROS34PW2': _ros34pw2()}
 
 
 # -------------------------------------------------------------------- kernels
-@numba.njit(cache=True)
-def _update_jacobian(ctl: Controls, layout: LineLayout, blocks: MassBlocks, buoy: BuoyData,
-                     inputs: Inputs, work: Workspace, s: SolverState) -> None:
-    """Renew the Jacobian at the present state (bounded cost: slack segments as taut)."""
-    jacobian.linearize(s.scalars[T], s.y, layout, blocks, buoy, inputs, s.structure,
-                       ctl.min_step > 0.0, s.lin, work)
-    s.scalars[NJEV] += 1
-    s.scalars[AGE] = 0
-    s.scalars[HAVE_JACOBIAN] = 1
-    s.scalars[LU_H] = -1.0
+@helper
+def _copy(source: np.ndarray, target: np.ndarray) -> None:
+    """Write ``target[:] = source`` (both (n,))."""
+    for i in range(target.size):
+        target[i] = source[i]
 
 
-@numba.njit(cache=True)
+@helper
+def _add_scaled(factor: float, x: np.ndarray, out: np.ndarray) -> None:
+    """Add ``factor * x`` to ``out`` (both (n,))."""
+    for i in range(out.size):
+        out[i] += factor * x[i]
+
+
+@kernel(inline='always')
 def step(t_bound: float, tab: Tableau, ctl: Controls, layout: LineLayout,
          blocks: MassBlocks, buoy: BuoyData, inputs: Inputs, work: Workspace,
          s: SolverState) -> int:
@@ -203,13 +210,20 @@ def step(t_bound: float, tab: Tableau, ctl: Controls, layout: LineLayout,
     h = min(sc[H], ctl.max_step, t_bound - t)
     if ctl.min_step > 0.0 and h < ctl.min_step and t_bound - t > ctl.min_step:
         h = ctl.min_step
-    if sc[AGE] >= JACOBIAN_AGE or sc[HAVE_JACOBIAN] == 0:
-        _update_jacobian(ctl, layout, blocks, buoy, inputs, work, s)
+    renew = sc[AGE] >= JACOBIAN_AGE or sc[HAVE_JACOBIAN] == 0     # the Jacobian
     exponent = -1.0 / tab.order
     rejected = False
     n_stages = tab.m.size
     factor_next = 1.0
     while True:
+        if renew:   # at the present state; bounded cost: slack segments as taut
+            jacobian.linearize(t, y, layout, blocks, buoy, inputs, s.structure,
+                               ctl.min_step > 0.0, s.lin, work)
+            sc[NJEV] += 1
+            sc[AGE] = 0
+            sc[HAVE_JACOBIAN] = 1
+            sc[LU_H] = -1.0
+            renew = False
         if sc[LU_H] != h:
             jacobian.factor(s.lin, s.structure, tab.gamma * h, buoy.angles, s.fac)
             sc[LU_H] = h
@@ -217,25 +231,28 @@ def step(t_bound: float, tab: Tableau, ctl: Controls, layout: LineLayout,
         point, rhs, stages, y_new, error_vector = s.point, s.rhs, s.stages, s.y_new, s.error
         for i in range(n_stages):
             if i == 0:
-                rhs[:] = f
+                _copy(f, rhs)
             else:
-                point[:] = y
+                _copy(y, point)
                 for j in range(i):
                     if tab.a[i, j] != 0.0:
-                        point += tab.a[i, j] * stages[j]
+                        _add_scaled(tab.a[i, j], stages[j], point)
                 assembly.evaluate(t + tab.alpha[i] * h, point, layout, blocks, buoy, inputs,
                                   rhs, work)
                 sc[NFEV] += 1
                 for j in range(i):
                     if tab.c[i, j] != 0.0:
-                        rhs += (tab.c[i, j] / h) * stages[j]
-            jacobian.solve(s.lin, s.structure, s.fac, buoy.angles, rhs, stages[i])
-            stages[i] *= tab.gamma * h             # W^-1 = c (I - c J)^-1
-        y_new[:] = y
+                        _add_scaled(tab.c[i, j] / h, stages[j], rhs)
+            stage = stages[i]
+            jacobian.solve(s.lin, s.structure, s.fac, buoy.angles, rhs, stage)
+            c_w = tab.gamma * h                     # W^-1 = c (I - c J)^-1
+            for k in range(n):
+                stage[k] *= c_w
+        _copy(y, y_new)
         error_vector[:] = 0.0
         for i in range(n_stages):
-            y_new += tab.m[i] * stages[i]
-            error_vector += (tab.m[i] - tab.m_hat[i]) * stages[i]
+            _add_scaled(tab.m[i], stages[i], y_new)
+            _add_scaled(tab.m[i] - tab.m_hat[i], stages[i], error_vector)
         total = 0.0
         finite = True
         for i in range(n):
@@ -247,7 +264,7 @@ def step(t_bound: float, tab: Tableau, ctl: Controls, layout: LineLayout,
         error = math.sqrt(total / n) if finite else math.inf
         at_floor = ctl.min_step > 0.0 and h <= ctl.min_step
         if finite and error > 1.0 and at_floor and sc[AGE] > 0:
-            _update_jacobian(ctl, layout, blocks, buoy, inputs, work, s)
+            renew = True
             continue
         if finite and (error <= 1.0 or at_floor):
             if error > 1.0:
@@ -264,7 +281,7 @@ def step(t_bound: float, tab: Tableau, ctl: Controls, layout: LineLayout,
         sc[REJECTED] += 1
         if sc[AGE] > 0:
             # An old Jacobian may be what failed: renew it before shortening the step.
-            _update_jacobian(ctl, layout, blocks, buoy, inputs, work, s)
+            renew = True
             continue
         if h <= max(MIN_STEP, 10.0 * abs(np.nextafter(t, np.inf) - t)):
             return TOO_SMALL_STEP if finite else NOT_FINITE
@@ -272,10 +289,10 @@ def step(t_bound: float, tab: Tableau, ctl: Controls, layout: LineLayout,
         if finite and ctl.min_step > 0.0:
             h = max(h, ctl.min_step)
         rejected = True
-    s.y_old[:] = y
-    s.f_old[:] = f
+    _copy(y, s.y_old)
+    _copy(f, s.f_old)
     sc[T_OLD] = t
-    y[:] = y_new
+    _copy(y_new, y)
     sc[T] = t + h
     assembly.evaluate(t + h, y, layout, blocks, buoy, inputs, f, work)
     sc[NFEV] += 1
@@ -287,7 +304,7 @@ def step(t_bound: float, tab: Tableau, ctl: Controls, layout: LineLayout,
     return REACHED
 
 
-@numba.njit(cache=True)
+@kernel
 def advance(t_target: float, max_steps: int, tab: Tableau, ctl: Controls,
             layout: LineLayout, blocks: MassBlocks, buoy: BuoyData, inputs: Inputs,
             work: Workspace, s: SolverState, out: np.ndarray) -> int:
@@ -317,7 +334,7 @@ def advance(t_target: float, max_steps: int, tab: Tableau, ctl: Controls,
     return REACHED
 
 
-@numba.njit(cache=True)
+@kernel
 def hermite(t: float, t_old: float, t_new: float, y_old: np.ndarray, f_old: np.ndarray,
             y: np.ndarray, f: np.ndarray, out: np.ndarray) -> None:
     """Write the cubic Hermite interpolant of a step (t_old, t_new) at ``t`` (s) into ``out``."""

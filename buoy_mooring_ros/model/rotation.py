@@ -14,11 +14,13 @@ Two sets of orientation coordinates are offered:
 
 import math
 
-import numba
 import numpy as np
 
+from buoy_mooring_ros.model.compiled import helper
+from buoy_mooring_ros.model.compiled import kernel
 
-@numba.njit(cache=True)
+
+@kernel
 def matrix_from_quaternion(q: np.ndarray) -> np.ndarray:
     """Return C (3, 3) of a quaternion ``[x, y, z, w]``; ``q`` need not be normalised."""
     norm = math.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
@@ -36,7 +38,7 @@ def matrix_from_quaternion(q: np.ndarray) -> np.ndarray:
     return c
 
 
-@numba.njit(cache=True)
+@helper
 def quaternion_rate(q: np.ndarray, omega_b: np.ndarray, out: np.ndarray) -> None:
     """Write dq/dt (4,) into ``out`` for angular velocity ``omega_b`` (rad/s, buoy frame)."""
     x, y, z, w = q[0], q[1], q[2], q[3]
@@ -47,7 +49,7 @@ def quaternion_rate(q: np.ndarray, omega_b: np.ndarray, out: np.ndarray) -> None
     out[3] = 0.5 * (-x * p - y * r - z * s)
 
 
-@numba.njit(cache=True)
+@helper
 def matrix_from_angles(theta: np.ndarray) -> np.ndarray:
     """Return C (3, 3) of the space-three 1-2-3 angles ``theta`` (rad), eq. (2.4)."""
     s1, s2, s3 = math.sin(theta[0]), math.sin(theta[1]), math.sin(theta[2])
@@ -59,7 +61,7 @@ def matrix_from_angles(theta: np.ndarray) -> np.ndarray:
     return c
 
 
-@numba.njit(cache=True)
+@helper
 def angle_rates(theta: np.ndarray, omega_b: np.ndarray, out: np.ndarray) -> None:
     """Write d theta / dt (3,) of the 1-2-3 angles into ``out``, eq. (3.1); singular at c2 = 0."""
     s1, s2 = math.sin(theta[0]), math.sin(theta[1])
@@ -71,7 +73,7 @@ def angle_rates(theta: np.ndarray, omega_b: np.ndarray, out: np.ndarray) -> None
     out[2] = lateral
 
 
-@numba.njit(cache=True)
+@kernel
 def orientation_matrix(orientation: np.ndarray, angles: bool) -> np.ndarray:
     """Return C (3, 3) of the orientation coordinates: 1-2-3 angles (3,) or a quaternion (4,)."""
     if angles:
@@ -79,7 +81,7 @@ def orientation_matrix(orientation: np.ndarray, angles: bool) -> np.ndarray:
     return matrix_from_quaternion(orientation)
 
 
-@numba.njit(cache=True)
+@kernel
 def quaternion_from_matrix(c: np.ndarray) -> np.ndarray:
     """Return the unit quaternion ``[x, y, z, w]`` (w >= 0) of a rotation matrix."""
     trace = c[0, 0] + c[1, 1] + c[2, 2]
@@ -106,7 +108,7 @@ def quaternion_from_matrix(c: np.ndarray) -> np.ndarray:
     return q
 
 
-@numba.njit(cache=True)
+@kernel
 def angles_from_matrix(c: np.ndarray) -> np.ndarray:
     """Return the space-three 1-2-3 angles (rad) of C, inverting eq. (2.4)."""
     theta = np.empty(3)

@@ -16,13 +16,12 @@ N in the static solver): the functions do not care which.
 
 import math
 
-import numba
 import numpy as np
 
-from buoy_mooring_ros.model.layout import LineLayout
+from buoy_mooring_ros.model.compiled import helper
 
 
-@numba.njit(cache=True)
+@helper
 def segment_geometry(points: np.ndarray, length: np.ndarray, tangent: np.ndarray) -> None:
     """
     Write the lengths Z_4,k (2.15), m, and unit tangents t_k (2.16) of every row.
@@ -40,16 +39,18 @@ def segment_geometry(points: np.ndarray, length: np.ndarray, tangent: np.ndarray
         tangent[r, 0], tangent[r, 1], tangent[r, 2] = c0 / scale, c1 / scale, c2 / scale
 
 
-@numba.njit(cache=True)
-def axial_forces(layout: LineLayout, velocities: np.ndarray, length: np.ndarray,
-                 tangent: np.ndarray, tension: np.ndarray, on_start: np.ndarray) -> None:
+@helper
+def axial_forces(unstretched: np.ndarray, stiffness: np.ndarray, damping: np.ndarray,
+                 velocities: np.ndarray, length: np.ndarray, tangent: np.ndarray,
+                 tension: np.ndarray, on_start: np.ndarray) -> None:
     """
     Write the tension and the axial force of every row: eqs. (6.1)-(7.5).
 
     Parameters
     ----------
-    layout : LineLayout
-        Line properties (stiffness, unstretched length, damping per row).
+    unstretched, stiffness, damping : ndarray, shape (P - 1,)
+        Line properties per row (the layout's ``length``, ``stiffness`` and ``damping``):
+        unstretched length l_k (m), k_k (N/m) and C^S_k (N s/m).
     velocities : ndarray, shape (P, 3)
         Velocities of all points (xi of eq. (7.1)), m/s.
     length, tangent : ndarray, shapes (P - 1,) and (P - 1, 3)
@@ -64,14 +65,14 @@ def axial_forces(layout: LineLayout, velocities: np.ndarray, length: np.ndarray,
     """
     for r in range(length.size):
         t0, t1, t2 = tangent[r, 0], tangent[r, 1], tangent[r, 2]
-        elongation = max(length[r] - layout.length[r], 0.0)
-        pull = layout.stiffness[r] * elongation
+        elongation = max(length[r] - unstretched[r], 0.0)
+        pull = stiffness[r] * elongation
         tension[r] = pull
-        damping = 0.0
+        damping_force = 0.0
         if elongation > 0.0:
             rate = ((velocities[r + 1, 0] - velocities[r, 0]) * t0
                     + (velocities[r + 1, 1] - velocities[r, 1]) * t1
                     + (velocities[r + 1, 2] - velocities[r, 2]) * t2)
-            damping = -layout.damping[r] * rate
-        axial = pull - damping
+            damping_force = -damping[r] * rate
+        axial = pull - damping_force
         on_start[r, 0], on_start[r, 1], on_start[r, 2] = axial * t0, axial * t1, axial * t2

@@ -38,9 +38,9 @@ from dataclasses import dataclass
 import math
 from typing import Optional, Tuple
 
-import numba
 import numpy as np
 
+from buoy_mooring_ros.model.compiled import kernel
 SAMPLE_PERIOD_RANGE = (0.02, 0.1)
 """Assumed sample period (s) is the measured one clipped to this range (50 to 10 Hz)."""
 
@@ -84,7 +84,7 @@ class Trajectory:
         return float(self.times[-1])
 
 
-@numba.njit(cache=True)
+@kernel
 def motion_at(position: np.ndarray, times: np.ndarray, velocities: np.ndarray, knots: int,
               t: float, out: np.ndarray) -> None:
     """

@@ -80,7 +80,7 @@ Not modelled, by choice:
 
 Compiled form
 -------------
-The physics is written once, in two numba kernels (``@numba.njit(cache=True)``; plain
+The physics is written once, in two cached numba kernels (:mod:`.compiled`; plain
 Python under numba's ``NUMBA_DISABLE_JIT=1``): :func:`kinematics` (velocity and material
 acceleration) and :func:`elevation`.  A compiled right-hand side calls them directly;
 ``kinematics`` and ``elevation`` of :class:`FluidField` and :class:`RampedField` only
@@ -116,9 +116,11 @@ from dataclasses import dataclass
 import math
 from typing import Iterable, NamedTuple, Optional, Protocol, Sequence, Tuple, Union
 
-import numba
 import numpy as np
 from scipy.optimize import brentq
+
+from buoy_mooring_ros.model.compiled import helper
+from buoy_mooring_ros.model.compiled import kernel
 
 THEORIES = ('stokes2', 'airy')
 """Accepted values of ``waves.theory``."""
@@ -276,7 +278,7 @@ def _sea(terms: np.ndarray, field_start: np.ndarray, current: np.ndarray, ramps:
     return Sea(terms, field_start, current, ramps, factors, float(depth), bool(calm))
 
 
-@numba.njit(cache=True)
+@kernel
 def _ramp_weight(t_start: float, duration: float, t: float) -> Tuple[float, float]:
     """
     Return the blend weight r(t) [-] and its rate dr/dt [1/s] of one ramp, (W6).
@@ -293,7 +295,7 @@ def _ramp_weight(t_start: float, duration: float, t: float) -> Tuple[float, floa
     return 0.5 * (1.0 - math.cos(s)), 0.5 * math.pi / duration * math.sin(s)
 
 
-@numba.njit(cache=True)
+@helper
 def _field_weights(sea: Sea, t: float, weight: np.ndarray, rate: np.ndarray) -> None:
     """Write w_f [-] and dw_f/dt [1/s] of every field (F,) at time t [s], (W6)."""
     n_ramps = sea.ramps.shape[0]
@@ -319,7 +321,7 @@ def _field_weights(sea: Sea, t: float, weight: np.ndarray, rate: np.ndarray) -> 
         rate[f] = dw
 
 
-@numba.njit(cache=True)
+@helper
 def _phases(terms: np.ndarray, start: int, stop: int, x0: float, x1: float, t: float,
             cos: np.ndarray, sin: np.ndarray) -> float:
     """
@@ -338,7 +340,7 @@ def _phases(terms: np.ndarray, start: int, stop: int, x0: float, x1: float, t: f
     return eta
 
 
-@numba.njit(cache=True)
+@kernel
 def kinematics(sea: Sea, x: np.ndarray, t: float, u: np.ndarray, a: np.ndarray) -> None:
     """
     Write fluid velocity u [m/s] and material acceleration a [m/s^2] at points x [m].
@@ -438,7 +440,7 @@ def kinematics(sea: Sea, x: np.ndarray, t: float, u: np.ndarray, a: np.ndarray) 
         a[i, 2] = a2
 
 
-@numba.njit(cache=True)
+@kernel
 def elevation(sea: Sea, x: np.ndarray, t: float, out: np.ndarray) -> None:
     """
     Write the blended free-surface elevation above the SWL [m] into out (n,).

@@ -1,0 +1,54 @@
+"""
+Numba options of the compiled kernels, in one place.
+
+Every kernel is cached on disk (``cache=True``), so numba compiles it once, on the first
+start after an install; these options keep that first compilation short:
+
+* ``error_model='numpy'``: a division by zero gives inf or nan (which the integrator
+  reports as a non-finite state) instead of raising ZeroDivisionError, so there is no
+  exception branch per division;
+* ``no_cfunc_wrapper``: no kernel is used as a first-class (C-callable) function;
+* :func:`helper` functions, called only from other kernels, get no CPython wrapper either
+  (unboxing a named tuple of twenty arrays is a large piece of code).  Numba cannot call
+  such a function from Python: the call crashes the interpreter.  Call helpers from
+  kernels only (or run them as Python under ``NUMBA_DISABLE_JIT=1``).
+
+How much a kernel costs to compile grows with its size and with the arrays it passes on:
+numba hands every array of a named tuple to a callee as seven to eleven separate values
+(and counts a reference to each), and it optimizes and generates the machine code of
+every callee again inside each kernel that calls it.  So the code here passes whole
+tuples only to the kernels that need them, gives the small helpers arrays of one fixed
+layout (each layout of each argument is one more compilation), and inlines the step of
+the integrator into its loop (:func:`~buoy_mooring_ros.model.rosenbrock.step`).
+
+Under ``NUMBA_DISABLE_JIT=1`` both decorators return the plain Python function.
+"""
+
+import numba
+
+_OPTIONS = {'cache': True, 'no_cfunc_wrapper': True, 'error_model': 'numpy'}
+
+
+def kernel(function=None, **options):
+    """
+    Compile ``function``, an entry point called from Python (and maybe from kernels).
+
+    Use as ``@kernel`` or ``@kernel(inline='always', ...)`` with extra numba options.
+    """
+    decorate = numba.njit(**_OPTIONS, **options)
+    return decorate if function is None else decorate(function)
+
+
+def helper(signature=None, **options):
+    """
+    Compile a function that only kernels call: no CPython wrapper.
+
+    Use as ``@helper``, or ``@helper('void(f8[:, :], ...)')`` to compile it once, eagerly,
+    for that signature (arrays of other layouts are converted to it at the call).
+    """
+    options = {**_OPTIONS, 'no_cpython_wrapper': True, **options}
+    if callable(signature):
+        return numba.njit(**options)(signature)
+    if signature is None:
+        return numba.njit(**options)
+    return numba.njit(signature, **options)

@@ -8,7 +8,6 @@ registered by the installed package's entry point; it is loaded here too when th
 package is importable without that entry point (a source tree on PYTHONPATH).
 """
 from pathlib import Path
-import time
 
 import pytest
 
@@ -26,19 +25,15 @@ def compiled_model() -> float:
     """
     Compile the model's kernels once, before any test (return the seconds it took).
 
-    numba caches them next to the installed modules, so that the processes the tests
+    numba caches them next to the modules imported, so that the processes the tests
     start (the node, the offline command) load them instead of each compiling them
-    again: on a fresh install the first compile takes minutes on 2 cores, longer than a
-    test waits for a process to answer.  Under ``NUMBA_DISABLE_JIT=1`` it costs ~1 s.
+    again.  ``make test`` has compiled them when it installed the package
+    (:mod:`buoy_mooring_ros.warm_up`); a run of pytest after an install made otherwise
+    compiles them here, before any test waits for a process to answer.
     """
-    from buoy_mooring_ros.model import config
-    from buoy_mooring_ros.simulation import Simulation
+    from buoy_mooring_ros.warm_up import compile_kernels
 
-    start = time.monotonic()
-    sim = Simulation(config.load_system(Path(__file__).resolve().parents[1] / 'config'
-                                        / 'default.yaml'))
-    sim.advance(0.02)
-    return time.monotonic() - start
+    return compile_kernels(Path(__file__).resolve().parents[1] / 'config' / 'default.yaml')
 
 
 @pytest.fixture(scope='session')

@@ -3,7 +3,8 @@ The import graph of the package: model -> simulation -> (ros | offline), no arro
 
 - ``buoy_mooring_ros.model``: the physics; imports numpy, scipy and PyYAML only, never
   rclpy or matplotlib, and nothing of the package outside model/;
-- ``buoy_mooring_ros.simulation``: the run above the model, ROS-free;
+- ``buoy_mooring_ros.simulation``: the run above the model, ROS-free (with
+  ``buoy_mooring_ros.warm_up``, which compiles the model by running it);
 - the front ends, side by side and blind to each other: ``buoy_mooring_ros.ros`` (the
   node) and the offline command (``buoy_mooring_ros.offline`` and ``buoy_mooring_ros.cli``,
   which imports no ROS);
@@ -25,7 +26,7 @@ ROOT = Path(__file__).resolve().parents[1] / PACKAGE
 """The package's source (the arrows are those of the code under review)."""
 ALLOWED = {
     'model': {'model'},
-    'simulation': {'model'},
+    'simulation': {'simulation', 'model'},
     'ros': {'ros', 'simulation', 'model'},
     'offline': {'offline', 'simulation', 'model'},
     'testing': {'ros', 'offline', 'simulation', 'model'},
@@ -40,7 +41,7 @@ def layer(module: str) -> str:
     if parts == [PACKAGE]:
         return 'package'
     first = parts[1]
-    return {'cli': 'offline'}.get(first, first)
+    return {'cli': 'offline', 'warm_up': 'simulation'}.get(first, first)
 
 
 def package_modules():

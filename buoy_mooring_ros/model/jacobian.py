@@ -503,72 +503,100 @@ def factor(lin: Linearization, st: Structure, c: float, angles: bool,
 @kernel
 def solve(lin: Linearization, st: Structure, fac: Factorization, angles: bool,
           b: np.ndarray, x: np.ndarray) -> None:
-    """Write x with (I - c J) x = b (both (size,)), from the factors of :func:`factor`."""
+    """
+    Write x with (I - c J) x = b (both (size,)), from the factors of :func:`factor`.
+
+    The order of :func:`factor`: the kinematic rows give R b_q, the masses' speeds are
+    eliminated by the block LU (:func:`_thomas_solve`), the buoy's speeds solved by the
+    Schur complement, and the positions follow from the speeds.  Written out over the
+    3-vectors (no slices of ``b`` or ``x``): this runs once per stage of every step.
+    """
     c = fac.c[0]
     k = 3 if angles else 4
     n = lin.k_before.shape[0]
     n_q = k + 3 + 3 * n
     r, rbq, y = fac.r, fac.rbq, fac.y
+    kb, ka = lin.k_before, lin.k_after
+    for j in range(n):                      # R b_q of every mass
+        iq = k + 3 + 3 * j
+        for i in range(3):
+            rbq[j, i] = r[i, 0] * b[iq] + r[i, 1] * b[iq + 1] + r[i, 2] * b[iq + 2]
+    for j in range(n):                      # right-hand side of the speeds' system
+        iu = n_q + 6 + 3 * j
+        previous, following = st.has_previous[j], st.has_next[j]
+        for i in range(3):
+            s = b[iu + i]
+            for m in range(3):
+                s -= c * (kb[j, i, m] + ka[j, i, m]) * rbq[j, m]
+                if previous:
+                    s += c * kb[j, i, m] * rbq[j - 1, m]
+                if following:
+                    s += c * ka[j, i, m] * rbq[j + 1, m]
+            y[j, i] = s
     v3 = fac.small[0, 0, :3]
     w3 = fac.small[0, 1, :3]
-    for j in range(n):
-        _matvec(r, b[k + 3 + 3 * j:k + 6 + 3 * j], rbq[j], 1.0, False)
-    for j in range(n):
-        for i in range(3):
-            s = b[n_q + 6 + 3 * j + i]
-            for m in range(3):
-                s -= c * (lin.k_before[j, i, m] + lin.k_after[j, i, m]) * rbq[j, m]
-                if st.has_previous[j]:
-                    s += c * lin.k_before[j, i, m] * rbq[j - 1, m]
-                if st.has_next[j]:
-                    s += c * lin.k_after[j, i, m] * rbq[j + 1, m]
-            y[j, i] = s
-    _matvec(r, b[k:k + 3], v3, 1.0, False)
-    for line in range(st.last.size):
+    for i in range(3):
+        v3[i] = r[i, 0] * b[k] + r[i, 1] * b[k + 1] + r[i, 2] * b[k + 2]
+    for line in range(st.last.size):        # the end points, fixed in N
         j = st.last[line]
-        _matvec(lin.k_after[j], v3, y[j], -c, True)
         if not angles:
             p_b = fac.small[1, 0, :4]
-            e3 = fac.small[1, 1, :3]
-            _matvec(fac.p, b[:4], p_b, 1.0, False)
-            _matvec(lin.end_turn[line], p_b, e3, 1.0, False)
-            _matvec(lin.k_after[j], e3, y[j], c, True)
+            for i in range(4):
+                p_b[i] = (fac.p[i, 0] * b[0] + fac.p[i, 1] * b[1] + fac.p[i, 2] * b[2]
+                          + fac.p[i, 3] * b[3])
+            for i in range(3):
+                w3[i] = v3[i] - (lin.end_turn[line, i, 0] * p_b[0]
+                                 + lin.end_turn[line, i, 1] * p_b[1]
+                                 + lin.end_turn[line, i, 2] * p_b[2]
+                                 + lin.end_turn[line, i, 3] * p_b[3])
+        else:
+            for i in range(3):
+                w3[i] = v3[i]
+        for i in range(3):
+            y[j, i] -= c * (ka[j, i, 0] * w3[0] + ka[j, i, 1] * w3[1] + ka[j, i, 2] * w3[2])
     _thomas_solve(st.has_previous, st.has_next, fac.lower, fac.upper, fac.pivot_inverse,
                   y.reshape((n, 3, 1)))
     x_b = fac.small[2, 0, :6]
     for i in range(6):
         x_b[i] = b[n_q + i]
-    for line in range(st.first.size):
+    for line in range(st.first.size):       # the buoy's rows on the first masses
         j = st.first[line]
-        _matvec(fac.kq[line], rbq[j], x_b, c, True)
-        _matvec(fac.c_rows[line], y[j], x_b, -1.0, True)
+        kq, c_rows = fac.kq[line], fac.c_rows[line]
+        for i in range(6):
+            x_b[i] += (c * (kq[i, 0] * rbq[j, 0] + kq[i, 1] * rbq[j, 1] + kq[i, 2] * rbq[j, 2])
+                       - (c_rows[i, 0] * y[j, 0] + c_rows[i, 1] * y[j, 1]
+                          + c_rows[i, 2] * y[j, 2]))
     _lu_solve(fac.schur, fac.pivots, x_b)
-    x_w, x_v = x_b[:3], x_b[3:]
-    for j in range(n):
+    for j in range(n):                      # speeds, then positions, of the masses
         iu, iq = n_q + 6 + 3 * j, k + 3 + 3 * j
+        border, rs = fac.x_border[j], fac.rs[j]
         for i in range(3):
             s = y[j, i]
             for m in range(6):
-                s -= fac.x_border[j, i, m] * x_b[m]
+                s -= border[i, m] * x_b[m]
             x[iu + i] = s
         for i in range(3):
-            w3[i] = b[iq + i] + c * x[iu + i] - c * x_v[i]
-        _matvec(fac.rs[j], x_w, x[iq:iq + 3], c, False)
-        _matvec(r, w3, x[iq:iq + 3], 1.0, True)
-    _skew(lin.og, fac.small[3, :3, :3])
+            w3[i] = b[iq + i] + c * x[iu + i] - c * x_b[3 + i]
+        for i in range(3):
+            x[iq + i] = (c * (rs[i, 0] * x_b[0] + rs[i, 1] * x_b[1] + rs[i, 2] * x_b[2])
+                         + r[i, 0] * w3[0] + r[i, 1] * w3[1] + r[i, 2] * w3[2])
+    og = lin.og                             # OG: b + c v + c [OG]x omega
+    w3[0] = b[k] + c * x_b[3] + c * (og[1] * x_b[2] - og[2] * x_b[1])
+    w3[1] = b[k + 1] + c * x_b[4] + c * (og[2] * x_b[0] - og[0] * x_b[2])
+    w3[2] = b[k + 2] + c * x_b[5] + c * (og[0] * x_b[1] - og[1] * x_b[0])
     for i in range(3):
-        w3[i] = b[k + i] + c * x_v[i]
-    _matvec(fac.small[3, :3, :3], x_w, w3, c, True)
-    _matvec(r, w3, x[k:k + 3], 1.0, False)
+        x[k + i] = r[i, 0] * w3[0] + r[i, 1] * w3[1] + r[i, 2] * w3[2]
     if angles:
         for i in range(3):
             x[i] = b[i]
     else:
         p_b = fac.small[1, 0, :4]
         for i in range(4):
-            p_b[i] = b[i]
-        _matvec(lin.rate, x_w, p_b, c, True)
-        _matvec(fac.p, p_b, x[:4], 1.0, False)
+            p_b[i] = b[i] + c * (lin.rate[i, 0] * x_b[0] + lin.rate[i, 1] * x_b[1]
+                                 + lin.rate[i, 2] * x_b[2])
+        for i in range(4):
+            x[i] = (fac.p[i, 0] * p_b[0] + fac.p[i, 1] * p_b[1] + fac.p[i, 2] * p_b[2]
+                    + fac.p[i, 3] * p_b[3])
     for i in range(6):
         x[n_q + i] = x_b[i]
 

@@ -409,42 +409,65 @@ def factor(lin: Linearization, st: Structure, c: float, angles: bool,
             a4[i, i] += 1.0
         _inverse(a4, fac.p, fac.small[5, :4, :4])
     r = fac.r
-    # Block-tridiagonal A in x_u: I - c J_uu - c^2 J_uq R, eliminated line by line.
+    kb, ka, db, da = lin.k_before, lin.k_after, lin.d_before, lin.d_after
+    # Block-tridiagonal A in x_u: I - c J_uu - c^2 J_uq R, eliminated line by line
+    # (written out over the 3x3 blocks: this is the O(masses) part of every factorization).
     for j in range(n):
+        previous, following = st.has_previous[j], st.has_next[j]
         for i in range(3):
             for m in range(3):
-                a3[i, m] = c * (lin.d_before[j, i, m] + lin.d_after[j, i, m])
-                b3[i, m] = -(lin.k_before[j, i, m] + lin.k_after[j, i, m])
+                kr = 0.0
+                for q in range(3):
+                    kr += (kb[j, i, q] + ka[j, i, q]) * r[q, m]
+                a3[i, m] = c * (db[j, i, m] + da[j, i, m]) + c2 * kr
             a3[i, i] += 1.0
-        _matmul(b3, r, a3, -c2, True)                 # diagonal block
-        if st.has_previous[j]:
+        if previous:
+            lower, upper = fac.lower[j], fac.upper[j - 1]
             for i in range(3):
                 for m in range(3):
-                    fac.lower[j, i, m] = -c * lin.d_before[j, i, m]
-            _matmul(lin.k_before[j], r, fac.lower[j], -c2, True)
-            _matmul(fac.lower[j], fac.upper[j - 1], a3, -1.0, True)
-        _inverse3(a3, fac.pivot_inverse[j])
-        if st.has_next[j]:
+                    kr = 0.0
+                    for q in range(3):
+                        kr += kb[j, i, q] * r[q, m]
+                    lower[i, m] = -c * db[j, i, m] - c2 * kr
             for i in range(3):
                 for m in range(3):
-                    d3[i, m] = -c * lin.d_after[j, i, m]
-            _matmul(lin.k_after[j], r, d3, -c2, True)
-            _matmul(fac.pivot_inverse[j], d3, fac.upper[j], 1.0, False)
+                    a3[i, m] -= (lower[i, 0] * upper[0, m] + lower[i, 1] * upper[1, m]
+                                 + lower[i, 2] * upper[2, m])
+        pivot = fac.pivot_inverse[j]
+        _inverse3(a3, pivot)
+        if following:
+            for i in range(3):
+                for m in range(3):
+                    kr = 0.0
+                    for q in range(3):
+                        kr += ka[j, i, q] * r[q, m]
+                    d3[i, m] = -c * da[j, i, m] - c2 * kr
+            upper = fac.upper[j]
+            for i in range(3):
+                for m in range(3):
+                    upper[i, m] = (pivot[i, 0] * d3[0, m] + pivot[i, 1] * d3[1, m]
+                                   + pivot[i, 2] * d3[2, m])
     # Border: the buoy's speeds x_B = (omega, v), columns of A's system.
-    for j in range(n):
-        _skew(lin.arms[j], a3)
-        _matmul(r, a3, fac.rs[j], 1.0, False)
+    for j in range(n):              # R [arm_j]x
+        rs, arm = fac.rs[j], lin.arms[j]
+        for i in range(3):
+            rs[i, 0] = r[i, 1] * arm[2] - r[i, 2] * arm[1]
+            rs[i, 1] = r[i, 2] * arm[0] - r[i, 0] * arm[2]
+            rs[i, 2] = r[i, 0] * arm[1] - r[i, 1] * arm[0]
     border = fac.x_border
-    border[:, :, :] = 0.0
     for j in range(n):
+        previous, following = st.has_previous[j], st.has_next[j]
         for i in range(3):
             for m in range(3):
-                b3[i, m] = -(lin.k_before[j, i, m] + lin.k_after[j, i, m])
-        _matmul(b3, fac.rs[j], border[j, :, :3], -c2, False)
-        if st.has_previous[j]:
-            _matmul(lin.k_before[j], fac.rs[j - 1], border[j, :, :3], -c2, True)
-        if st.has_next[j]:
-            _matmul(lin.k_after[j], fac.rs[j + 1], border[j, :, :3], -c2, True)
+                s = 0.0
+                for q in range(3):
+                    s += (kb[j, i, q] + ka[j, i, q]) * fac.rs[j, q, m]
+                    if previous:
+                        s -= kb[j, i, q] * fac.rs[j - 1, q, m]
+                    if following:
+                        s -= ka[j, i, q] * fac.rs[j + 1, q, m]
+                border[j, i, m] = c2 * s
+                border[j, i, 3 + m] = 0.0
     for line in range(st.first.size):
         j = st.first[line]
         _matmul(lin.d_before[j], st.arm_skew[line], border[j, :, :3], c, True)

@@ -248,7 +248,9 @@ def measure_stepper(path: Path, args: argparse.Namespace) -> dict:
     The flat parameters are read as the node reads them (with ``real_time_factor`` 0);
     ``Simulation`` builds the model and the initial state (``initial_state``), and a new
     ``integrate.Stepper`` of that model is advanced in ``--tick`` ticks.  Returns ``dof``,
-    ``method`` (what ``auto`` resolves to), ``rate`` (simulated s per wall s), ``steps``
+    ``method`` (what ``auto`` resolves to), ``rate`` (simulated s per wall s),
+    ``cpu_rate`` (simulated s per CPU second of this process: on a busy machine the
+    wall rate measures the machine's other work too), ``steps``
     and ``note`` (a failure and the simulated time it reached, or why it did not start).
     """
     flat = parameters.from_files([str(path)], NODE_NAME)
@@ -256,21 +258,24 @@ def measure_stepper(path: Path, args: argparse.Namespace) -> dict:
     try:
         sim = Simulation(config.from_params(flat))
     except config.ConfigError as error:     # bad parameters, or no static solution
-        return {'dof': 'n/a', 'method': 'n/a', 'rate': float('nan'), 'steps': 0,
+        return {'dof': 'n/a', 'method': 'n/a', 'rate': float('nan'),
+                'cpu_rate': float('nan'), 'steps': 0,
                 'note': f'not started: {error}'}
     model = sim.model
     stepper = integrate.Stepper(model, sim.y0)
     ticks = max(1, round(args.simulated / args.tick))
     result = {'dof': assembly.degrees_of_freedom(model),
               'method': integrate.resolve_method(model), 'note': ''}
-    start = time.perf_counter()
+    start, cpu_start = time.perf_counter(), time.process_time()
     try:
         for k in range(1, ticks + 1):
             stepper.advance_to(k * args.tick)
     except RuntimeError as error:
         result['note'] = f'failed at t = {stepper.t:.3f} s: {error}'
     wall = time.perf_counter() - start
+    cpu = time.process_time() - cpu_start
     result['rate'] = stepper.t / wall if wall > 0.0 else float('nan')
+    result['cpu_rate'] = stepper.t / cpu if cpu > 0.0 else float('nan')
     result['steps'] = stepper.n_steps
     return result
 
@@ -279,7 +284,8 @@ def table(rows: List[tuple]) -> str:
     """Return the Markdown table of (file name, node result, Stepper result) rows."""
     lines = ['| parameter file | degrees of freedom | integrator (auto) '
              '| node r over 10 s windows: min / median (windows) | node r, last 1 s '
-             '| node publishing ms/tick | Stepper alone | node simulated time (s) '
+             '| node publishing ms/tick | Stepper alone: sim s per wall s (per CPU s) '
+             '| node simulated time (s) '
              '| node exit |',
              '|---|---|---|---|---|---|---|---|---|']
     for name, node, stepper in rows:
@@ -287,7 +293,8 @@ def table(rows: List[tuple]) -> str:
         publishing = node['publishing'] if node['publishing'] is not None else 'n/a'
         sim_time = f'{float(node["sim_time"]):.1f}' if node['sim_time'] is not None else 'n/a'
         rate = ('n/a' if stepper['dof'] == 'n/a' else
-                f'{stepper["rate"]:.3g}' + (' (failed)' if stepper['note'] else ''))
+                f'{stepper["rate"]:.3g} ({stepper["cpu_rate"]:.3g})'
+                + (' (failed)' if stepper['note'] else ''))
         lines.append(f'| `{name}` | {stepper["dof"]} | {stepper["method"]} '
                      f'| {window_summary(node["windows"])} | {rtf} '
                      f'| {publishing} | {rate} | {sim_time} | {node["exit"]} |')

@@ -52,3 +52,19 @@ def helper(signature=None, **options):
     if signature is None:
         return numba.njit(**options)
     return numba.njit(signature, **options)
+
+
+def entry_point(function, args: tuple):
+    """
+    Return the compiled code of kernel ``function`` for the types of ``args``.
+
+    Calling it skips numba's dispatch, which works out the type of every argument on
+    every call: for the kernels that take the model's named tuples (about a hundred
+    arrays) that is most of the cost of a call from Python, once per publish tick.  The
+    caller must then pass arguments of exactly these types (the same named tuples, or
+    ones built alike); it compiles, or loads from the cache, if needed.  Under
+    ``NUMBA_DISABLE_JIT=1`` it returns ``function`` itself.
+    """
+    if not isinstance(function, numba.core.registry.CPUDispatcher):
+        return function
+    return function.compile(tuple(numba.typeof(value) for value in args))

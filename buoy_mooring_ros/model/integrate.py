@@ -22,6 +22,7 @@ import numpy as np
 from scipy import integrate
 from scipy import sparse
 
+from buoy_mooring_ros.model import compiled
 from buoy_mooring_ros.model import rosenbrock
 from buoy_mooring_ros.model.assembly import MooringModel
 
@@ -188,6 +189,7 @@ class Stepper:
             self._state = rosenbrock.solver_state(self.model, self._tableau, self.t, self.y,
                                                   self._controls)
             self._counted = (0, 0, 0)
+            self._entry_for = None
             self._compile()
         else:
             self._solver = SOLVERS[self.method](self.model.rhs, self.t, self.y, np.inf,
@@ -196,10 +198,25 @@ class Stepper:
 
     def _compile(self) -> None:
         """Make sure the compiled loop is compiled (or loaded from numba's cache)."""
+        self._loop(self.t, 0, np.empty_like(self._state.y))
+
+    def _loop(self, t: float, max_steps: int, out: np.ndarray) -> int:
+        """
+        Call the compiled loop :func:`rosenbrock.advance` up to ``t`` (s); return its status.
+
+        Its compiled code is looked up once (:func:`compiled.entry_point`) and again only
+        when one of the named tuples of arrays it takes is a new object (a new model
+        input); the Controls are floats only and keep their types when replaced.
+        """
         model, s = self.model, self._state
-        rosenbrock.advance(self.t, 0, self._tableau, self._controls, model.layout,
-                           model.mass_blocks, model.buoy, model.inputs, model.work, s,
-                           np.empty_like(s.y))
+        arrays = (self._tableau, model.layout, model.mass_blocks, model.buoy, model.inputs,
+                  model.work, s)
+        args = (float(t), max_steps, self._tableau, self._controls, model.layout,
+                model.mass_blocks, model.buoy, model.inputs, model.work, s, out)
+        if self._entry_for is None or any(a is not b for a, b in zip(arrays, self._entry_for)):
+            self._entry = compiled.entry_point(rosenbrock.advance, args)
+            self._entry_for = arrays
+        return self._entry(*args)
 
     def advance_to(self, t: float) -> np.ndarray:
         """Integrate up to ``t`` (s, >= present time) and return the state there."""
@@ -214,15 +231,13 @@ class Stepper:
         return self.y
 
     def _advance_compiled(self, t: float) -> int:
-        model, s = self.model, self._state
+        s = self._state
         sc = s.scalars
         steps_before = sc[rosenbrock.STEPS]
         sc[rosenbrock.FLOOR_ERROR] = 0.0
         y = np.empty_like(s.y)
         while True:
-            status = rosenbrock.advance(
-                float(t), CHUNK_STEPS, self._tableau, self._controls, model.layout,
-                model.mass_blocks, model.buoy, model.inputs, model.work, s, y)
+            status = self._loop(t, CHUNK_STEPS, y)
             steps = int(sc[rosenbrock.STEPS] - steps_before)
             if status == rosenbrock.REACHED:
                 break

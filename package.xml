@@ -22,6 +22,9 @@
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
+  <!-- /tf and /tf_static (buoy_mooring_ros/ros/frames.py); the venv has no wheel of it, and
+       the node publishes no TF where it is missing. -->
+  <exec_depend>tf2_msgs</exec_depend>
   <!-- The launch file, and the pytest plugin (buoy_mooring_ros/testing.py) in a colcon install. -->
   <exec_depend>ament_index_python</exec_depend>
   <exec_depend>launch</exec_depend>
@@ -35,6 +38,9 @@
        node and the rest of the offline command run without it. Listed so that rosdep
        installs it with the package (pip: the extra `buoy_mooring_ros[plot]`). -->
   <exec_depend>python3-matplotlib</exec_depend>
+  <!-- Optional: imported only when `buoy-mooring-sim run` writes a bag (offline/bag.py);
+       pip: the extra `buoy_mooring_ros[bag]`, and requirements.txt for the venv. -->
+  <exec_depend>python3-rosbags-pip</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>

@@ -11,6 +11,7 @@ import subprocess
 import time
 
 import pytest
+import yaml
 
 from buoy_mooring_ros.testing import call
 from buoy_mooring_ros.testing import clean_env
@@ -96,14 +97,24 @@ def test_the_interface_parameter_table_is_the_schema():
 
 
 # ------------------------------------------------------------------ one running node
+FILE_WAVES = [0.2, 6.0, 0.0, 0.0]   # a sea in the file that ``-p waves.components:=[]`` calms
+
+
 @pytest.fixture(scope='module')
-def node():
-    """Start §10.1 with four masses, as fast as possible; yield (process, probe)."""
+def node(tmp_path_factory):
+    """
+    Start §10.1 with four masses, as fast as possible; yield (process, probe, recorder).
+
+    The file has a sea (FILE_WAVES) and the command line makes it calm with ``[]``.
+    """
     from geometry_msgs.msg import PoseStamped
 
+    params = write_params(tmp_path_factory.mktemp('params'), CONFIG / BASE,
+                          {'waves.components': FILE_WAVES})
     STARTED['wall'] = time.time()
     with ros_context() as probe, running_node(
-            CONFIG / BASE, '-p', 'line.a1.masses:=4', '-p', 'real_time_factor:=0.0') as process:
+            params, '-p', 'line.a1.masses:=4', '-p', 'real_time_factor:=0.0',
+            '-p', 'waves.components:=[]') as process:
         from diagnostic_msgs.msg import DiagnosticArray
 
         recorder = Recorder(probe, {'buoy/pose': PoseStamped, '/diagnostics': DiagnosticArray})
@@ -140,11 +151,14 @@ def test_every_schema_parameter_is_declared_with_unit_and_range(node):
     specs = list(config.GLOBAL_PARAMETERS) + list(config.LINE_PARAMETERS)
     assert len(descriptors) == len(specs)
     for spec, descriptor in zip(specs, descriptors):
-        assert descriptor.read_only == (not spec.runtime), descriptor.name
+        # Read-only ones are refused by the node, which lets a dump load back (see below).
+        assert not descriptor.read_only, descriptor.name
+        assert descriptor.additional_constraints.startswith('read-only') == (
+            not spec.runtime), descriptor.name
         assert spec.description in descriptor.description
         if spec.unit:
             assert f'[{spec.unit}]' in descriptor.description
-        if spec.kind == 'segment':
+        if spec.kind in ('segment', 'double[]'):
             assert descriptor.dynamic_typing
         if spec.kind == 'double' and spec.minimum is not None:
             assert descriptor.floating_point_range[0].from_value == spec.minimum
@@ -209,3 +223,78 @@ def test_other_parameters_are_read_only(node):
                         ('publish_rate', 10.0)):
         result = set_parameters(probe, '/buoy_mooring', {name: value}, recorder)[0]
         assert not result.successful and 'read-only' in result.reason, (name, result.reason)
+
+
+# ------------------------------------------------- calm water with the ROS tools' types
+def get_values(probe, recorder, names):
+    from rcl_interfaces.srv import GetParameters
+
+    return call(probe, GetParameters, '/buoy_mooring/get_parameters',
+                GetParameters.Request(names=names), recorder=recorder).values
+
+
+def cli_set(probe, recorder, values):
+    """Set ``values`` {name: YAML text} as ``ros2 param set`` does; return the results."""
+    from rcl_interfaces.msg import Parameter as ParameterMessage
+    from rcl_interfaces.srv import SetParameters
+    from rclpy.parameter import get_parameter_value   # ros2cli's guess of the type
+
+    # ros2cli types a list by its items: an empty one is a bool array.
+    request = SetParameters.Request(parameters=[
+        ParameterMessage(name=name, value=get_parameter_value(text))
+        for name, text in values.items()])
+    return call(probe, SetParameters, '/buoy_mooring/set_parameters', request,
+                recorder=recorder).results
+
+
+def waves_value(probe, recorder):
+    from rclpy.parameter import parameter_value_to_python
+
+    (value,) = get_values(probe, recorder, ['waves.components'])
+    return list(parameter_value_to_python(value))
+
+
+def test_an_empty_list_on_the_command_line_makes_the_file_s_sea_calm(node):
+    process, probe, recorder = node
+    assert waves_value(probe, recorder) == []
+
+
+def test_the_sea_is_switched_on_and_off_at_run_time_with_the_cli_s_types(node):
+    process, probe, recorder = node
+    # '[1, 6, 0, 0]' is an integer array for ros2cli, '[]' a bool array: both mean it.
+    (result,) = cli_set(probe, recorder, {'waves.components': '[1, 6, 0, 0]'})
+    assert result.successful, result.reason
+    assert waves_value(probe, recorder) == [1.0, 6.0, 0.0, 0.0]
+    (result,) = cli_set(probe, recorder, {'waves.components': '[]'})
+    assert result.successful, result.reason
+    assert waves_value(probe, recorder) == []
+    for text, words in (('[true]', 'expected a list of numbers'),
+                        ('calm', 'expected a list of numbers'),
+                        ('[1.0, 6.0, 0.0]', 'must hold rows of 4')):
+        (result,) = cli_set(probe, recorder, {'waves.components': text})
+        assert not result.successful and result.reason.startswith('waves.components: '), text
+        assert words in result.reason, (text, result.reason)
+    assert waves_value(probe, recorder) == []
+    assert process.running()
+
+
+def test_a_dump_loads_back_quietly_except_rclpy_s_own_read_only_parameters(node):
+    """What ``ros2 param dump`` writes, set again as ``ros2 param load`` does."""
+    from rcl_interfaces.srv import ListParameters
+    from rclpy.parameter import parameter_value_to_python
+
+    process, probe, recorder = node
+    names = call(probe, ListParameters, '/buoy_mooring/list_parameters',
+                 ListParameters.Request(), recorder=recorder).result.names
+    values = get_values(probe, recorder, list(names))
+    dump = {name: yaml.safe_dump(parameter_value_to_python(value))
+            for name, value in zip(names, values)}
+    results = cli_set(probe, recorder, dump)
+    refused = {name: result.reason for name, result in zip(names, results)
+               if not result.successful}
+    # rclpy declares its own as read-only (QoS overrides, the type description service):
+    # the node cannot accept those; every parameter of the model loads.
+    assert all(name.startswith(('qos_overrides.', 'start_type_description_service'))
+               for name in refused), refused
+    assert len(refused) < len(names) and 'line.a1.length' in dump
+    assert process.running()

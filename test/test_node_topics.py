@@ -35,6 +35,7 @@ STATE_TOPICS = {
     '/lines/a1/tensions': 'std_msgs/msg/Float64MultiArray',
     '/lines/a1/fairlead_force': 'geometry_msgs/msg/WrenchStamped',
     '/markers': 'visualization_msgs/msg/MarkerArray',
+    '/markers/fixed': 'visualization_msgs/msg/MarkerArray',
     '/diagnostics': 'diagnostic_msgs/msg/DiagnosticArray',
     '/clock': 'rosgraph_msgs/msg/Clock',
 }
@@ -60,7 +61,7 @@ def message_types():
             '/buoy/mooring_wrench': WrenchStamped, '/lines/a1/nodes': PoseArray,
             '/lines/a1/tensions': Float64MultiArray,
             '/lines/a1/fairlead_force': WrenchStamped, '/markers': MarkerArray,
-            '/diagnostics': DiagnosticArray, '/clock': Clock}
+            '/markers/fixed': MarkerArray, '/diagnostics': DiagnosticArray, '/clock': Clock}
 
 
 @pytest.fixture(scope='module')
@@ -116,9 +117,12 @@ def test_state_qos_is_reliable_volatile_and_inputs_accept_best_effort(run):
         (info,) = probe.get_publishers_info_by_topic(topic)
         assert info.qos_profile.reliability == ReliabilityPolicy.RELIABLE, topic
         assert info.qos_profile.durability == DurabilityPolicy.VOLATILE, topic
-    durability = sorted(info.qos_profile.durability
-                        for info in probe.get_publishers_info_by_topic('/markers'))
-    assert durability == sorted([DurabilityPolicy.VOLATILE, DurabilityPolicy.TRANSIENT_LOCAL])
+    # One publisher and one durability per marker topic, so echo and bag record match it.
+    for topic, durability in (('/markers', DurabilityPolicy.VOLATILE),
+                              ('/markers/fixed', DurabilityPolicy.TRANSIENT_LOCAL)):
+        (info,) = probe.get_publishers_info_by_topic(topic)
+        assert info.qos_profile.durability == durability, topic
+        assert info.qos_profile.reliability == ReliabilityPolicy.RELIABLE, topic
     for topic in INPUT_TOPICS:
         (info,) = probe.get_subscriptions_info_by_topic(topic)
         expected = (ReliabilityPolicy.RELIABLE if topic in QOS_OVERRIDE
@@ -230,13 +234,17 @@ def test_fixed_markers_are_latched_for_late_subscribers(run):
 
     process, probe, recorder = run
     latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-    late = Recorder(probe, {'/markers': MarkerArray}, qos=latched)
+    late = Recorder(probe, {'/markers/fixed': MarkerArray}, qos=latched)
     try:
-        late.wait(lambda: late.messages['/markers'], 10.0, process, 'latched markers')
+        late.wait(lambda: late.messages['/markers/fixed'], 10.0, process, 'latched markers')
     finally:
         late.close()
-    namespaces = {marker.ns for marker in late.messages['/markers'][0].markers}
+    namespaces = {marker.ns for marker in late.messages['/markers/fixed'][0].markers}
     assert {'seabed', 'surface', 'anchors'} <= namespaces
+    # The moving markers are not on the latched topic, the fixed ones not on `markers`.
+    assert not namespaces & {'buoy', 'lines/a1'}
+    assert not {marker.ns for message in recorder.messages['/markers']
+                for marker in message.markers} & {'seabed', 'surface', 'anchors'}
 
 
 def test_diagnostics_report_the_run(run):
@@ -271,3 +279,39 @@ def test_start_up_line_says_what_is_simulated(run):
 def test_sigint_stops_the_node_with_exit_status_0(run):
     process, probe, recorder = run
     assert process.stop() == 0, process.output()
+
+
+def test_tf_has_world_to_buoy_at_the_pose_stamps_and_static_end_points(run):
+    """Where tf2_msgs is installed (ROS 2 from apt); the venv has no wheel of it."""
+    pytest.importorskip('tf2_msgs', reason='tf2_msgs is not installed (no wheel; apt has it)')
+    from rclpy.qos import DurabilityPolicy
+    from rclpy.qos import QoSProfile
+    from tf2_msgs.msg import TFMessage
+
+    process, probe, recorder = run
+    dynamic = Recorder(probe, {'/tf': TFMessage})
+    static = Recorder(probe, {'/tf_static': TFMessage},
+                      qos=QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL))
+    try:
+        dynamic.wait(lambda: len(dynamic.messages['/tf']) >= 5, 10.0, process, '/tf')
+        static.wait(lambda: static.messages['/tf_static'], 10.0, process, '/tf_static')
+        recorder.spin(0.5)
+    finally:
+        dynamic.close()
+        static.close()
+    poses = by_stamp(recorder.messages['/buoy/pose'])
+    matched = 0
+    for message in dynamic.messages['/tf']:
+        (transform,) = message.transforms
+        assert (transform.header.frame_id, transform.child_frame_id) == ('world', 'buoy')
+        pose = poses.get(stamp_seconds(transform.header))
+        if pose is not None:
+            matched += 1
+            t = transform.transform.translation
+            assert (t.x, t.y, t.z) == (pose.pose.position.x, pose.pose.position.y,
+                                       pose.pose.position.z)
+    assert matched, 'no /tf stamp is a pose stamp'
+    (transform,) = static.messages['/tf_static'][-1].transforms
+    assert (transform.header.frame_id, transform.child_frame_id) == ('world', 'a1_end_point')
+    t = transform.transform.translation
+    assert (t.x, t.y, t.z) == (0.0, 0.0, 0.0)     # the anchor of §10.1

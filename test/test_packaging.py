@@ -155,7 +155,7 @@ def test_package_xml_matches_installed_distribution():
 
 ROSDEP_KEYS = {'yaml': 'python3-yaml', 'numpy': 'python3-numpy', 'scipy': 'python3-scipy',
                'numba': 'python3-numba', 'matplotlib': 'python3-matplotlib',
-               'pytest': 'python3-pytest'}
+               'pytest': 'python3-pytest', 'rosbags': 'python3-rosbags-pip'}
 """rosdep keys of the Python modules whose key is not the module's name."""
 
 

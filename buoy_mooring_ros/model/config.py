@@ -154,6 +154,11 @@ GLOBAL_PARAMETERS: tuple = (
           minimum=0.0, maximum=1000.0, exclusive_minimum=True),
     _spec('publish_clock', 'bool', False, '',
           'publish /clock with the simulated time (stamps then start at 0)'),
+    _spec('publish_tf', 'bool', True, '',
+          'publish world_frame -> buoy_frame on /tf every tick (where tf2_msgs is installed)'),
+    _spec('publish_tf_static', 'bool', True, '',
+          'publish world_frame -> <line>_end_point, the end points at rest, on /tf_static '
+          '(where tf2_msgs is installed)'),
     _spec('world_frame', 'string', 'world', '', 'frame id of the world frame N'),
     _spec('buoy_frame', 'string', 'buoy', '', 'frame id of the buoy frame B'),
     _spec('orientation_coordinates', 'string', 'quaternion', '',

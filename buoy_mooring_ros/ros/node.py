@@ -56,6 +56,7 @@ import yaml
 
 from buoy_mooring_ros.model import assembly
 from buoy_mooring_ros.model import config
+from buoy_mooring_ros.ros import frames
 from buoy_mooring_ros.ros import parameters
 from buoy_mooring_ros.ros.inputs import checked
 from buoy_mooring_ros.ros.inputs import InputChecks
@@ -79,6 +80,14 @@ FIXED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
                        reliability=ReliabilityPolicy.RELIABLE,
                        durability=DurabilityPolicy.TRANSIENT_LOCAL)
 """Markers of fixed things (seabed, surface, anchors): latched for late subscribers."""
+
+FIXED_MARKERS_TOPIC = 'markers/fixed'
+"""The fixed markers' topic, of its own so that each marker topic has one durability."""
+
+TF_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
+                    reliability=ReliabilityPolicy.RELIABLE,
+                    durability=DurabilityPolicy.VOLATILE)
+"""``/tf``: tf2_ros' TransformBroadcaster's QoS (``/tf_static`` has FIXED_QOS, as its own)."""
 
 INPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
                        reliability=ReliabilityPolicy.BEST_EFFORT,
@@ -135,10 +144,10 @@ class MooringNode(Node):
 
     # ---------------------------------------------------------------- set-up
     def _create_publishers(self, system: config.SystemConfig) -> Publishers:
-        def publisher(kind, topic, qos=STATE_QOS, entity=None):
+        def publisher(kind, topic, qos=STATE_QOS):
             return self.create_publisher(
-                kind, topic, qos, qos_overriding_options=(
-                    QoSOverridingOptions.with_default_policies(entity_id=entity)))
+                kind, topic, qos,
+                qos_overriding_options=QoSOverridingOptions.with_default_policies())
 
         return Publishers(
             pose=publisher(PoseStamped, 'buoy/pose'),
@@ -149,9 +158,27 @@ class MooringNode(Node):
                     publisher(WrenchStamped, f'lines/{line.name}/fairlead_force'))
                    for line in system.lines],
             markers=publisher(MarkerArray, 'markers'),
-            fixed_markers=publisher(MarkerArray, 'markers', FIXED_QOS, 'fixed'),
+            fixed_markers=publisher(MarkerArray, FIXED_MARKERS_TOPIC, FIXED_QOS),
             diagnostics=publisher(DiagnosticArray, '/diagnostics'),
-            clock=publisher(Clock, '/clock') if system.runtime.publish_clock else None)
+            clock=publisher(Clock, '/clock') if system.runtime.publish_clock else None,
+            **self._create_tf_publishers())
+
+    def _create_tf_publishers(self) -> dict:
+        """``/tf`` and ``/tf_static`` as tf2_ros' broadcasters make them, where possible."""
+        wanted = [name for name in ('publish_tf', 'publish_tf_static')
+                  if parameters.flat_value(self._flat, name)]
+        kind = frames.message_type() if wanted else None
+        if kind is None:
+            if wanted:
+                self.get_logger().warning(
+                    f'{" and ".join(wanted)}: tf2_msgs is not installed (ROS 2 from apt has '
+                    f'it, the venv has no wheel of it): /tf and /tf_static are not published')
+            return {}
+        return {'tf_type': kind,
+                'tf': (self.create_publisher(kind, '/tf', TF_QOS)
+                       if 'publish_tf' in wanted else None),
+                'tf_static': (self.create_publisher(kind, '/tf_static', FIXED_QOS)
+                              if 'publish_tf_static' in wanted else None)}
 
     def _create_inputs(self, system: config.SystemConfig) -> None:
         """Subscriptions (checked, then latched in the loop's inbox) and services."""
@@ -190,9 +217,13 @@ class MooringNode(Node):
 
     # ------------------------------------------------------------ parameters
     def _check_parameters(self, changed) -> SetParametersResult:
-        with self._parameters_lock:
-            flat = parameters.updated(self._flat, changed)
+        refusal = parameters.read_only_change(
+            changed, lambda name: self.get_parameter(name).value)
+        if refusal:
+            return SetParametersResult(successful=False, reason=refusal)
         try:
+            with self._parameters_lock:
+                flat = parameters.updated(self._flat, changed)
             config.from_params(flat)
         except config.ConfigError as error:
             return SetParametersResult(successful=False, reason=str(error))

@@ -8,10 +8,20 @@ declares each parameter of the schema, with a descriptor made from its
 :class:`~buoy_mooring_ros.model.config.ParameterSpec` (unit, meaning, range, choices),
 holding the given value or the default.  Parameters marked ``runtime`` in the schema may be
 set while the node runs; all others are read-only.
+
+Two conventions make the ROS tools work with these types (docs/interface.md, "Parameters"):
+
+* Read-only parameters are refused by the node itself (:func:`read_only_change`), not by
+  rclpy's descriptor flag, and setting one to its present value is accepted and changes
+  nothing: ``ros2 param load`` of what ``ros2 param dump`` wrote then succeeds quietly.
+* A ``double[]`` parameter (``waves.components``) is dynamically typed so that an empty
+  list, which ROS cannot type (``-p waves.components:=[]`` comes as not set,
+  ``ros2 param set ... '[]'`` as a bool array), and a list of integers mean what they
+  say (:func:`double_array`); ``[]`` is calm water.
 """
 
 import math
-from typing import Any, Dict, Iterable, List, Mapping, Sequence, Tuple
+from typing import Any, Callable, Dict, Iterable, List, Mapping, Sequence, Tuple
 
 from rcl_interfaces.msg import FloatingPointRange
 from rcl_interfaces.msg import IntegerRange
@@ -62,10 +72,13 @@ def _range_text(spec: config.ParameterSpec) -> str:
 def descriptor(name: str, spec: config.ParameterSpec) -> ParameterDescriptor:
     """Return the ParameterDescriptor of parameter ``name`` described by ``spec``."""
     unit = f' [{spec.unit}]' if spec.unit else ''
+    constraints = _range_text(spec)
+    if not spec.runtime:
+        constraints = '; '.join(filter(None, [READ_ONLY_TEXT, constraints]))
     result = ParameterDescriptor(
         name=name, description=f'{spec.description}{unit}',
-        additional_constraints=_range_text(spec), read_only=not spec.runtime)
-    if spec.kind == 'segment':
+        additional_constraints=constraints)
+    if spec.kind in ('segment', 'double[]'):
         result.dynamic_typing = True
     else:
         result.type = ROS_TYPES[spec.kind]
@@ -79,6 +92,64 @@ def descriptor(name: str, spec: config.ParameterSpec) -> ParameterDescriptor:
             from_value=-INT64_MAX if spec.minimum is None else int(spec.minimum),
             to_value=INT64_MAX if spec.maximum is None else int(spec.maximum), step=1)]
     return result
+
+
+READ_ONLY_TEXT = 'read-only: set at start-up'
+"""Start of the constraints of the parameters that cannot be set while the node runs."""
+
+ARRAY_TYPES = (Parameter.Type.BYTE_ARRAY, Parameter.Type.BOOL_ARRAY,
+               Parameter.Type.INTEGER_ARRAY, Parameter.Type.DOUBLE_ARRAY,
+               Parameter.Type.STRING_ARRAY)
+
+
+def spec_of(name: str) -> Any:
+    """Return the ParameterSpec of the flat parameter ``name``, or None if it has none."""
+    for spec in config.GLOBAL_PARAMETERS:
+        if spec.name == name:
+            return spec
+    parts = name.split('.', 2)
+    if len(parts) == 3 and parts[0] == 'line':
+        for spec in config.LINE_PARAMETERS:
+            if spec.name == parts[2]:
+                return spec
+    return None
+
+
+def double_array(name: str, parameter: Parameter) -> Any:
+    """
+    Return the value of a ``double[]`` parameter as a list of floats.
+
+    Not set (an empty list given to rcl) and an empty array of any type are ``[]``; an
+    integer array is converted.  Raises ConfigError naming ``name`` for any other type.
+    """
+    kind = parameter.type_
+    if kind == Parameter.Type.NOT_SET or (kind in ARRAY_TYPES and len(parameter.value) == 0):
+        return []
+    if kind in (Parameter.Type.INTEGER_ARRAY, Parameter.Type.DOUBLE_ARRAY):
+        return [float(v) for v in parameter.value]
+    raise config.ConfigError(name, f'expected a list of numbers (got a {kind.name.lower()})')
+
+
+def read_only_change(parameters: Iterable[Parameter], present: Callable[[str], Any]) -> str:
+    """
+    Return the refusal of a change of a read-only parameter among ``parameters``, or ''.
+
+    ``present(name)`` is a parameter's present value; setting a read-only one to it is
+    no change (a dumped file loaded back), so it is not refused.
+    """
+    for parameter in parameters:
+        spec = spec_of(parameter.name)
+        if spec is None or spec.runtime:
+            continue
+        if python_value(parameter.value) != python_value(present(parameter.name)):
+            return (f'{parameter.name}: read-only, set at start-up (restart the node with '
+                    f'the new value)')
+    return ''
+
+
+def flat_value(flat: Mapping[str, Any], name: str) -> Any:
+    """Return parameter ``name`` from ``flat``, or its schema default."""
+    return flat[name] if name in flat else spec_of(name).default
 
 
 def python_value(value: Any) -> Any:
@@ -114,14 +185,19 @@ def given(overrides: Mapping[str, Parameter]) -> Dict[str, Any]:
 
     ``overrides`` is rclpy's ``Node._parameter_overrides`` (parameter file and ``-p``).
     Values that are not set (an empty YAML list is read as "not set" by rcl) are left
-    out, so that the schema default applies; parameters of rclpy itself
+    out, so that the schema default applies, except for ``double[]`` parameters, where
+    they are the empty list (:func:`double_array`); parameters of rclpy itself
     (``use_sim_time``, ``qos_overrides.*``) are not the model's and are left out too.
     """
     flat = {}
     for name, parameter in overrides.items():
-        if name.startswith(config.IGNORED_PREFIXES) or parameter.type_ == Parameter.Type.NOT_SET:
+        if name.startswith(config.IGNORED_PREFIXES):
             continue
-        flat[name] = python_value(parameter.value)
+        spec = spec_of(name)
+        if spec is not None and spec.kind == 'double[]':
+            flat[name] = double_array(name, parameter)   # [] (calm water) is a value here
+        elif parameter.type_ != Parameter.Type.NOT_SET:
+            flat[name] = python_value(parameter.value)
     return flat
 
 
@@ -155,20 +231,34 @@ def declare(node, flat: Mapping[str, Any], lines: Iterable[str]) -> None:
         value = ros_value(spec, flat.get(name, spec.default))
         description = descriptor(name, spec)
         if isinstance(value, list) and not value and spec.kind != 'segment':
-            # An empty list has no element type: declare the type, then set the value.
-            node.declare_parameter(name, Parameter.Type.DOUBLE_ARRAY, description,
-                                   ignore_override=True)
+            # An empty list has no element type (rclpy would make it a byte array):
+            # declare without a value, then set it typed.
+            if description.dynamic_typing:
+                node.declare_parameter(name, None, description, ignore_override=True)
+            else:
+                node.declare_parameter(name, Parameter.Type.DOUBLE_ARRAY, description,
+                                       ignore_override=True)
             node.set_parameters([Parameter(name, Parameter.Type.DOUBLE_ARRAY, [])])
         else:
             node.declare_parameter(name, value, description, ignore_override=True)
 
 
 def updated(flat: Mapping[str, Any], parameters: Iterable[Parameter]) -> Dict[str, Any]:
-    """Return a copy of ``flat`` with the values of ``parameters`` (model ones only)."""
+    """
+    Return a copy of ``flat`` with the values of ``parameters`` (model ones only).
+
+    Raises ConfigError for a ``double[]`` value that is no list of numbers.
+    """
     result = dict(flat)
     for parameter in parameters:
-        if not parameter.name.startswith(config.IGNORED_PREFIXES):
-            result[parameter.name] = python_value(parameter.value)
+        name = parameter.name
+        if name.startswith(config.IGNORED_PREFIXES):
+            continue
+        spec = spec_of(name)
+        if spec is not None and spec.kind == 'double[]':
+            result[name] = double_array(name, parameter)
+        else:
+            result[name] = python_value(parameter.value)
     return result
 
 

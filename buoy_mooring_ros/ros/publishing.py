@@ -6,8 +6,9 @@ docs/interface.md, "Published topics".  :class:`StatePublisher` turns a
 serialized_* functions of :mod:`buoy_mooring_ros.ros.messages`), all with one header;
 keeps the markers' bookkeeping (the tension colour scale, fixed markers published again
 with ``DELETEALL`` when an end point starts to move or on a reset); stamps (the simulated
-time on ``/clock``, else the wall time at the start plus the simulated time); and sends
-the diagnostic status that :class:`~buoy_mooring_ros.ros.reporting.Reporter` makes.
+time on ``/clock``, else the wall time at the start plus the simulated time); the TF
+frames where tf2_msgs is installed (:mod:`buoy_mooring_ros.ros.frames`); and sends the
+diagnostic status that :class:`~buoy_mooring_ros.ros.reporting.Reporter` makes.
 
 It only calls ``publish(message)`` on the objects of :class:`Publishers` (rclpy
 publishers in the node, recording fakes in the unit tests), from the simulation thread
@@ -23,6 +24,7 @@ from std_msgs.msg import Header
 
 from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import outputs
+from buoy_mooring_ros.ros import frames
 from buoy_mooring_ros.ros import messages
 
 
@@ -42,6 +44,12 @@ class Publishers:
     diagnostics: Any
     clock: Optional[Any] = None
     """``/clock``, with ``publish_clock`` only."""
+    tf: Optional[Any] = None
+    """``/tf`` (world -> buoy), with ``publish_tf`` where tf2_msgs is installed."""
+    tf_static: Optional[Any] = None
+    """``/tf_static`` (the end points at rest), with ``publish_tf_static`` likewise."""
+    tf_type: Optional[Any] = None
+    """tf2_msgs/msg/TFMessage, when ``tf`` or ``tf_static`` is given."""
 
 
 class StatePublisher:
@@ -109,11 +117,16 @@ class StatePublisher:
             snap, header, self.buoy_radius, self.tension_reference, moved))
         if publishers.clock is not None:
             publishers.clock.publish(Clock(clock=header.stamp))
+        if publishers.tf is not None:
+            publishers.tf.publish(frames.buoy(publishers.tf_type, header, self.buoy_frame,
+                                              snap.position, snap.orientation))
 
     def fixed_markers(self, system: config.SystemConfig, moved: Iterable[str], t: float,
                       delete_first: bool) -> None:
         """
         Publish the seabed, the surface and the anchors of the lines not in ``moved``.
+
+        Their frames ``<line>_end_point`` go on ``/tf_static`` when it is published.
 
         ``delete_first`` starts with ``DELETEALL`` (an end point started to move, a reset).
         """
@@ -124,6 +137,9 @@ class StatePublisher:
         extent = max(5.0, messages.SEABED_SIZE * max(reach))
         self.publishers.fixed_markers.publish(messages.fixed_markers(
             self.header(t), anchors, system.water.depth, extent, delete_first))
+        if self.publishers.tf_static is not None:   # the whole set again, as tf2 wants
+            self.publishers.tf_static.publish(frames.end_points(
+                self.publishers.tf_type, self.header(t), anchors))
 
     def clear_markers(self, system: config.SystemConfig, t: float) -> None:
         """Clear every marker (a reset): ``DELETEALL`` on both, then the fixed ones again."""

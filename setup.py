@@ -37,7 +37,7 @@ setup(
     data_files=data_files,
     python_requires='>=3.11',
     install_requires=['numpy', 'scipy', 'numba', 'PyYAML'],
-    extras_require={'plot': ['matplotlib'], 'test': ['pytest']},
+    extras_require={'plot': ['matplotlib'], 'bag': ['rosbags>=0.11,<0.12'], 'test': ['pytest']},
     zip_safe=False,
     maintainer='buoy_mooring_ros maintainers',
     maintainer_email='maintainers@users.noreply.buoymooringros.example',

@@ -1,0 +1,151 @@
+"""
+rosbag2 of an offline run (buoy_mooring_ros.offline.bag), read back with ``rosbags``.
+
+One short run of §10.3 (a sphere on one line in waves, four masses) writes the CSV of
+the offline command and a bag from the same snapshots; the bag is read back with the
+``rosbags`` reader and must hold the CSV's numbers, on the node's topics, types, QoS
+and stamps.
+"""
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+rosbags = pytest.importorskip('rosbags', reason='the bag writer needs rosbags (requirements)')
+
+from buoy_mooring_ros.model import assembly  # noqa: E402
+from buoy_mooring_ros.model import config  # noqa: E402
+from buoy_mooring_ros.model import integrate  # noqa: E402
+from buoy_mooring_ros.model import outputs  # noqa: E402
+from buoy_mooring_ros.offline import series  # noqa: E402
+from buoy_mooring_ros.offline.bag import BagError  # noqa: E402
+from buoy_mooring_ros.offline.bag import BagWriter  # noqa: E402
+
+CONFIG = Path(__file__).resolve().parents[1] / 'config'
+CASE = 'paper_10_3_sphere_in_waves.yaml'
+MASSES = 4
+TIMES = np.arange(0.0, 1.0 + 1e-9, 0.1)   # s: eleven outputs
+
+
+def run(directory: Path, storage: str):
+    """Run the case, writing ``run.csv`` and the bag ``bag``; return (csv, bag) paths."""
+    system = config.load_system(CONFIG / CASE, overrides={'line.a1.masses': MASSES})
+    model = assembly.MooringModel(system)
+    stepper = integrate.Stepper(model, model.initial_state())
+    csv_path, bag_path = directory / 'run.csv', directory / 'bag'
+    table = series.CsvWriter(csv_path)
+    with BagWriter(bag_path, [line.name for line in system.lines], 'world', 'buoy',
+                   storage) as bag:
+        for t in TIMES:
+            snap = outputs.snapshot(model, float(t), stepper.advance_to(float(t)))
+            table.write(snap.to_dict())
+            bag.write(snap)
+    table.close()
+    return csv_path, bag_path
+
+
+def read_bag(path: Path):
+    """Return ({topic: [(receive time ns, message)]}, {topic: connection}) of a bag."""
+    from rosbags.highlevel import AnyReader
+    from rosbags.typesys import get_typestore
+    from rosbags.typesys import Stores
+
+    store = get_typestore(Stores.ROS2_JAZZY)
+    with AnyReader([path], default_typestore=store) as reader:
+        messages = {connection.topic: [] for connection in reader.connections}
+        for connection, received, raw in reader.messages():
+            messages[connection.topic].append(
+                (received, reader.deserialize(raw, connection.msgtype)))
+        connections = {connection.topic: connection for connection in reader.connections}
+    return messages, connections
+
+
+@pytest.fixture(scope='module', params=['mcap', 'sqlite3'])
+def written(request, tmp_path_factory):
+    csv_path, bag_path = run(tmp_path_factory.mktemp(request.param), request.param)
+    names, table = series.read_csv(csv_path)
+    return request.param, bag_path, {name: table[:, k] for k, name in enumerate(names)}
+
+
+def test_the_bag_is_a_rosbag2_directory_of_the_storage_asked_for(written):
+    import yaml
+
+    storage, path, columns = written
+    metadata = yaml.safe_load((path / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    assert metadata['storage_identifier'] == storage
+    suffix = {'mcap': '.mcap', 'sqlite3': '.db3'}[storage]
+    assert [Path(name).suffix for name in metadata['relative_file_paths']] == [suffix]
+    assert metadata['message_count'] == len(TIMES) * 7   # 3 buoy + 3 line topics + /clock
+
+
+def test_topics_types_and_qos_are_the_node_s(written):
+    from rosbags.interfaces import QosDurability
+    from rosbags.interfaces import QosHistory
+    from rosbags.interfaces import QosReliability
+
+    storage, path, columns = written
+    messages, connections = read_bag(path)
+    assert {topic: c.msgtype for topic, c in connections.items()} == {
+        '/buoy/pose': 'geometry_msgs/msg/PoseStamped',
+        '/buoy/odom': 'nav_msgs/msg/Odometry',
+        '/buoy/mooring_wrench': 'geometry_msgs/msg/WrenchStamped',
+        '/lines/a1/nodes': 'geometry_msgs/msg/PoseArray',
+        '/lines/a1/tensions': 'std_msgs/msg/Float64MultiArray',
+        '/lines/a1/fairlead_force': 'geometry_msgs/msg/WrenchStamped',
+        '/clock': 'rosgraph_msgs/msg/Clock'}
+    for topic, connection in connections.items():
+        (qos,) = connection.ext.offered_qos_profiles
+        assert (qos.history, qos.depth, qos.reliability, qos.durability) == (
+            QosHistory.KEEP_LAST, 10, QosReliability.RELIABLE, QosDurability.VOLATILE), topic
+
+
+def test_stamps_are_the_simulated_times_on_every_topic(written):
+    storage, path, columns = written
+    messages, connections = read_bag(path)
+    expected = [round(t * 1e9) for t in columns['t']]
+    for topic, received in messages.items():
+        assert [ns for ns, _ in received] == expected, topic
+        for ns, message in received:
+            stamp = message.clock if topic == '/clock' else getattr(message, 'header', None)
+            if stamp is None:
+                continue   # tensions: a Float64MultiArray has no header, like the node's
+            stamp = getattr(stamp, 'stamp', stamp)
+            assert stamp.sec * 1_000_000_000 + stamp.nanosec == ns, topic
+        if topic != '/clock' and hasattr(received[0][1], 'header'):
+            assert {m.header.frame_id for _, m in received} == {'world'}, topic
+
+
+def test_the_bag_holds_the_numbers_of_the_csv(written):
+    storage, path, columns = written
+    messages, connections = read_bag(path)
+    # Exact: the CSV keeps full precision (repr) and CDR the same float64 values.
+    poses = [m.pose for _, m in messages['/buoy/pose']]
+    for k, axis in enumerate('xyz'):
+        np.testing.assert_array_equal([getattr(p.position, axis) for p in poses],
+                                      columns[f'buoy.position.{k}'])
+    for k, axis in enumerate('xyzw'):
+        np.testing.assert_array_equal([getattr(p.orientation, axis) for p in poses],
+                                      columns[f'buoy.orientation.{k}'])
+    for j in range(MASSES + 2):
+        for k, axis in enumerate('xyz'):
+            np.testing.assert_array_equal(
+                [getattr(m.poses[j].position, axis) for _, m in messages['/lines/a1/nodes']],
+                columns[f'lines.a1.nodes.{j}.{k}'])
+    for k in range(MASSES + 1):
+        np.testing.assert_array_equal([m.data[k] for _, m in messages['/lines/a1/tensions']],
+                                      columns[f'lines.a1.tensions.{k}'])
+    assert {m.child_frame_id for _, m in messages['/buoy/odom']} == {'buoy'}
+    # The odometry's twist is in buoy-frame components, the CSV's velocity in world ones:
+    # a rotation keeps the speed (to rounding, 1e-12 relative).
+    body = np.array([[m.twist.twist.linear.x, m.twist.twist.linear.y, m.twist.twist.linear.z]
+                     for _, m in messages['/buoy/odom']])
+    world = np.column_stack([columns[f'buoy.velocity.{k}'] for k in range(3)])
+    np.testing.assert_allclose(np.linalg.norm(body, axis=1), np.linalg.norm(world, axis=1),
+                               rtol=1e-12, atol=1e-15)
+
+
+def test_an_existing_directory_is_not_overwritten(tmp_path):
+    with pytest.raises(BagError, match='exists already'):
+        BagWriter(tmp_path, ['a1'], 'world', 'buoy')
+    with pytest.raises(BagError, match='unknown bag storage'):
+        BagWriter(tmp_path / 'new', ['a1'], 'world', 'buoy', 'rosbag1')

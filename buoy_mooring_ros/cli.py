@@ -7,7 +7,7 @@ configuration layer (:mod:`buoy_mooring_ros.model.config`) and imports no ROS pa
     buoy-mooring-sim equilibrium PARAMS.yaml [--set key=value ...]
     buoy-mooring-sim run PARAMS.yaml --duration S [--output-step S] [--csv FILE]
         [--json FILE] [--plot FILE.png] [--figure KIND] [--profile-times T ...]
-        [--set key=value ...] [--quiet]
+        [--bag NAME [--bag-storage mcap|sqlite3]] [--set key=value ...] [--quiet]
     buoy-mooring-sim compare RUN.csv REFERENCE.csv [--columns PATTERN ...] [--json]
         [--tolerance X]
 
@@ -44,6 +44,7 @@ from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import integrate
 from buoy_mooring_ros.model import outputs
+from buoy_mooring_ros.offline import bag as bags
 from buoy_mooring_ros.offline import compare as comparison
 from buoy_mooring_ros.offline import series
 from buoy_mooring_ros.offline.progress import Progress
@@ -150,6 +151,14 @@ def _check_run_options(args) -> None:
             raise config.ConfigError(f'--{option}', f'directory of {path} does not exist')
     if args.plot is not None and importlib.util.find_spec('matplotlib') is None:
         raise config.ConfigError('--plot', 'needs matplotlib (pip install matplotlib)')
+    if args.bag is not None:
+        if Path(args.bag).exists():
+            raise config.ConfigError('--bag', f'{args.bag} exists already (a bag is written '
+                                              f'to a new directory)')
+        if not Path(args.bag).resolve().parent.is_dir():
+            raise config.ConfigError('--bag', f'directory of {args.bag} does not exist')
+        if importlib.util.find_spec('rosbags') is None:
+            raise config.ConfigError('--bag', 'needs rosbags (pip install rosbags)')
     if args.profile_times and args.plot is None:
         raise config.ConfigError('--profile-times', 'only with --plot')
     for t in args.profile_times or ():
@@ -228,6 +237,10 @@ def cmd_run(args) -> int:
     with np.errstate(all='ignore'):   # a failure is an exception, not a warning line
         stepper = integrate.Stepper(model, _initial_state(model))
     writer = series.CsvWriter(args.csv) if args.csv else None
+    runtime = model.config.runtime
+    bag = bags.BagWriter(args.bag, [line.name for line in model.config.lines],
+                         runtime.world_frame, runtime.buoy_frame,
+                         args.bag_storage) if args.bag else None
     progress = Progress(args.duration, enabled=not args.quiet)
     interrupt = HeldInterrupt()
     try:
@@ -239,6 +252,8 @@ def cmd_run(args) -> int:
                     snapshots.append(snapshot)
                     if writer is not None:
                         writer.write(snapshot.to_dict())
+                    if bag is not None:
+                        bag.write(snapshot)
                     progress.update(t)
     except KeyboardInterrupt:
         status, message = EXIT_INTERRUPTED, 'interrupted'
@@ -248,6 +263,8 @@ def cmd_run(args) -> int:
         progress.close()
     if writer is not None:
         writer.close()
+    if bag is not None:
+        bag.close()
     if status:
         reached = f'; kept {len(snapshots)} outputs up to t = {snapshots[-1].t:g} s' \
             if snapshots else ''
@@ -338,6 +355,11 @@ def build_parser() -> argparse.ArgumentParser:
                      default='auto', help='figure of --plot (default: auto, from the data)')
     run.add_argument('--profile-times', type=float, nargs='+', metavar='T',
                      help='times (s) of the line profiles (default: the last output)')
+    run.add_argument('--bag', metavar='NAME',
+                     help='write the rosbag2 directory NAME, as `ros2 bag record -o NAME` '
+                          "would, with the node's state topics (needs rosbags)")
+    run.add_argument('--bag-storage', choices=bags.STORAGES, default='mcap',
+                     help='storage of --bag (default: mcap)')
     run.add_argument('--set', **overrides)
     run.add_argument('--quiet', action='store_true', help='no progress bar on stderr')
     run.set_defaults(handler=cmd_run)

@@ -1,46 +1,44 @@
 """
-rosbag2 of an offline run (buoy_mooring_ros.offline.bag), read back with ``rosbags``.
+rosbag2 of an offline run (``buoy-mooring-sim run --bag``), read back with ``rosbags``.
 
-One short run of §10.3 (a sphere on one line in waves, four masses) writes the CSV of
-the offline command and a bag from the same snapshots; the bag is read back with the
-``rosbags`` reader and must hold the CSV's numbers, on the node's topics, types, QoS
-and stamps.
+One short run of §10.3 (a sphere on one line in waves, four masses) per storage writes
+the CSV and the bag of the same run; the bag is read back with the ``rosbags`` reader
+and must hold the CSV's numbers, on the node's topics, types, QoS and stamps.
 """
 from pathlib import Path
+import subprocess
 
 import numpy as np
 import pytest
 
 rosbags = pytest.importorskip('rosbags', reason='the bag writer needs rosbags (requirements)')
 
-from buoy_mooring_ros.model import assembly  # noqa: E402
-from buoy_mooring_ros.model import config  # noqa: E402
-from buoy_mooring_ros.model import integrate  # noqa: E402
-from buoy_mooring_ros.model import outputs  # noqa: E402
 from buoy_mooring_ros.offline import series  # noqa: E402
 from buoy_mooring_ros.offline.bag import BagError  # noqa: E402
 from buoy_mooring_ros.offline.bag import BagWriter  # noqa: E402
+from buoy_mooring_ros.testing import installed_executable  # noqa: E402
 
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
 CASE = 'paper_10_3_sphere_in_waves.yaml'
 MASSES = 4
-TIMES = np.arange(0.0, 1.0 + 1e-9, 0.1)   # s: eleven outputs
+TIMES = np.arange(0.0, 1.0 + 1e-9, 0.1)   # s: eleven outputs, --duration 1 --output-step 0.1
+RUN_TIMEOUT = 300.0   # s: imports and numba's cache; a first compile is done up front
+
+
+def offline(*args):
+    """Run ``buoy-mooring-sim`` (installed); return the CompletedProcess."""
+    return subprocess.run([str(installed_executable('buoy-mooring-sim')), *args],
+                          capture_output=True, text=True, timeout=RUN_TIMEOUT,
+                          stdin=subprocess.DEVNULL)
 
 
 def run(directory: Path, storage: str):
     """Run the case, writing ``run.csv`` and the bag ``bag``; return (csv, bag) paths."""
-    system = config.load_system(CONFIG / CASE, overrides={'line.a1.masses': MASSES})
-    model = assembly.MooringModel(system)
-    stepper = integrate.Stepper(model, model.initial_state())
     csv_path, bag_path = directory / 'run.csv', directory / 'bag'
-    table = series.CsvWriter(csv_path)
-    with BagWriter(bag_path, [line.name for line in system.lines], 'world', 'buoy',
-                   storage) as bag:
-        for t in TIMES:
-            snap = outputs.snapshot(model, float(t), stepper.advance_to(float(t)))
-            table.write(snap.to_dict())
-            bag.write(snap)
-    table.close()
+    result = offline('run', str(CONFIG / CASE), '--duration', '1', '--output-step', '0.1',
+                     '--set', f'line.a1.masses={MASSES}', '--quiet', '--csv', str(csv_path),
+                     '--bag', str(bag_path), '--bag-storage', storage)
+    assert result.returncode == 0, result.stderr
     return csv_path, bag_path
 
 
@@ -144,7 +142,15 @@ def test_the_bag_holds_the_numbers_of_the_csv(written):
                                rtol=1e-12, atol=1e-15)
 
 
-def test_an_existing_directory_is_not_overwritten(tmp_path):
+def test_an_existing_bag_directory_is_refused_with_one_line(tmp_path):
+    result = offline('run', str(CONFIG / CASE), '--duration', '0.1', '--quiet',
+                     '--bag', str(tmp_path))
+    assert result.returncode == 2
+    assert result.stderr.strip().splitlines() == [
+        f'--bag: {tmp_path} exists already (a bag is written to a new directory)']
+
+
+def test_the_writer_refuses_an_existing_directory_and_an_unknown_storage(tmp_path):
     with pytest.raises(BagError, match='exists already'):
         BagWriter(tmp_path, ['a1'], 'world', 'buoy')
     with pytest.raises(BagError, match='unknown bag storage'):

@@ -75,8 +75,11 @@ class BagWriter:
     storage : str
         One of :data:`STORAGES`.
 
+    Notes
+    -----
     Use as a context manager, or call :meth:`close`; a bag that is not closed has no
     ``metadata.yaml``.
+
     """
 
     def __init__(self, path, lines: Sequence[str], world_frame: str, buoy_frame: str,

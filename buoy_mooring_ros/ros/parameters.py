@@ -230,14 +230,10 @@ def declare(node, flat: Mapping[str, Any], lines: Iterable[str]) -> None:
     for name, spec in schema(lines):
         value = ros_value(spec, flat.get(name, spec.default))
         description = descriptor(name, spec)
-        if isinstance(value, list) and not value and spec.kind != 'segment':
+        if spec.kind == 'double[]' and not value:
             # An empty list has no element type (rclpy would make it a byte array):
-            # declare without a value, then set it typed.
-            if description.dynamic_typing:
-                node.declare_parameter(name, None, description, ignore_override=True)
-            else:
-                node.declare_parameter(name, Parameter.Type.DOUBLE_ARRAY, description,
-                                       ignore_override=True)
+            # declare without a value (dynamically typed), then set it typed.
+            node.declare_parameter(name, None, description, ignore_override=True)
             node.set_parameters([Parameter(name, Parameter.Type.DOUBLE_ARRAY, [])])
         else:
             node.declare_parameter(name, value, description, ignore_override=True)

@@ -46,7 +46,7 @@ setup(
     entry_points={
         'console_scripts': [
             'mooring_node = buoy_mooring_ros.ros.node:main',
-            'buoy-mooring-sim = buoy_mooring_ros.cli:main',
+            'buoy-mooring-sim = buoy_mooring_ros.offline.cli:main',
         ],
         # Fixtures for tests that start the node (README.md, "Testing with the node").
         'pytest11': ['buoy_mooring_ros.testing = buoy_mooring_ros.testing'],

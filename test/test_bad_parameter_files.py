@@ -56,7 +56,7 @@ def command() -> list:
     """Return the command line of buoy-mooring-sim: the installed script, else the module."""
     if SCRIPT.exists():
         return [str(SCRIPT)]
-    return [sys.executable, '-m', 'buoy_mooring_ros.cli']
+    return [sys.executable, '-m', 'buoy_mooring_ros.offline.cli']
 
 
 def sample() -> list:

@@ -39,7 +39,7 @@ def command() -> list:
     """Return the command line of buoy-mooring-sim: the installed script, else the module."""
     if SCRIPT.exists():
         return [str(SCRIPT)]
-    return [sys.executable, '-m', 'buoy_mooring_ros.cli']
+    return [sys.executable, '-m', 'buoy_mooring_ros.offline.cli']
 
 
 def sim(*args, cwd=None) -> subprocess.CompletedProcess:
@@ -328,7 +328,7 @@ def test_progress_bar_only_on_a_terminal_and_after_a_second(monkeypatch):
 
 def test_no_ros_and_no_matplotlib_without_plot():
     code = ('import sys\n'
-            'from buoy_mooring_ros import cli\n'
+            'from buoy_mooring_ros.offline import cli\n'
             f'status = cli.main(["equilibrium", "{CONFIG / "paper_10_3_sphere_in_waves.yaml"}"])\n'
             'loaded = [m for m in ("rclpy", "rclpy.node", "matplotlib") if m in sys.modules]\n'
             'sys.exit(f"{status} {loaded}" if status or loaded else 0)\n')
@@ -389,7 +389,7 @@ def test_a_failed_catenary_start_guess_is_one_line(monkeypatch, capsys, command,
     (1), in one line without a traceback.  The failure is injected: the limits of the
     configuration now refuse the currents that caused it.
     """
-    from buoy_mooring_ros import cli
+    from buoy_mooring_ros.offline import cli
     from buoy_mooring_ros.model import equilibrium
 
     def fail(model, *args, **kwargs):
@@ -407,7 +407,7 @@ def test_a_failed_catenary_start_guess_is_one_line(monkeypatch, capsys, command,
 
 
 def test_an_unforeseen_error_is_one_line_with_status_1(monkeypatch, capsys):
-    from buoy_mooring_ros import cli
+    from buoy_mooring_ros.offline import cli
 
     def broken(system):
         raise KeyError('a bug')

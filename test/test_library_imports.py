@@ -6,8 +6,8 @@ The import graph of the package: model -> simulation -> (ros | offline), no arro
 - ``buoy_mooring_ros.simulation``: the run above the model, ROS-free (with
   ``buoy_mooring_ros.warm_up``, which compiles the model by running it);
 - the front ends, side by side and blind to each other: ``buoy_mooring_ros.ros`` (the
-  node) and the offline command (``buoy_mooring_ros.offline`` and ``buoy_mooring_ros.cli``,
-  which imports no ROS);
+  node) and the offline command (``buoy_mooring_ros.offline``, entry point
+  ``buoy_mooring_ros.offline.cli``, which imports no ROS);
 - ``buoy_mooring_ros.testing``: the pytest plugin, above everything, imported by nothing.
 
 The arrows are read from the source (every ``import``, also inside functions); the
@@ -41,7 +41,7 @@ def layer(module: str) -> str:
     if parts == [PACKAGE]:
         return 'package'
     first = parts[1]
-    return {'cli': 'offline', 'warm_up': 'simulation'}.get(first, first)
+    return {'warm_up': 'simulation'}.get(first, first)
 
 
 def package_modules():
@@ -114,7 +114,7 @@ def test_model_modules_import_no_ros_and_no_plotting():
 
 
 def test_the_simulation_and_the_offline_command_import_no_ros():
-    names = ['buoy_mooring_ros.simulation', 'buoy_mooring_ros.cli'] + [
+    names = ['buoy_mooring_ros.simulation'] + [
         name for name in package_modules() if layer(name) == 'offline']
     assert loaded_after_import(set(names) - {'buoy_mooring_ros.offline.plots'}) == '[]'
     assert loaded_after_import({'buoy_mooring_ros.offline.plots'}) in ('[]', "['matplotlib']")

@@ -1,6 +1,7 @@
 """
-Pieces of the offline command ``buoy-mooring-sim`` (:mod:`buoy_mooring_ros.cli`).
+The offline command ``buoy-mooring-sim`` and its pieces.
 
+* :mod:`.cli`: the command line and its entry point ``main``;
 * :mod:`.series`: snapshots as flat columns, the CSV and JSON files of a run;
 * :mod:`.progress`: the progress bar on stderr;
 * :mod:`.compare`: a run beside a reference CSV;

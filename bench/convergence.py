@@ -46,7 +46,7 @@ import numpy as np  # noqa: E402
 import report  # noqa: E402
 import tension_events  # noqa: E402
 
-from buoy_mooring_ros.model import config  # noqa: E402
+from buoy_mooring_ros import parameter_files  # noqa: E402
 from buoy_mooring_ros.model import integrate  # noqa: E402
 from buoy_mooring_ros.model import outputs  # noqa: E402
 from buoy_mooring_ros.model.assembly import MooringModel  # noqa: E402
@@ -58,8 +58,8 @@ MASSES = (10, 25, 50, 100)
 def build(case: str, masses: int) -> MooringModel:
     """Return the model of ``case`` with every line cut into ``masses`` lumped masses."""
     path = moordyn_cases.CASES[case]
-    names = [line.name for line in config.load_system(path).lines]
-    return MooringModel(config.load_system(
+    names = [line.name for line in parameter_files.load_system(path).lines]
+    return MooringModel(parameter_files.load_system(
         path, {f'line.{name}.masses': masses for name in names}))
 
 

@@ -64,7 +64,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from buoy_mooring_ros.model import config  # noqa: E402
+from buoy_mooring_ros import parameter_files  # noqa: E402
 from buoy_mooring_ros.model import equilibrium  # noqa: E402
 from buoy_mooring_ros.model.assembly import MooringModel  # noqa: E402
 
@@ -86,7 +86,7 @@ ROD_SEGMENTS = 1
 
 def load_case(name: str) -> MooringModel:
     """Return our model of case ``name`` (a key of :data:`CASES`)."""
-    return MooringModel(config.load_system(CASES[name]))
+    return MooringModel(parameter_files.load_system(CASES[name]))
 
 
 def start_state(name: str, model: MooringModel) -> np.ndarray:

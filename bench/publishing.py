@@ -7,7 +7,7 @@ file (default config/default.yaml: 3 lines of 10 masses), its simulation thread 
 stopped at once, and its ``state_publisher.state`` (everything the node sends on a tick: buoy
 pose, odometry and mooring wrench, each line's nodes, tensions and fairlead force, the
 moving markers, ``/clock`` when enabled) is called here on a Snapshot of the same file at
-its static equilibrium (``config.load_system``, ``assembly.MooringModel``,
+its static equilibrium (``parameter_files.load_system``, ``assembly.MooringModel``,
 ``equilibrium.solve(model).state``, ``outputs.snapshot``), with the stamp of tick k at
 k / ``publish_rate`` (the file's rate).  Two measurements per tick, in alternating
 blocks of ``--block`` ticks so that a drift of the machine falls on both:
@@ -42,8 +42,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from buoy_mooring_ros import parameter_files  # noqa: E402
 from buoy_mooring_ros.model import assembly  # noqa: E402
-from buoy_mooring_ros.model import config  # noqa: E402
 from buoy_mooring_ros.model import equilibrium  # noqa: E402
 from buoy_mooring_ros.model import outputs  # noqa: E402
 
@@ -53,7 +53,7 @@ DEFAULT_FILE = REPO / 'config' / 'default.yaml'
 
 def equilibrium_snapshot(path: Path) -> outputs.Snapshot:
     """Return the Snapshot at t = 0 s of the parameter file ``path`` at static equilibrium."""
-    system = config.load_system(path)
+    system = parameter_files.load_system(path)
     model = assembly.MooringModel(system)
     state = equilibrium.solve(model).state
     return outputs.snapshot(model, 0.0, state)
@@ -144,7 +144,7 @@ def main(argv=None) -> int:
     print(f'load average {load} ({os.cpu_count()} CPUs)', flush=True)
     snap = equilibrium_snapshot(args.file)
     masses = [line.tensions.size - 1 for line in snap.lines.values()]
-    rate = config.load_system(args.file).runtime.publish_rate
+    rate = parameter_files.load_system(args.file).runtime.publish_rate
 
     import rclpy
     from rclpy.context import Context

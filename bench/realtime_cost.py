@@ -41,7 +41,7 @@ import numpy as np  # noqa: E402
 import report  # noqa: E402
 import tension_events  # noqa: E402
 
-from buoy_mooring_ros.model import config  # noqa: E402
+from buoy_mooring_ros import parameter_files  # noqa: E402
 from buoy_mooring_ros.simulation import Simulation  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -62,7 +62,7 @@ def build(case: str, rtol: float = None) -> Simulation:
     overrides = dict(overrides)
     if rtol is not None:
         overrides.update({'integrator.rtol': rtol, 'integrator.atol': rtol})
-    return Simulation(config.load_system(ROOT / path, overrides))
+    return Simulation(parameter_files.load_system(ROOT / path, overrides))
 
 
 def run(case: str, duration: float, step: float, floor: float, rtol: float = None) -> dict:

@@ -36,6 +36,7 @@ import scipy
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from buoy_mooring_ros import parameter_files  # noqa: E402
 from buoy_mooring_ros.model import config  # noqa: E402
 from buoy_mooring_ros.model import equilibrium  # noqa: E402
 from buoy_mooring_ros.model import integrate  # noqa: E402
@@ -54,7 +55,7 @@ def allowed_methods() -> tuple:
 
 def paper11_params() -> dict:
     """Return the flat parameters of the §11 file."""
-    return config.load_parameter_file(PAPER_11)
+    return parameter_files.load_parameter_file(PAPER_11)
 
 
 def eight_lines_params(lines: int = 8, masses: int = 100) -> dict:

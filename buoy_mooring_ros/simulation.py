@@ -25,6 +25,7 @@ ones, with their accuracy.
 
 import time
 from typing import Dict, Optional, Sequence, Tuple
+import warnings
 
 import numpy as np
 
@@ -56,6 +57,48 @@ class StartupError(config.ConfigError):
     """The initial state cannot be built (the static solve failed)."""
 
 
+STATIC_SOLVE_FAILURES = (RuntimeError, ValueError, ArithmeticError)
+"""What the static solve raises besides EquilibriumError: the catenary start guess
+(RuntimeError "elastic catenary not solved", ValueError for a non-finite span), a sparse
+factorization, an overflow."""
+
+
+def static_state(model: assembly.MooringModel) -> np.ndarray:
+    """
+    Return the static equilibrium state of ``model`` (no waves).
+
+    Raises :class:`~buoy_mooring_ros.model.equilibrium.EquilibriumError` with a one-line
+    message for any failure of the solve, its catenary start guess included; numpy's
+    floating-point warnings are not printed (a failure is reported by the exception).
+    """
+    try:
+        with np.errstate(all='ignore'), warnings.catch_warnings():
+            warnings.simplefilter('ignore', RuntimeWarning)
+            return equilibrium.solve(model).state
+    except equilibrium.EquilibriumError:
+        raise
+    except STATIC_SOLVE_FAILURES as error:
+        text = ' '.join(str(error).split()) or type(error).__name__
+        raise equilibrium.EquilibriumError(f'static solve failed: {text}') from None
+
+
+def start_state(model: assembly.MooringModel) -> np.ndarray:
+    """
+    Return the state that the parameters ask to start from (``initial_state``).
+
+    ``as_given``: the lines straight and unstretched from the given buoy pose;
+    ``equilibrium``: :func:`static_state`.  A static solve that fails is a bad start-up
+    parameter, for the node and the offline command alike: raises :class:`StartupError`
+    naming ``initial_state``, in one line.
+    """
+    if model.config.initial_state != 'equilibrium':
+        return model.initial_state()
+    try:
+        return static_state(model)
+    except equilibrium.EquilibriumError as error:
+        raise StartupError('initial_state', str(error)) from None
+
+
 class Simulation:
     """
     Model, stepper and inputs of one run; see the module docstring.
@@ -75,17 +118,7 @@ class Simulation:
     def __init__(self, system: config.SystemConfig) -> None:
         self.system = system
         self.model = assembly.MooringModel(system)
-        if system.initial_state == 'equilibrium':
-            try:
-                self.y0 = equilibrium.solve(self.model).state
-            except (equilibrium.EquilibriumError, RuntimeError, ValueError) as error:
-                # No static solution, or none of its catenary start (RuntimeError,
-                # ValueError): one line naming the parameter, as from the offline command.
-                raise StartupError('initial_state', f'static solve failed: {error}'
-                                   if not isinstance(error, equilibrium.EquilibriumError)
-                                   else str(error)) from None
-        else:
-            self.y0 = self.model.initial_state()
+        self.y0 = start_state(self.model)
         self.stepper = integrate.Stepper(self.model, self.y0)
         self.line_names = [line.name for line in system.lines]
         self.failure: Optional[str] = None

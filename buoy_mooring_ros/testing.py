@@ -161,10 +161,11 @@ def write_params(directory, base, changes: Optional[Mapping[str, Any]] = None,
     """
     import yaml
 
-    from buoy_mooring_ros.model import config
+    from buoy_mooring_ros import parameter_files
 
     base = Path(base)
-    params = config.load_parameter_file(base if base.is_file() else shipped_params(str(base)))
+    params = parameter_files.load_parameter_file(
+        base if base.is_file() else shipped_params(str(base)))
     for key, value in (changes or {}).items():
         if value is REMOVE:
             params.pop(key, None)

@@ -20,6 +20,7 @@ import sys
 import time
 from typing import Optional, Sequence
 
+from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.model import config
 from buoy_mooring_ros.simulation import Simulation
 
@@ -30,7 +31,7 @@ TICK = 0.02
 def compile_kernels(params_file) -> float:
     """Run ``params_file`` for one tick from its start state; return the wall time (s)."""
     start = time.monotonic()
-    Simulation(config.load_system(Path(params_file))).advance(TICK)
+    Simulation(parameter_files.load_system(Path(params_file))).advance(TICK)
     return time.monotonic() - start
 
 

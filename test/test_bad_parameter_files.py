@@ -8,12 +8,17 @@ with one thing wrong, and says in its header what the refusal must name::
     # reason: above the still water level   (words of the reason)
     # stage: startup                   (optional: refused at start-up, not by the schema)
 
-Each file goes through ``config.load_system`` with ROS 2's rules (as the offline command
+Each file goes through ``parameter_files.load_system`` with ROS 2's rules (as the offline command
 reads it, fast); a sample, one file per category and every start-up one, goes through
 the real ``buoy-mooring-sim`` process, which must exit with status 2 and one line on
-stderr, ``<parameter>: <reason>``, without a traceback, within a few seconds.  The node
-reads the files through the same ``config.from_params``; its own runs of bad files are
-in test_node_parameters.py.
+stderr, ``<parameter>: <reason>``, without a traceback, within a few seconds.
+
+The node reads the files with the same reader and the same ``config.from_params``: every
+file goes through what the node does before it publishes (its file check, its reading of
+the files and the validation, the start state), in this process; a sample of four kinds
+(empty file, misspelt node name, a list that rcl refuses, a value out of the water
+column) through the installed node process, which must exit with status 2 and print the
+offline command's line.
 """
 from pathlib import Path
 import re
@@ -22,7 +27,11 @@ import sys
 
 import pytest
 
+from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.model import config
+from buoy_mooring_ros.simulation import Simulation
+from buoy_mooring_ros.testing import clean_env
+from buoy_mooring_ros.testing import installed_executable
 
 CORPUS = Path(__file__).resolve().parent / 'bad_parameter_files'
 FILES = sorted(CORPUS.glob('*.yaml'))
@@ -84,10 +93,10 @@ def test_the_corpus_covers_the_kinds_of_bad_file():
 def test_each_file_is_refused_naming_its_parameter(path):
     fields = header(path)
     if fields.get('stage') == 'startup':
-        config.load_system(path, ros_rules=True)   # valid for the schema; refused later
+        parameter_files.load_system(path, ros_rules=True)   # valid for the schema; refused later
         return
     with pytest.raises(config.ConfigError) as error:
-        config.load_system(path, ros_rules=True)
+        parameter_files.load_system(path, ros_rules=True)
     message = str(error.value)
     assert error.value.parameter == expected_parameter(path), message
     assert message.startswith(expected_parameter(path) + ': '), message
@@ -106,3 +115,53 @@ def test_the_offline_command_refuses_with_one_line(path):
     assert lines[0].startswith(expected_parameter(path) + ': '), lines[0]
     if header(path).get('stage') != 'startup':
         assert header(path)['reason'] in lines[0], lines[0]
+
+
+# --------------------------------------------------------------------- the node
+NODE_SAMPLE = ('file_empty', 'file_misspelt_node_name', 'values_integer_and_double_in_one_list',
+               'water_column_anchor_above_surface')
+"""Files run through the node process: one of each way the node refuses a file (its file
+check: no section for the node, rcl's rules; the schema's validation)."""
+
+
+def node_start_up(path: Path) -> None:
+    """
+    Do with ``path`` what the node does before it publishes, in this process.
+
+    ``main``'s check of the ``--params-file`` files, then (``MooringNode``) the reading
+    of the node's sections, the validation and the start state.  Raises ConfigError.
+    """
+    from buoy_mooring_ros.ros import node
+    from buoy_mooring_ros.ros import parameters
+
+    node._check_parameter_files([str(path)])
+    Simulation(config.from_params(parameters.from_files([str(path)], node.NODE_NAME)))
+
+
+@pytest.mark.parametrize('path', FILES, ids=[p.stem for p in FILES])
+def test_the_node_refuses_each_file_naming_its_parameter(path):
+    with pytest.raises(config.ConfigError) as error:
+        node_start_up(path)
+    message = str(error.value)
+    assert message.startswith(expected_parameter(path) + ': '), message
+    if header(path).get('stage') != 'startup':
+        assert header(path)['reason'] in error.value.reason, message
+    assert '\n' not in message, message
+
+
+@pytest.mark.parametrize('name', NODE_SAMPLE)
+def test_the_node_process_exits_2_with_the_offline_line(name):
+    from buoy_mooring_ros.ros.node import EXIT_BAD_PARAMETERS
+
+    path = CORPUS / f'{name}.yaml'
+    done = subprocess.run([str(installed_executable('mooring_node')), '--ros-args',
+                           '--params-file', str(path)], env=clean_env(),
+                          stdin=subprocess.DEVNULL, capture_output=True, text=True,
+                          timeout=HANG_LIMIT)
+    output = (done.stdout + done.stderr).strip()
+    assert done.returncode == EXIT_BAD_PARAMETERS == 2, f'{name}: {done.returncode}\n{output}'
+    lines = output.splitlines()
+    assert len(lines) == 1 and 'Traceback' not in output, output
+    with pytest.raises(config.ConfigError) as offline:
+        parameter_files.load_system(path, ros_rules=True)
+    assert lines[0].endswith(f'[buoy_mooring]: {offline.value}'), lines[0]

@@ -22,8 +22,8 @@ import time
 import numpy as np
 import pytest
 
+from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.model import catenary
-from buoy_mooring_ros.model import config
 from buoy_mooring_ros.offline import plots
 from buoy_mooring_ros.offline import progress
 
@@ -349,7 +349,7 @@ class StubSeries:
 
 def test_auto_figure_is_chosen_from_the_data():
     def system(path: str, **overrides):
-        return config.load_system(CONFIG / path, overrides)
+        return parameter_files.load_system(CONFIG / path, overrides)
 
     waves_one_line = system('paper_10_3_sphere_in_waves.yaml')
     waves_three_lines = system('paper_11_three_lines_in_waves.yaml')

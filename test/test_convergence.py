@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.model import assembly
 from buoy_mooring_ros.model import catenary
 from buoy_mooring_ros.model import config
@@ -44,7 +45,7 @@ UP = np.array([0.0, 0.0, 1.0])
 
 def _system(masses: int, lumping: str, pull: float) -> config.SystemConfig:
     """Return §10.3 in still water with ``masses`` masses and a horizontal ``pull`` (N)."""
-    params = config.load_parameter_file(CASE)
+    params = parameter_files.load_parameter_file(CASE)
     params.update({'line.a1.masses': masses, 'line.a1.lumping': lumping,
                    'waves.components': [], 'initial_state': 'as_given',
                    'external.force': [pull, 0.0, 0.0], 'external.frame': 'world'})

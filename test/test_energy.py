@@ -33,6 +33,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.model import assembly
 from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import equilibrium
@@ -54,7 +55,7 @@ SAMPLES = 151
 
 def conservative_model(name: str, overrides: dict) -> assembly.MooringModel:
     """Return the model of parameter file ``name`` with every dissipation and input off."""
-    params = config.load_parameter_file(CONFIG / name)
+    params = parameter_files.load_parameter_file(CONFIG / name)
     params.update({'waves.components': [], 'current': [0.0, 0.0, 0.0],
                    'buoy.drag_coefficient': [0.0, 0.0, 0.0],
                    'buoy.rotational_drag_coefficient': 0.0,

@@ -1,10 +1,11 @@
 """
 The import graph of the package: model -> simulation -> (ros | offline), no arrow back.
 
-- ``buoy_mooring_ros.model``: the physics; imports numpy, scipy and PyYAML only, never
-  rclpy or matplotlib, and nothing of the package outside model/;
-- ``buoy_mooring_ros.simulation``: the run above the model, ROS-free (with
-  ``buoy_mooring_ros.warm_up``, which compiles the model by running it);
+- ``buoy_mooring_ros.model``: the physics; imports numpy, scipy and numba only, never
+  rclpy, matplotlib or yaml (no file IO), and nothing of the package outside model/;
+- the simulation layer, ROS-free: ``buoy_mooring_ros.simulation`` (the run above the
+  model), ``buoy_mooring_ros.parameter_files`` (the parameter files of both front ends)
+  and ``buoy_mooring_ros.warm_up`` (which compiles the model by running it);
 - the front ends, side by side and blind to each other: ``buoy_mooring_ros.ros`` (the
   node) and the offline command (``buoy_mooring_ros.offline``, entry point
   ``buoy_mooring_ros.offline.cli``, which imports no ROS);
@@ -41,7 +42,7 @@ def layer(module: str) -> str:
     if parts == [PACKAGE]:
         return 'package'
     first = parts[1]
-    return {'warm_up': 'simulation'}.get(first, first)
+    return {'parameter_files': 'simulation', 'warm_up': 'simulation'}.get(first, first)
 
 
 def package_modules():
@@ -68,7 +69,11 @@ def imports_of(module: str, path: Path):
                 if path.name != '__init__.py':
                     package = package[:-1]
                 base = '.'.join(package[:len(package) - node.level + 1] + [base])
-            found.add(base.rstrip('.'))
+            base = base.rstrip('.')
+            if base == PACKAGE:    # from buoy_mooring_ros import parameter_files
+                found.update(f'{base}.{alias.name}' for alias in node.names)
+            else:
+                found.add(base)
     return {name for name in found if name == PACKAGE or name.startswith(PACKAGE + '.')}
 
 
@@ -93,6 +98,24 @@ def test_the_layer_check_sees_a_wrong_arrow(tmp_path):
     assert not {layer(t) for t in targets} <= ALLOWED['model']
 
 
+def test_the_model_imports_no_yaml():
+    """
+    No module of model/ imports yaml, at the top or inside a function (the source).
+
+    Read from the source: numba itself imports yaml, so sys.modules cannot tell.
+    """
+    found = []
+    for module, path in package_modules().items():
+        if layer(module) != 'model':
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = ([alias.name for alias in node.names] if isinstance(node, ast.Import)
+                     else [node.module or ''] if isinstance(node, ast.ImportFrom) else [])
+            found += [f'{module} imports {name}' for name in names
+                      if name.split('.')[0] == 'yaml']
+    assert found == []
+
+
 def loaded_after_import(names) -> list:
     """Import ``names`` in a fresh interpreter; return the rclpy and matplotlib modules."""
     code = ('import importlib, sys\n'
@@ -114,7 +137,8 @@ def test_model_modules_import_no_ros_and_no_plotting():
 
 
 def test_the_simulation_and_the_offline_command_import_no_ros():
-    names = ['buoy_mooring_ros.simulation'] + [
+    """The simulation layer and the offline command load no rclpy (nor matplotlib)."""
+    names = ['buoy_mooring_ros.simulation', 'buoy_mooring_ros.parameter_files'] + [
         name for name in package_modules() if layer(name) == 'offline']
     assert loaded_after_import(set(names) - {'buoy_mooring_ros.offline.plots'}) == '[]'
     assert loaded_after_import({'buoy_mooring_ros.offline.plots'}) in ('[]', "['matplotlib']")

@@ -13,7 +13,7 @@ import time
 import numpy as np
 import pytest
 
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.ros.loop import COMMAND
 from buoy_mooring_ros.ros.loop import Inbox
 from buoy_mooring_ros.ros.loop import SimulationLoop
@@ -52,8 +52,8 @@ class FakePublisher:
 
 def make_loop(overrides=None, **options):
     """Return (loop, publisher, errors, diagnostics) on §10.1 with ``overrides``."""
-    system = config.load_system(CONFIG / 'paper_10_1_catenary.yaml',
-                                {**OVERRIDES, **(overrides or {})})
+    system = parameter_files.load_system(CONFIG / 'paper_10_1_catenary.yaml',
+                                         {**OVERRIDES, **(overrides or {})})
     sim = Simulation(system)
     sim.set_pacing(system.runtime.real_time_factor)
     publisher, errors, diagnostics = FakePublisher(), [], []
@@ -151,8 +151,8 @@ def test_inputs_and_commands_apply_in_the_order_they_came():
     """A current parameter set after a current message wins, and the other way round."""
     loop, _, _, _ = make_loop()
     loop.begin()
-    system = config.load_system(CONFIG / 'paper_10_1_catenary.yaml',
-                                {**OVERRIDES, 'current': [0.3, 0.0, 0.0]})
+    system = parameter_files.load_system(CONFIG / 'paper_10_1_catenary.yaml',
+                                         {**OVERRIDES, 'current': [0.3, 0.0, 0.0]})
     loop.latch_current(np.array([0.1, 0.0, 0.0]))
     loop.set_parameters(system, ['current'])
     loop.tick()

@@ -10,8 +10,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.model import assembly
-from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.ros.publishing import Publishers
 from buoy_mooring_ros.ros.publishing import StatePublisher
@@ -59,7 +59,7 @@ def fake_publishers(lines, clock):
 @pytest.fixture(scope='module')
 def case():
     """Return (system, snapshot at t = 2.5 s) of §10.2's start state."""
-    system = config.load_system(CONFIG / 'paper_10_2_three_lines.yaml')
+    system = parameter_files.load_system(CONFIG / 'paper_10_2_three_lines.yaml')
     model = assembly.MooringModel(system)
     return system, outputs.snapshot(model, 2.5, model.initial_state())
 

@@ -115,8 +115,8 @@ def test_reset_goes_back_to_the_initial_state_and_time_goes_on(node):
 
 
 def test_settle_jumps_to_the_static_equilibrium_under_the_present_loads(node):
+    from buoy_mooring_ros import parameter_files
     from buoy_mooring_ros.model import assembly
-    from buoy_mooring_ros.model import config
     from buoy_mooring_ros.model import equilibrium
     from buoy_mooring_ros.model import outputs
     from std_srvs.srv import Trigger
@@ -131,7 +131,7 @@ def test_settle_jumps_to_the_static_equilibrium_under_the_present_loads(node):
     # Odometry of before the jump may still be on the way: keep the ticks after it.
     after = [m for m in recorder.messages['/buoy/odom']
              if stamp_seconds(m.header) > settled + 1e-6]
-    model = assembly.MooringModel(config.load_system(CONFIG / BASE, overrides=OVERRIDES))
+    model = assembly.MooringModel(parameter_files.load_system(CONFIG / BASE, overrides=OVERRIDES))
     expected = outputs.snapshot(model, 0.0, equilibrium.solve(model).state).position
     first, last = after[0], after[-1]
     for odom in (first, last):

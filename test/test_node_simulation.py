@@ -4,7 +4,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.model import waves
 from buoy_mooring_ros.simulation import FLOOR_LIMIT
 from buoy_mooring_ros.simulation import Simulation
@@ -16,7 +16,7 @@ OVERRIDES = {'line.a1.masses': 4, 'water.depth': 30.0,
 
 @pytest.fixture
 def sim():
-    return Simulation(config.load_system(CONFIG / 'paper_10_1_catenary.yaml', OVERRIDES))
+    return Simulation(parameter_files.load_system(CONFIG / 'paper_10_1_catenary.yaml', OVERRIDES))
 
 
 def test_a_new_sea_state_is_ramped_in_and_then_replaces_the_ramp(sim):
@@ -32,8 +32,8 @@ def test_a_new_sea_state_is_ramped_in_and_then_replaces_the_ramp(sim):
 
 def test_a_current_parameter_keeps_the_sea_state_from_the_topic(sim):
     sim.set_sea(components=np.array([[1.0, 6.0, 0.0, 0.0]]), ramp_time=0.0)
-    changed = config.load_system(CONFIG / 'paper_10_1_catenary.yaml',
-                                 {**OVERRIDES, 'current': [0.2, 0.0, 0.0]})
+    changed = parameter_files.load_system(CONFIG / 'paper_10_1_catenary.yaml',
+                                          {**OVERRIDES, 'current': [0.2, 0.0, 0.0]})
     sim.apply_runtime(changed, ['current'])
     sim.advance(1.1)
     fluid = sim.model.fluid
@@ -136,10 +136,10 @@ def test_the_bounded_cost_floor_caps_the_steps_through_snaps():
     (the buoy's net buoyancy, ~8 kN, shared by three lines at rest, peaks of a few kN
     per line: below 10 kN each, none negative).
     """
-    system = config.load_system(CONFIG / 'paper_11_three_lines_in_waves.yaml',
-                                {'integrator.min_step': 0.005})
+    system = parameter_files.load_system(CONFIG / 'paper_11_three_lines_in_waves.yaml',
+                                         {'integrator.min_step': 0.005})
     sim = Simulation(system)
-    free = Simulation(config.load_system(CONFIG / 'paper_11_three_lines_in_waves.yaml'))
+    free = Simulation(parameter_files.load_system(CONFIG / 'paper_11_three_lines_in_waves.yaml'))
     for t in np.arange(0.02, 1.0001, 0.02):
         snap = sim.advance(t)
         free.advance(t)
@@ -161,5 +161,5 @@ def test_a_catenary_start_that_fails_is_a_startup_error_naming_initial_state(mon
 
     monkeypatch.setattr(catenary, 'node_positions', fail)
     with pytest.raises(StartupError) as error:
-        Simulation(config.load_system(CONFIG / 'default.yaml'))
+        Simulation(parameter_files.load_system(CONFIG / 'default.yaml'))
     assert str(error.value).startswith('initial_state: static solve failed: elastic catenary')

@@ -77,10 +77,10 @@ def run():
 
 
 def offline_model():
+    from buoy_mooring_ros import parameter_files
     from buoy_mooring_ros.model import assembly
-    from buoy_mooring_ros.model import config
 
-    system = config.load_system(CONFIG / BASE, overrides=OVERRIDES)
+    system = parameter_files.load_system(CONFIG / BASE, overrides=OVERRIDES)
     return system, assembly.MooringModel(system)
 
 

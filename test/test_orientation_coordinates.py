@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
+from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.model import assembly
 from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import equilibrium
@@ -24,7 +25,7 @@ SPIN_UP = 1.0          # angular acceleration of the spin tests (rad/s^2)
 
 
 def _model(name: str, coordinates: str, overrides: dict) -> assembly.MooringModel:
-    params = config.load_parameter_file(CONFIG / name)
+    params = parameter_files.load_parameter_file(CONFIG / name)
     params.update({'orientation_coordinates': coordinates, 'initial_state': 'as_given'})
     params.update(overrides)
     return assembly.MooringModel(config.from_params(params))

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.model import rotation
 from buoy_mooring_ros.model.assembly import MooringModel
@@ -21,7 +21,7 @@ def tilted_snapshot() -> tuple:
     """Return (model, state, snapshot) of §11 with a tilted, turning buoy."""
     overrides = {'line.a1.attachment': [0.5, 0.1, -0.3], 'line.a2.attachment': [-0.2, 0.4, 0.1],
                  'buoy.orientation': [0.1, -0.2, 0.05, float(np.sqrt(1 - 0.0525))]}
-    model = MooringModel(config.load_system(PARAMS, overrides))
+    model = MooringModel(parameter_files.load_system(PARAMS, overrides))
     y = model.initial_state()
     rng = np.random.default_rng(3)
     y[model.n_q:] += rng.normal(0.0, 0.1, model.n_u)

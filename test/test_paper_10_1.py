@@ -14,8 +14,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.model import catenary
-from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import integrate
 from buoy_mooring_ros.model import outputs
@@ -31,7 +31,7 @@ PAPER_ANALYTIC = np.array([9017.2, 8452.7, 7888.7, 7325.4, 6762.9, 6201.5, 5641.
 
 def build(**overrides) -> MooringModel:
     """Return the model of the §10.1 parameter file with flat-name overrides."""
-    return MooringModel(config.load_system(PARAMS, overrides))
+    return MooringModel(parameter_files.load_system(PARAMS, overrides))
 
 
 def irvine(model: MooringModel) -> dict:

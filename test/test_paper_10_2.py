@@ -13,8 +13,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.model import catenary
-from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import integrate
 from buoy_mooring_ros.model import outputs
@@ -31,7 +31,7 @@ def build(masses: int = 10, lumping: str = 'half') -> MooringModel:
     for name in LINES:
         overrides[f'line.{name}.masses'] = masses
         overrides[f'line.{name}.lumping'] = lumping
-    return MooringModel(config.load_system(PARAMS, overrides))
+    return MooringModel(parameter_files.load_system(PARAMS, overrides))
 
 
 def irvine(model: MooringModel) -> dict:

@@ -34,7 +34,7 @@ import numpy as np
 import pytest
 from scipy import optimize
 
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import integrate
 from buoy_mooring_ros.model import outputs
@@ -51,7 +51,7 @@ TOLERANCE = 1e-5    # rtol and atol of the dynamic run (see the module docstring
 
 def build() -> MooringModel:
     """Return the model of the §10.3 parameter file."""
-    return MooringModel(config.load_system(PARAMS))
+    return MooringModel(parameter_files.load_system(PARAMS))
 
 
 def net_buoyancy(model: MooringModel) -> float:

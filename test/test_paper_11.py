@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import integrate
 from buoy_mooring_ros.model import outputs
@@ -42,7 +42,7 @@ SAMPLE = 0.05       # s, output interval
 
 def build() -> MooringModel:
     """Return the model of the §11 parameter file."""
-    return MooringModel(config.load_system(PARAMS))
+    return MooringModel(parameter_files.load_system(PARAMS))
 
 
 @pytest.fixture(scope='module')

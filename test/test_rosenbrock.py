@@ -13,7 +13,7 @@ import pytest
 from scipy import sparse
 from scipy.sparse.linalg import splu
 
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import integrate
 from buoy_mooring_ros.model import jacobian
@@ -81,7 +81,7 @@ def test_bounded_cost_steps_are_stable_through_snaps():
 
 def build(name: str, **overrides) -> MooringModel:
     """Return the model of config/<name>.yaml with flat-name overrides."""
-    return MooringModel(config.load_system(CONFIG / f'{name}.yaml', overrides))
+    return MooringModel(parameter_files.load_system(CONFIG / f'{name}.yaml', overrides))
 
 
 def jacobians(damping: float) -> tuple:

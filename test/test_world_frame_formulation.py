@@ -35,6 +35,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
+from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.model import assembly
 from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import trajectory
@@ -206,7 +207,7 @@ def _case(name: str, rng: np.random.Generator, drag_model: str, coordinates: str
     Lines of 1 to 7 masses, alternating lumpings, per-segment diameters on the first line,
     offset attachments, an anisotropic buoy, waves, current and an external wrench.
     """
-    params = config.load_parameter_file(CONFIG / name)
+    params = parameter_files.load_parameter_file(CONFIG / name)
     params.update({
         'orientation_coordinates': coordinates,
         'buoy.inertia': list(rng.uniform(0.5, 1.5, 3) * 400.0),
@@ -391,7 +392,7 @@ def test_rhs_matches_world_frame_newton_euler(name, drag_model, coordinates):
 def test_still_water_and_current_alone_are_the_same_for_both_formulations(current):
     """No waves and no wrench, with or without a current (calm water skips the fluid)."""
     rng = np.random.default_rng(7)
-    params = config.load_parameter_file(CONFIG / 'paper_11_three_lines_in_waves.yaml')
+    params = parameter_files.load_parameter_file(CONFIG / 'paper_11_three_lines_in_waves.yaml')
     params.update({'waves.components': [], 'current': current,
                    'line.a1.attachment': [0.5, 0.0, 0.0],
                    'line.a2.attachment': [0.0, 0.5, 0.2], 'line.a2.lumping': 'paper',

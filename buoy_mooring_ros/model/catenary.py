@@ -34,6 +34,11 @@ so for a finite EA every span with a >= 0 and any b has exactly one pair (H >= 0
 an elastic line always reaches, however far (a taut line just stretches). a = 0 is the
 vertical line, H = 0. An inextensible line (EA = inf, allowed) reaches only the spans with
 a^2 + b^2 < L0^2.
+
+One module, over the ~400 lines of the style guide: the closed form (10.1)-(10.5), its
+inverse problems (the forces that give a span) and the lumped-mass line's catenary
+properties share one set of formulas, domain checks and the glossary above; split, each
+part would import the other's private helpers.  More than half of it is docstrings.
 """
 
 import math
@@ -82,6 +87,21 @@ def submerged_weight_per_length(
     """
     area = math.pi * diameter ** 2 / 4.0
     return (mass_per_length - fluid_density * area) * gravity
+
+
+def line_properties(line, water) -> tuple:
+    """
+    Return (L0 m, EA N, w N/m) of a lumped-mass line for the catenary, segments averaged.
+
+    ``line`` and ``water`` are a :class:`~buoy_mooring_ros.model.system.LineConfig` and its
+    :class:`~buoy_mooring_ros.model.system.WaterConfig`; EA and the submerged weight w
+    (:func:`submerged_weight_per_length`) are the means over the segments.
+    """
+    area = math.pi / 4.0 * line.diameter**2
+    weight = submerged_weight_per_length(line.mass_per_length, line.diameter, water.density,
+                                         water.gravity)
+    return (float(line.segment_length.sum()), float(np.mean(line.youngs_modulus * area)),
+            float(np.mean(weight)))
 
 
 def profile(s, H: float, V: float, L0: float, EA: float, w: float):

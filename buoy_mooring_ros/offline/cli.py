@@ -1,8 +1,10 @@
 """
 The offline command ``buoy-mooring-sim``: the node's model without ROS.
 
-Reads the node's parameter files (``buoy_mooring: ros__parameters:``) through the same
-configuration layer (:mod:`buoy_mooring_ros.model.config`) and imports no ROS package::
+Reads the node's parameter files (``buoy_mooring: ros__parameters:``) with the node's
+reader (:mod:`buoy_mooring_ros.parameter_files`, ROS 2's rules), runs them on the node's
+simulation layer (:class:`buoy_mooring_ros.simulation.Simulation`: the same start state)
+and imports no ROS package::
 
     buoy-mooring-sim equilibrium PARAMS.yaml [--set key=value ...]
     buoy-mooring-sim run PARAMS.yaml --duration S [--output-step S] [--csv FILE]
@@ -34,15 +36,14 @@ import signal
 import sys
 import threading
 from typing import List, Optional, Sequence
-import warnings
 
 import numpy as np
-import yaml
 
+from buoy_mooring_ros import parameter_files
+from buoy_mooring_ros import simulation
 from buoy_mooring_ros.model import assembly
 from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import equilibrium
-from buoy_mooring_ros.model import integrate
 from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.offline import compare as comparison
 from buoy_mooring_ros.offline import series
@@ -78,54 +79,25 @@ def parse_overrides(items: Optional[Sequence[str]]) -> dict:
         key = key.strip()
         if not equals or not key:
             raise config.ConfigError('--set', f'expected key=value (got {item!r})')
-        try:
-            overrides[key] = config.read_yaml_value(text)
-        except yaml.YAMLError as error:
-            reason = ' '.join(str(error).split())
-            raise config.ConfigError(key, f'value {text!r} is not YAML ({reason})')
+        overrides[key] = parameter_files.read_yaml_value(text, key)
     return overrides
 
 
-def _model(args) -> assembly.MooringModel:
+def _system(args) -> config.SystemConfig:
     """
-    Return the model of the parameter file and ``--set`` overrides of ``args``.
+    Return the system of the parameter file and ``--set`` overrides of ``args``.
 
     The file is read with ROS 2's rules (``ros_rules``), so that this command refuses
     what the node refuses, with the same message.
     """
-    system = config.load_system(args.params, parse_overrides(args.set), ros_rules=True)
-    return assembly.MooringModel(system)
-
-
-STATIC_SOLVE_FAILURES = (RuntimeError, ValueError, ArithmeticError)
-"""What the static solve raises besides EquilibriumError: the catenary start guess
-(RuntimeError "elastic catenary not solved", ValueError for a non-finite span), a sparse
-factorization, an overflow."""
-
-
-def _static_state(model: assembly.MooringModel) -> np.ndarray:
-    """
-    Return the static equilibrium state of ``model``.
-
-    Raises :class:`equilibrium.EquilibriumError` with a one-line message for any failure
-    of the solve, its catenary start guess included; numpy's floating-point warnings
-    are not printed (a failure is reported by the exception).
-    """
-    try:
-        with np.errstate(all='ignore'), warnings.catch_warnings():
-            warnings.simplefilter('ignore', RuntimeWarning)
-            return equilibrium.solve(model).state
-    except equilibrium.EquilibriumError:
-        raise
-    except STATIC_SOLVE_FAILURES as error:
-        text = ' '.join(str(error).split()) or type(error).__name__
-        raise equilibrium.EquilibriumError(f'static solve failed: {text}') from None
+    return parameter_files.load_system(args.params, parse_overrides(args.set),
+                                       ros_rules=True)
 
 
 def cmd_equilibrium(args) -> int:
     """Print the static equilibrium of the file as one JSON snapshot."""
-    model = _model(args)
-    state = _static_state(model)
+    model = assembly.MooringModel(_system(args))
+    state = simulation.static_state(model)
     print(json.dumps(outputs.snapshot(model, 0.0, state).to_dict()))
     return 0
 
@@ -156,22 +128,6 @@ def _check_run_options(args) -> None:
         if not 0.0 <= t <= args.duration:
             raise config.ConfigError('--profile-times', f'{t:g} s is outside the run '
                                                         f'(0 to {args.duration:g} s)')
-
-
-def _initial_state(model: assembly.MooringModel) -> np.ndarray:
-    """
-    Return the state the file asks to start from (``initial_state``).
-
-    A static solve that fails (it does not converge, or its catenary start guess has no
-    solution) is a bad start-up parameter, as for the node: raises ConfigError naming
-    ``initial_state``.
-    """
-    if model.config.initial_state != 'equilibrium':
-        return model.initial_state()
-    try:
-        return _static_state(model)
-    except equilibrium.EquilibriumError as error:
-        raise config.ConfigError('initial_state', str(error)) from None
 
 
 class HeldInterrupt:
@@ -221,21 +177,19 @@ class HeldInterrupt:
 def cmd_run(args) -> int:
     """Integrate the file's system and write the time series."""
     _check_run_options(args)
-    model = _model(args)
+    with np.errstate(all='ignore'):   # a failure is an exception, not a warning line
+        run = simulation.Simulation(_system(args))
     times = output_times(args.duration, args.output_step)
     snapshots: List[outputs.Snapshot] = []
     status, message = 0, ''
-    with np.errstate(all='ignore'):   # a failure is an exception, not a warning line
-        stepper = integrate.Stepper(model, _initial_state(model))
     writer = series.CsvWriter(args.csv) if args.csv else None
     progress = Progress(args.duration, enabled=not args.quiet)
     interrupt = HeldInterrupt()
     try:
         with interrupt.installed(), np.errstate(all='ignore'):
             for t in times:
-                state = stepper.advance_to(t)
+                snapshot = run.advance(t)
                 with interrupt.held():
-                    snapshot = outputs.snapshot(model, t, state)
                     snapshots.append(snapshot)
                     if writer is not None:
                         writer.write(snapshot.to_dict())
@@ -255,7 +209,7 @@ def cmd_run(args) -> int:
     if not snapshots:
         return status or EXIT_FAILED
     try:
-        _write_outputs(args, model, snapshots)
+        _write_outputs(args, run.model, snapshots)
     except KeyboardInterrupt:
         print('interrupted while writing the outputs', file=sys.stderr)
         return EXIT_INTERRUPTED

@@ -38,7 +38,7 @@ from typing import Optional, Sequence
 import numpy as np
 
 from buoy_mooring_ros.model import catenary
-from buoy_mooring_ros.model.config import catenary_properties, LineConfig, SystemConfig
+from buoy_mooring_ros.model.system import LineConfig, SystemConfig
 from buoy_mooring_ros.offline.series import Series
 
 KINDS = ('auto', 'profiles', 'tension', 'normalised-tension', 'overview')
@@ -104,7 +104,7 @@ def analytic_profile(nodes: np.ndarray, force: np.ndarray, line: LineConfig,
     analytic top, x the horizontal distance from the end point and z the height above the
     seabed, or None when the line does not sink (w <= 0) or (10.3) has no solution.
     """
-    length, ea, w = catenary_properties(line, config.water)
+    length, ea, w = catenary.line_properties(line, config.water)
     if w <= 0.0:
         return None
     a = float(in_plane(nodes, nodes[0])[0][0])

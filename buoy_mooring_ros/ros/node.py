@@ -23,7 +23,6 @@ inbox.
 """
 
 import functools
-from pathlib import Path
 import sys
 import threading
 import time
@@ -52,8 +51,8 @@ from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import SetBool
 from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
-import yaml
 
+from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.model import assembly
 from buoy_mooring_ros.model import config
 from buoy_mooring_ros.ros import parameters
@@ -233,28 +232,36 @@ def _parameter_files(args) -> List[str]:
     return [path for flag, path in zip(args, args[1:]) if flag == '--params-file']
 
 
-def _check_parameter_files(paths) -> None:
-    """
-    Raise ConfigError for a ``--params-file`` that is not readable YAML.
+def _node_name(args) -> str:
+    """Return the node's name after a ``__node:=`` (or ``__name:=``) remapping in ``args``."""
+    name = NODE_NAME
+    for arg in args:
+        for rule in ('__node:=', '__name:='):
+            before, found, after = arg.partition(rule)
+            if found and after and before in ('', f'{NODE_NAME}:'):
+                name = after
+    return name
 
-    rcl would refuse it too, but with a message of its own before ours.
+
+def _check_parameter_files(paths, node_name: str = NODE_NAME) -> None:
     """
-    for path in paths:
-        try:
-            yaml.safe_load(Path(path).read_text())
-        except OSError as error:
-            raise config.ConfigError(path, f'cannot read parameter file '
-                                           f'({error.strerror})') from None
-        except yaml.YAMLError as error:
-            raise config.ConfigError(path, f'not a valid YAML file ({_one_line(error)})'
-                                     ) from None
+    Raise ConfigError for ``--params-file`` files that the node cannot take.
+
+    The offline command's reader with ROS 2's rules
+    (:func:`buoy_mooring_ros.parameter_files.load_parameter_files`), before rcl parses
+    the files: what rcl refuses (YAML errors, aliases, mixed lists, keys without values)
+    and files without the node's section (empty, misspelt node name) are one line naming
+    the file or the parameter, the offline command's line, instead of rcl's own.
+    """
+    parameter_files.load_parameter_files(paths, node_name, ros_rules=True)
 
 
 def main(args=None) -> int:
     """Run the node until SIGINT; return the exit status (2 for bad parameters)."""
-    files = _parameter_files(sys.argv if args is None else args)
+    argv = sys.argv if args is None else args
+    files = _parameter_files(argv)
     try:
-        _check_parameter_files(files)
+        _check_parameter_files(files, _node_name(argv))
     except config.ConfigError as error:
         print(f'[ERROR] [{NODE_NAME}]: {error}', file=sys.stderr)
         return EXIT_BAD_PARAMETERS

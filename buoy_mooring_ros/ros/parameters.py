@@ -19,6 +19,7 @@ from rcl_interfaces.msg import ParameterDescriptor
 from rcl_interfaces.msg import ParameterType
 from rclpy.parameter import Parameter
 
+from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.model import config
 
 INT64_MAX = 2**63 - 1
@@ -94,18 +95,14 @@ def from_files(paths: Sequence[str], node_name: str) -> Dict[str, Any]:
 
     rcl applies a section ``buoy_mooring:`` to the node ``/buoy_mooring`` only; the
     contract moves the node into any namespace (``-r __ns:=/buoy2``) with the same file,
-    so the node reads these sections itself (as if they were ``/**/buoy_mooring:``).
-    What rcl gives the node (:func:`given`) takes precedence.  Files without a section
-    for the node (parameters of other nodes) give nothing.
+    so the node reads these sections itself (as if they were ``/**/buoy_mooring:``), with
+    the offline command's reader (:func:`parameter_files.load_parameter_files`, ROS 2's
+    rules).  What rcl gives the node (:func:`given`) takes precedence.  Files without a
+    section for the node (parameters of other nodes) give nothing, but when no file has
+    one, or a file is bad, the reader's :class:`~buoy_mooring_ros.model.config.ConfigError`
+    is raised: the line that the offline command prints for the same file.
     """
-    flat: Dict[str, Any] = {}
-    for path in paths:
-        try:
-            flat.update(config.load_parameter_file(path, node_name))
-        except config.ConfigError:
-            continue
-    return {name: value for name, value in flat.items()
-            if not name.startswith(config.IGNORED_PREFIXES)}
+    return parameter_files.load_parameter_files(paths, node_name, ros_rules=True)
 
 
 def given(overrides: Mapping[str, Parameter]) -> Dict[str, Any]:
@@ -119,7 +116,7 @@ def given(overrides: Mapping[str, Parameter]) -> Dict[str, Any]:
     """
     flat = {}
     for name, parameter in overrides.items():
-        if name.startswith(config.IGNORED_PREFIXES) or parameter.type_ == Parameter.Type.NOT_SET:
+        if parameter_files.is_reserved(name) or parameter.type_ == Parameter.Type.NOT_SET:
             continue
         flat[name] = python_value(parameter.value)
     return flat
@@ -167,7 +164,7 @@ def updated(flat: Mapping[str, Any], parameters: Iterable[Parameter]) -> Dict[st
     """Return a copy of ``flat`` with the values of ``parameters`` (model ones only)."""
     result = dict(flat)
     for parameter in parameters:
-        if not parameter.name.startswith(config.IGNORED_PREFIXES):
+        if not parameter_files.is_reserved(parameter.name):
             result[parameter.name] = python_value(parameter.value)
     return result
 

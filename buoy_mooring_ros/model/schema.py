@@ -1,0 +1,324 @@
+"""
+Every parameter once: its type, default, unit, range and meaning, and the check of a value.
+
+:data:`GLOBAL_PARAMETERS` and :data:`LINE_PARAMETERS` are the schema of the parameter
+files, of the node's parameters (it builds its descriptors from them, and docs/interface.md
+its table) and of the offline command's ``--set``.  Nested YAML keys flatten to the dotted
+names (``water.depth``); a line's parameters are ``line.<line>.<key>``
+(:func:`line_parameter_name`).  :func:`check_value` checks one value against its entry
+(type, shape, range); the limits that need more than one value are in
+:mod:`buoy_mooring_ros.model.limits`.
+
+Units are SI, frames as in :mod:`buoy_mooring_ros.model.system`.  Line properties are
+given per line as a scalar (all segments) or as a list of ``masses + 1`` values, one per
+segment S_1..S_{n+1}, index 0 at the buoy.  Where the paper (Raman-Nair & Baddour 2002)
+gives no value, the defaults below are documented choices, never hidden constants.
+"""
+
+from dataclasses import dataclass
+from typing import Any, Optional
+
+import numpy as np
+
+MAX_DEPTH = 11000.0
+"""m: deepest water (the Challenger Deep is 10 935 m)."""
+
+MAX_GRAVITY = 30.0
+"""m/s^2: above the surface gravity of any planet (Jupiter 24.8; the Earth 9.78-9.83)."""
+
+MAX_MASSES = 100
+"""Lumped masses per line: up to this many, the static solve of the start
+(initial_state: equilibrium) and the first steps take seconds on every shipped case
+(docs/benchmarks.md, "Start-up with many masses per line"); 100000 (the first documented
+maximum) never started."""
+
+
+class ConfigError(ValueError):
+    """
+    A parameter is missing, malformed or out of range.
+
+    ``str(error)`` is the one-line message ``"<parameter>: <reason>"`` that the node and
+    the offline command print.
+    """
+
+    def __init__(self, parameter: str, reason: str) -> None:
+        super().__init__(f'{parameter}: {reason}')
+        self.parameter = parameter
+        self.reason = reason
+
+
+@dataclass(frozen=True)
+class ParameterSpec:
+    """
+    Schema entry of one parameter.
+
+    ``kind`` is one of ``double``, ``int``, ``bool``, ``string``, ``string[]``,
+    ``vector`` (a list of ``size`` doubles), ``double[]`` (any length, used for flat
+    tables such as wave components) and ``segment`` (a double, or a list of one double
+    per segment).  ``default`` is ``None`` for a required parameter.
+    """
+
+    name: str
+    kind: str
+    default: Any
+    unit: str
+    description: str
+    minimum: Optional[float] = None
+    maximum: Optional[float] = None
+    exclusive_minimum: bool = False
+    choices: tuple = ()
+    size: int = 0
+    runtime: bool = False
+
+
+def _spec(name, kind, default, unit, description, **kw) -> ParameterSpec:
+    return ParameterSpec(name, kind, default, unit, description, **kw)
+
+
+GLOBAL_PARAMETERS: tuple = (
+    _spec('initial_state', 'string', 'as_given', '',
+          'start state: as_given (lines straight and unstretched from the given buoy pose, '
+          'the start of the paper) or equilibrium (static solve under the loads, no waves)',
+          choices=('as_given', 'equilibrium')),
+    _spec('real_time_factor', 'double', 1.0, '',
+          'simulated seconds per wall-clock second; 0 runs as fast as possible',
+          minimum=0.0, runtime=True),
+    _spec('publish_rate', 'double', 50.0, 'Hz', 'rate of the publish tick',
+          minimum=0.0, maximum=1000.0, exclusive_minimum=True),
+    _spec('publish_clock', 'bool', False, '',
+          'publish /clock with the simulated time (stamps then start at 0)'),
+    _spec('world_frame', 'string', 'world', '', 'frame id of the world frame N'),
+    _spec('buoy_frame', 'string', 'buoy', '', 'frame id of the buoy frame B'),
+    _spec('orientation_coordinates', 'string', 'quaternion', '',
+          'buoy orientation coordinates integrated: quaternion (Euler parameters, no '
+          'singularity) or angles (the space-three 1-2-3 angles, eq. (3.1), '
+          'singular at theta2 = +-90 deg)', choices=('quaternion', 'angles')),
+    _spec('water.density', 'double', 1025.0, 'kg/m^3', 'sea water density rho_f',
+          minimum=0.0, exclusive_minimum=True),
+    _spec('water.depth', 'double', None, 'm',
+          'water depth; still water level at z = depth (at most 11 000 m: the deepest sea, '
+          'the Challenger Deep, is 10 935 m)',
+          minimum=0.0, maximum=MAX_DEPTH, exclusive_minimum=True),
+    _spec('water.gravity', 'double', 9.81, 'm/s^2',
+          "gravitational acceleration g (at most 30 m/s^2, above any planet's: Jupiter 24.8)",
+          minimum=0.0, maximum=MAX_GRAVITY, exclusive_minimum=True),
+    _spec('seabed.stiffness', 'double', 1.0e4, 'N/m',
+          'seabed stiffness k_E of eq. (5.3) per lumped mass (paper: not given)',
+          minimum=0.0),
+    _spec('buoy.radius', 'double', None, 'm',
+          'typical radial dimension R_B (eq. (7.8)); sphere radius for the defaults below; '
+          'at most water.depth / 2, so that the buoy fits in the water column',
+          minimum=0.0, exclusive_minimum=True),
+    _spec('buoy.mass', 'double', None, 'kg',
+          'buoy mass M_0; its average density M_0 / V_0 must lie within 5-20 000 kg/m^3 (the '
+          'lightest submerged floats, fabric lift bags, have ~10; tungsten ballast 19 300)',
+          minimum=0.0, exclusive_minimum=True),
+    _spec('buoy.volume', 'double', -1.0, 'm^3',
+          'displaced volume V_0; -1 means a sphere of buoy.radius', minimum=-1.0),
+    _spec('buoy.inertia', 'vector', [-1.0, -1.0, -1.0], 'kg m^2',
+          'principal moments of inertia I_1, I_2, I_3 about b_1, b_2, b_3; -1 means a '
+          'solid sphere (2/5 M_0 R_B^2)', size=3),
+    _spec('buoy.added_mass', 'vector', [-1.0, -1.0, -1.0], 'kg',
+          'added masses A_11, A_22, A_33 along b_1, b_2, b_3 (eq. (8.12)); -1 means a '
+          'sphere (half the displaced mass of water)', size=3),
+    _spec('buoy.drag_coefficient', 'vector', [0.5, 0.5, 0.5], '',
+          'translational drag coefficients C_D^(i) along b_i (eq. (7.11))', size=3),
+    _spec('buoy.drag_area', 'vector', [-1.0, -1.0, -1.0], 'm^2',
+          'projected areas A_B^(i) normal to b_i (eq. (7.11)); -1 means pi R_B^2', size=3),
+    _spec('buoy.surface_area', 'double', -1.0, 'm^2',
+          'surface area A_B of eq. (7.8); -1 means 4 pi R_B^2', minimum=-1.0),
+    _spec('buoy.rotational_drag_coefficient', 'double', 0.0, '',
+          'rotational damping coefficient C_omega of eq. (7.8) (paper: not given)',
+          minimum=0.0),
+    _spec('buoy.drag_model', 'string', 'axes', '',
+          'translational drag: axes (eq. (7.11) of the paper, axis by axis in B) or '
+          'isotropic (|V_R| V_R with C_D^(1) and A_B^(1))', choices=('axes', 'isotropic')),
+    _spec('buoy.position', 'vector', None, 'm',
+          'initial position of G in the world frame, in the water column: 0 < z < '
+          'water.depth (above the seabed, below the still water level)', size=3),
+    _spec('buoy.orientation', 'vector', [0.0, 0.0, 0.0, 1.0], '',
+          'initial orientation of B in the world frame, quaternion [x, y, z, w]', size=4),
+    _spec('lines', 'string[]', None, '', 'names of the mooring lines, at most 16 (the '
+          'static solve couples them all through the buoy); each is part of the '
+          'topic names lines/<line>/..., so letters, digits and underscores, not starting '
+          'with a digit, at most 64 characters'),
+    _spec('waves.theory', 'string', 'stokes2', '',
+          'stokes2: one component is a Stokes second-order wave, several are superposed '
+          'linear components; airy: all components linear', choices=('stokes2', 'airy'),
+          runtime=True),
+    _spec('waves.components', 'double[]', [], 'm, s, rad, rad',
+          'rows of [height H (crest to trough), period T, direction (propagation, from +x '
+          'toward +y), phase], flattened.  T within 1-300 s: from short wind sea (20 steps a '
+          "period at the node's coarsest step floor, 0.05 s) to infragravity waves.  H at "
+          'most the breaking limit of the depth: H <= 0.142 L tanh(k h) (Miche 1944: L / 7 '
+          'in deep water) and H <= 0.78 h (McCowan 1894, shallow water), L and k from the '
+          'linear dispersion relation.  A single stokes2 wave also within Stokes theory: '
+          'Ursell number H L^2 / h^3 <= 8 pi^2 / 3 ~ 26', runtime=True),
+    _spec('waves.ramp_time', 'double', 10.0, 's',
+          'time over which a new sea state is blended in at run time', minimum=0.0,
+          runtime=True),
+    _spec('current', 'vector', [0.0, 0.0, 0.0], 'm/s',
+          'uniform current velocity, world frame; speed at most 12 m/s (the fastest tidal '
+          'current, Saltstraumen, reaches about 11 m/s)', size=3, runtime=True),
+    _spec('external.force', 'vector', [0.0, 0.0, 0.0], 'N',
+          'external force F^0 on the buoy through G (eq. (8.42)); |F^0| at most what the '
+          'moorings can hold: the sum over the lines of E A max_strain (weakest segment) '
+          'plus the net buoyancy |rho_f V_0 - M_0| g; a larger steady force would stretch '
+          'the lines beyond max_strain', size=3, runtime=True),
+    _spec('external.torque', 'vector', [0.0, 0.0, 0.0], 'N m',
+          'external torque T^0 on the buoy (eq. (8.43)); |T^0| at most the force limit of '
+          'external.force times the largest of R_B and the attachment arms |p^alpha|',
+          size=3, runtime=True),
+    _spec('external.frame', 'string', 'world', '',
+          'frame of external.force and external.torque', choices=('world', 'buoy'),
+          runtime=True),
+    _spec('integrator.method', 'string', 'auto', '',
+          'time integrator: auto (ROS34PW2), ROS34PW2 or ROS2 (linearly implicit '
+          'Rosenbrock-W, orders 3 and 2, compiled) or a scipy.integrate solver name',
+          choices=('auto', 'ROS2', 'ROS34PW2', 'RK45', 'RK23', 'DOP853', 'Radau', 'BDF',
+                   'LSODA')),
+    _spec('integrator.rtol', 'double', 5.0e-5, '', 'relative tolerance',
+          minimum=0.0, exclusive_minimum=True),
+    _spec('integrator.atol', 'double', 5.0e-5, '', 'absolute tolerance (m, m/s, rad)',
+          minimum=0.0, exclusive_minimum=True),
+    _spec('integrator.max_step', 'double', 0.0, 's',
+          'largest integrator step; 0 means unlimited', minimum=0.0),
+    _spec('integrator.min_step', 'double', 0.0, 's',
+          'bounded cost (ROS2, ROS34PW2): no step is shorter, and a step at this floor is '
+          'accepted whatever its error estimate; 0 means none (the node then sets the floor '
+          'from integrator.realtime_budget while it paces against the wall clock)',
+          minimum=0.0),
+    _spec('integrator.realtime_budget', 'double', 0.5, '',
+          'share of the wall-clock time that the integrator may take while the node paces '
+          'against the wall clock (real_time_factor > 0): the step floor is set from the '
+          'measured cost of a step so that this share is kept',
+          minimum=0.0, maximum=1.0, exclusive_minimum=True),
+)
+
+LINE_PARAMETERS: tuple = (
+    _spec('attachment', 'vector', [0.0, 0.0, 0.0], 'm',
+          'attachment point P_0 relative to G, buoy frame (p^alpha of eq. (2.6))', size=3),
+    _spec('end_point', 'vector', None, 'm',
+          'initial position of the end point P_{n+1} (anchor or towing point), world frame, '
+          'in the water column: 0 <= z <= water.depth (on the seabed up to the still water '
+          'level)', size=3),
+    _spec('length', 'double', None, 'm', 'total unstretched length of the line',
+          minimum=0.0, exclusive_minimum=True),
+    _spec('masses', 'int', 10, '',
+          'number n of lumped masses (n + 1 segments); at most 100, so that the node and '
+          'the offline command start in seconds (static solve and first steps, measured in '
+          'docs/benchmarks.md)',
+          minimum=1, maximum=MAX_MASSES),
+    _spec('diameter', 'segment', None, 'm', 'segment diameter d',
+          minimum=0.0, exclusive_minimum=True),
+    _spec('youngs_modulus', 'segment', None, 'Pa', 'modulus of elasticity E',
+          minimum=0.0, exclusive_minimum=True),
+    _spec('mass_per_length', 'segment', None, 'kg/m', 'line mass per unit length, in air',
+          minimum=0.0, exclusive_minimum=True),
+    _spec('damping', 'segment', 0.0, 'N s/m',
+          'structural damping coefficient C^S of each segment (eq. (7.5); paper: not given)',
+          minimum=0.0),
+    _spec('drag_normal', 'segment', 1.2, '',
+          'normal drag coefficient C_DN (eq. (7.16); paper: not given)', minimum=0.0),
+    _spec('drag_tangential', 'segment', 0.01, '',
+          'tangential drag coefficient C_DT on the area pi d l (eq. (7.16); paper: not '
+          'given)', minimum=0.0),
+    _spec('added_mass_normal', 'segment', 1.0, '',
+          'normal added-mass coefficient (1 for a cylinder, eq. (8.14))', minimum=0.0),
+    _spec('added_mass_tangential', 'segment', 0.0, '',
+          'tangential added-mass coefficient (0 in eq. (8.14))', minimum=0.0),
+    _spec('lumping', 'string', 'half', '',
+          'where segment mass and loads go: half (each segment half on each end, the outer '
+          'halves of the end segments on the buoy and the end point) or paper (segments 1 and '
+          'n+1 wholly on P_1 and P_n, eqs. (7.17), (8.19)-(8.23))',
+          choices=('half', 'paper')),
+    _spec('end_point_max_speed', 'double', 2.0, 'm/s',
+          'speed bound of the end point when it is driven by samples on the '
+          'lines/<line>/end_point topic (towing point)',
+          minimum=0.0, exclusive_minimum=True),
+    _spec('max_strain', 'double', 1.0, '',
+          'largest strain with which the line may reach its end point at start-up',
+          minimum=0.0, exclusive_minimum=True),
+)
+
+
+def line_parameter_name(line: str, key: str) -> str:
+    """Return the flat parameter name of property ``key`` of line ``line``."""
+    return f'line.{line}.{key}'
+
+
+def _is_number(value) -> bool:
+    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(
+        value, bool)
+
+
+def _check_range(spec: ParameterSpec, name: str, values: np.ndarray) -> None:
+    if not np.all(np.isfinite(values)):
+        raise ConfigError(name, 'must be finite (got NaN or infinity)')
+    if spec.minimum is not None:
+        low = values <= spec.minimum if spec.exclusive_minimum else values < spec.minimum
+        if np.any(low):
+            relation = '>' if spec.exclusive_minimum else '>='
+            raise ConfigError(name, f'must be {relation} {spec.minimum:g} '
+                                    f'(got {format_values(values)})')
+    if spec.maximum is not None and np.any(values > spec.maximum):
+        raise ConfigError(name, f'must be <= {spec.maximum:g} (got {format_values(values)})')
+
+
+def format_values(values: np.ndarray) -> str:
+    flat = np.ravel(values)
+    return f'{flat[0]:g}' if flat.size == 1 else '[' + ', '.join(f'{v:g}' for v in flat) + ']'
+
+
+def check_value(spec: ParameterSpec, name: str, value: Any, segments: int = 0) -> Any:
+    """
+    Validate one value against its spec and return it converted.
+
+    Returns a float, int, bool, str, list of str, or an ndarray (vectors, tables and
+    per-segment values, the latter of shape ``(segments,)``).  Raises
+    :class:`ConfigError` naming ``name`` and the reason.
+    """
+    kind = spec.kind
+    if kind == 'string':
+        if not isinstance(value, str):
+            raise ConfigError(name, f'must be a string (got {value!r})')
+        if spec.choices and value not in spec.choices:
+            raise ConfigError(name, f'unknown value "{value}" (expected one of: '
+                                    f'{", ".join(spec.choices)})')
+        return value
+    if kind == 'bool':
+        if not isinstance(value, bool):
+            raise ConfigError(name, f'must be true or false (got {value!r})')
+        return value
+    if kind == 'string[]':
+        if (not isinstance(value, (list, tuple)) or not value
+                or not all(isinstance(v, str) and v for v in value)):
+            raise ConfigError(name, 'must be a non-empty list of names')
+        if len(set(value)) != len(value):
+            raise ConfigError(name, 'names must be unique')
+        return list(value)
+    if kind == 'int':
+        if not isinstance(value, (int, np.integer)) or isinstance(value, bool):
+            raise ConfigError(name, f'must be an integer (got {value!r})')
+        _check_range(spec, name, np.array([float(value)]))
+        return int(value)
+    if kind == 'double':
+        if not _is_number(value):
+            raise ConfigError(name, f'must be a number (got {value!r})')
+        _check_range(spec, name, np.array([float(value)]))
+        return float(value)
+    if isinstance(value, (list, tuple, np.ndarray)):
+        if not all(_is_number(v) for v in value):
+            raise ConfigError(name, 'must be a list of numbers')
+        array = np.array(value, dtype=float)
+    elif _is_number(value) and kind == 'segment':
+        array = np.full(segments, float(value))
+    else:
+        raise ConfigError(name, f'must be a list of numbers (got {value!r})')
+    if kind == 'vector' and array.shape != (spec.size,):
+        raise ConfigError(name, f'must have {spec.size} values (got {array.size})')
+    if kind == 'segment' and array.shape != (segments,):
+        raise ConfigError(name, f'must be one number or {segments} values, one per segment '
+                                f'(got {array.size})')
+    _check_range(spec, name, array)
+    return array

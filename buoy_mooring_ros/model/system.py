@@ -1,0 +1,128 @@
+"""
+The frozen dataclasses that the model is made from (:class:`SystemConfig`).
+
+Built and validated from flat parameters by :func:`buoy_mooring_ros.model.config.from_params`;
+the model (:class:`buoy_mooring_ros.model.assembly.MooringModel`) takes them as they are.
+
+Units are SI.  The world frame N has its origin O on the seabed and z up; the still water
+level is at ``z = water.depth``.  The buoy frame B is fixed to the buoy at its centre of
+mass G along its principal axes.  Per-segment arrays have one value per segment
+S_1..S_{n+1}, index 0 at the buoy.
+"""
+
+from dataclasses import dataclass
+from dataclasses import field
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class WaterConfig:
+    """Fluid and gravity: density (kg/m^3), depth (m), gravity (m/s^2)."""
+
+    density: float
+    depth: float
+    gravity: float
+
+
+@dataclass(frozen=True)
+class BuoyConfig:
+    """
+    Rigid buoy B (eqs. (4.1)-(4.4), (5.1), (7.8)-(7.12), (8.2)-(8.12)).
+
+    Vectors are in the buoy frame unless said otherwise.
+    """
+
+    mass: float                      # M_0, kg
+    volume: float                    # V_0, m^3
+    radius: float                    # R_B, m
+    inertia: np.ndarray              # (3,) I_1..I_3, kg m^2
+    added_mass: np.ndarray           # (3,) A_11..A_33, kg
+    drag_coefficient: np.ndarray     # (3,) C_D^(i)
+    drag_area: np.ndarray            # (3,) A_B^(i), m^2
+    surface_area: float              # A_B, m^2
+    rotational_drag_coefficient: float  # C_omega
+    drag_model: str                  # 'axes' | 'isotropic'
+    position: np.ndarray             # (3,) initial G, world frame, m
+    orientation: np.ndarray          # (4,) initial quaternion [x, y, z, w], world frame
+
+
+@dataclass(frozen=True)
+class LineConfig:
+    """One mooring line: n lumped masses, n + 1 segments; arrays have shape (n + 1,)."""
+
+    name: str
+    attachment: np.ndarray           # (3,) p^alpha, buoy frame, m
+    end_point: np.ndarray            # (3,) initial P_{n+1}, world frame, m
+    masses: int                      # n
+    segment_length: np.ndarray       # l_k, m
+    diameter: np.ndarray             # d_k, m
+    youngs_modulus: np.ndarray       # E_k, Pa
+    mass_per_length: np.ndarray      # kg/m, in air
+    damping: np.ndarray              # C^S_k, N s/m
+    drag_normal: np.ndarray          # C_DN
+    drag_tangential: np.ndarray      # C_DT
+    added_mass_normal: np.ndarray
+    added_mass_tangential: np.ndarray
+    lumping: str                     # 'half' | 'paper'
+    end_point_max_speed: float       # m/s, for a sampled towing point
+    max_strain: float
+
+
+@dataclass(frozen=True)
+class WavesConfig:
+    """Sea state: ``components`` has shape (k, 4), rows of [H m, T s, direction rad, phase rad]."""
+
+    theory: str
+    components: np.ndarray
+    ramp_time: float
+
+
+@dataclass(frozen=True)
+class ExternalLoadConfig:
+    """External force (N) and torque (N m) on the buoy at G, in ``frame``."""
+
+    force: np.ndarray
+    torque: np.ndarray
+    frame: str
+
+
+@dataclass(frozen=True)
+class IntegratorConfig:
+    """Time integration settings (scipy.integrate solver name and tolerances)."""
+
+    method: str
+    rtol: float
+    atol: float
+    max_step: float
+    min_step: float          # s, bounded-cost floor; 0: none
+    realtime_budget: float   # share of wall time for integration while paced
+
+
+@dataclass(frozen=True)
+class RuntimeConfig:
+    """Settings of the node's loop; the offline command reads but does not need them."""
+
+    real_time_factor: float
+    publish_rate: float
+    publish_clock: bool
+    world_frame: str
+    buoy_frame: str
+
+
+@dataclass(frozen=True)
+class SystemConfig:
+    """The whole system: what :class:`buoy_mooring_ros.model.MooringModel` is made from."""
+
+    water: WaterConfig
+    seabed_stiffness: float
+    buoy: BuoyConfig
+    lines: tuple
+    waves: WavesConfig
+    current: np.ndarray
+    external: ExternalLoadConfig
+    integrator: IntegratorConfig
+    runtime: RuntimeConfig
+    initial_state: str = 'as_given'
+    orientation_coordinates: str = 'quaternion'
+    params: dict = field(default_factory=dict, compare=False, repr=False)

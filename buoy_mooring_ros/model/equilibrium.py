@@ -21,7 +21,6 @@ from scipy.sparse import linalg as sparse_linalg
 
 from buoy_mooring_ros.model import assembly
 from buoy_mooring_ros.model import catenary
-from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import rotation
 from buoy_mooring_ros.model.assembly import MooringModel
 
@@ -37,6 +36,14 @@ MAX_EVALUATIONS = 2000
 
 NEWTON_ITERATIONS = 30
 """Newton steps tried before the trust-region solver takes over."""
+
+NEWTON_TARGET = 1e-12
+"""Newton stops when the largest residual, relative to the force scale, is below this."""
+
+NEWTON_ACCEPTED = 1e-9
+"""Newton's result is taken when its largest relative residual is below this, also when
+a step can no longer reduce it (round-off of the residual near NEWTON_TARGET with many
+masses); above it the trust-region solver takes over."""
 
 
 class EquilibriumError(RuntimeError):
@@ -131,7 +138,7 @@ def catenary_guess(model: MooringModel, position: np.ndarray, c: np.ndarray,
     guesses = []
     for i, line in enumerate(model.config.lines):
         top = position + c @ line.attachment
-        length, ea, w = config.catenary_properties(line, model.config.water)
+        length, ea, w = catenary.line_properties(line, model.config.water)
         s = length - np.cumsum(line.segment_length)[:-1]
         if w > 0.0:
             points = catenary.node_positions(end_positions[i], top, length, ea, w, s)
@@ -169,7 +176,7 @@ def catenary_pose(model: MooringModel, position: np.ndarray, c: np.ndarray, scal
     coordinates of the buoy are solved for: the start of the full lumped-mass solve.
     """
     end_positions, _ = model.end_points(t)
-    lines = [config.catenary_properties(line, model.config.water) for line in model.config.lines]
+    lines = [catenary.line_properties(line, model.config.water) for line in model.config.lines]
 
     turns = _rotates(model)
     attached_weight = model.layout.point_weight[model.layout.attachment_index].sum()
@@ -285,25 +292,31 @@ def _newton(fun, x0: np.ndarray, pattern: sparse.spmatrix):
     Return (x, evaluations) from Newton's method with a backtracking line search.
 
     The Jacobian is a grouped finite difference on the sparsity pattern and each step a
-    sparse LU solve, so a step costs O(number of masses).  Returns None when a step
-    cannot reduce the residual (a singular Jacobian, e.g. slack lines): then the
-    trust-region solver takes over.
+    sparse LU solve, so a step costs O(number of masses).  Iterates to
+    :data:`NEWTON_TARGET`; when a step cannot reduce the residual (a singular Jacobian,
+    e.g. slack lines, or round-off near the target), the point reached is returned if
+    its residual is within :data:`NEWTON_ACCEPTED`, else None: then the trust-region
+    solver takes over.
     """
     pattern = sparse.csc_matrix(pattern)
     pattern.sort_indices()
     groups = column_groups(pattern)
     x, f = x0.copy(), fun(x0)
     evaluations = 1
+
+    def reached():
+        return (x, evaluations) if np.abs(f).max() < NEWTON_ACCEPTED else None
+
     for _ in range(NEWTON_ITERATIONS):
         norm = np.linalg.norm(f)
-        if np.abs(f).max() < 1e-12:
+        if np.abs(f).max() < NEWTON_TARGET:
             return x, evaluations
         jac = _jacobian(fun, x, f, pattern, groups)
         evaluations += len(groups)
         try:
             step = sparse_linalg.splu(jac).solve(-f)
         except RuntimeError:
-            return None
+            return reached()
         fraction = 1.0
         while fraction > 1e-3:
             trial = x + fraction * step
@@ -313,9 +326,9 @@ def _newton(fun, x0: np.ndarray, pattern: sparse.spmatrix):
                 break
             fraction *= 0.5
         else:
-            return None
+            return reached()
         x, f = trial, f_trial
-    return (x, evaluations) if np.abs(f).max() < 1e-9 else None
+    return reached()
 
 
 def _force_scale(model: MooringModel) -> float:

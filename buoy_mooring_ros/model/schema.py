@@ -26,7 +26,7 @@ MAX_DEPTH = 11000.0
 MAX_GRAVITY = 30.0
 """m/s^2: above the surface gravity of any planet (Jupiter 24.8; the Earth 9.78-9.83)."""
 
-MAX_MASSES = 100
+MAX_MASSES = 1000
 """Lumped masses per line: up to this many, the static solve of the start
 (initial_state: equilibrium) and the first steps take seconds on every shipped case
 (docs/benchmarks.md, "Start-up with many masses per line"); 100000 (the first documented
@@ -205,7 +205,7 @@ LINE_PARAMETERS: tuple = (
     _spec('length', 'double', None, 'm', 'total unstretched length of the line',
           minimum=0.0, exclusive_minimum=True),
     _spec('masses', 'int', 10, '',
-          'number n of lumped masses (n + 1 segments); at most 100, so that the node and '
+          'number n of lumped masses (n + 1 segments); at most 1000, so that the node and '
           'the offline command start in seconds (static solve and first steps, measured in '
           'docs/benchmarks.md)',
           minimum=1, maximum=MAX_MASSES),

@@ -1,5 +1,5 @@
 # expect: line.a1.masses
-# reason: must be <= 100
+# reason: must be <= 1000
 # 100000 masses (issue 11: the former documented maximum hung both front ends).
 buoy_mooring:
   ros__parameters:

@@ -1,5 +1,5 @@
 # expect: line.a3.masses
-# reason: must be <= 100
+# reason: must be <= 1000
 # One mass more than the documented maximum.
 buoy_mooring:
   ros__parameters:
@@ -15,4 +15,4 @@ buoy_mooring:
     line:
       a1: {end_point: [12.0, 0.0, 0.0], length: 20.0, masses: 4, diameter: 0.0099975, youngs_modulus: 6.369e8, mass_per_length: 0.08949}
       a2: {end_point: [-6.0, 10.392304845413264, 0.0], length: 20.0, masses: 4, diameter: 0.0099975, youngs_modulus: 6.369e8, mass_per_length: 0.08949}
-      a3: {end_point: [-6.0, -10.392304845413264, 0.0], length: 20.0, masses: 4, diameter: 0.0099975, youngs_modulus: 6.369e8, mass_per_length: 0.08949, masses: 101}
+      a3: {end_point: [-6.0, -10.392304845413264, 0.0], length: 20.0, masses: 4, diameter: 0.0099975, youngs_modulus: 6.369e8, mass_per_length: 0.08949, masses: 1001}

@@ -32,8 +32,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from buoy_mooring_ros import parameter_files  # noqa: E402
 from buoy_mooring_ros.model import assembly  # noqa: E402
-from buoy_mooring_ros.model import config  # noqa: E402
 from buoy_mooring_ros.model import jacobian  # noqa: E402
 from buoy_mooring_ros.model import rosenbrock  # noqa: E402
 from buoy_mooring_ros.model import rotation  # noqa: E402
@@ -104,8 +104,8 @@ def main(argv=None) -> int:
                         help='simulated s of the Stepper run')
     args = parser.parse_args(argv)
     print(f'# {args.file.name}, load average {os.getloadavg()[0]:.2f} at the start')
-    sim = Simulation(config.load_system(args.file,
-                                        overrides={'initial_state': args.initial_state}))
+    sim = Simulation(parameter_files.load_system(
+        args.file, overrides={'initial_state': args.initial_state}))
     sim.advance(args.settle)
     model, state = sim.model, sim.stepper._state
     work, layout = model.work, model.layout

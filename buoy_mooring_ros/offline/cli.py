@@ -192,8 +192,8 @@ def cmd_run(args) -> int:
     snapshots: List[outputs.Snapshot] = []
     status, message = 0, ''
     writer = series.CsvWriter(args.csv) if args.csv else None
-    runtime = model.config.runtime
-    bag = bags.BagWriter(args.bag, [line.name for line in model.config.lines],
+    runtime = run.system.runtime
+    bag = bags.BagWriter(args.bag, [line.name for line in run.system.lines],
                          runtime.world_frame, runtime.buoy_frame,
                          args.bag_storage) if args.bag else None
     progress = Progress(args.duration, enabled=not args.quiet)

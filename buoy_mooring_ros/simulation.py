@@ -9,7 +9,8 @@ and neither front end is imported by it (test/test_library_imports.py).
 its :class:`~buoy_mooring_ros.model.integrate.Stepper` and applies the node's inputs to
 them between publish ticks: sea state and current (ramped in over ``waves.ramp_time``
 with :class:`~buoy_mooring_ros.model.waves.RampedField`), external wrench, end-point
-samples (:class:`~buoy_mooring_ros.model.trajectory.EndPointTracker`), reset and settle.
+samples (:class:`~buoy_mooring_ros.model.trajectory.EndPointTracker`), winch targets
+(:class:`~buoy_mooring_ros.model.winch.Winch`), reset and settle.
 Every input change restarts the stepper, so that no integrator step straddles it.  It is
 used from one thread only (the node's simulation thread, :mod:`buoy_mooring_ros.ros.loop`).
 Units SI, world frame.
@@ -35,6 +36,7 @@ from buoy_mooring_ros.model import integrate
 from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.model import trajectory
 from buoy_mooring_ros.model import waves
+from buoy_mooring_ros.model import winch
 
 
 FLOOR_LIMIT = 0.05
@@ -88,6 +90,7 @@ class Simulation:
             self.y0 = self.model.initial_state()
         self.stepper = integrate.Stepper(self.model, self.y0)
         self.line_names = [line.name for line in system.lines]
+        self.winches = self._start_winches(system)
         self.failure: Optional[str] = None
         self._trackers: Dict[int, trajectory.EndPointTracker] = {}
         self._sea = (system.waves.components, system.current, system.waves.theory)
@@ -253,6 +256,39 @@ class Simulation:
         if any(name.startswith('external.') for name in names):
             external = system.external
             self.set_external(external.force, external.torque, external.frame)
+        self._winch_parameters(system, names)
+
+    # -------------------------------------------------------------- winches
+    def _start_winches(self, system: config.SystemConfig, t: float = 0.0) -> list:
+        """Return the lines' winches at their initial lengths, heading for winch_target."""
+        winches = winch.start(system.lines, t)
+        for index, unit in enumerate(winches):
+            self.model.set_winch(index, unit.ramp)
+        self.stepper.reset()        # the inputs changed
+        return winches
+
+    def set_length_target(self, index: int, target: float) -> str:
+        """
+        Send line ``index``'s winch to ``target`` (m) from its present length.
+
+        Returns a warning ('' if none): a target beyond the winch limits is clamped to
+        them.  Raises ValueError for a non-finite target (nothing changes).
+        """
+        unit = self.winches[index]
+        _, warning = unit.set_target(self.t, target)
+        self.model.set_winch(index, unit.ramp)
+        self._restart()
+        return warning
+
+    def line_lengths(self) -> np.ndarray:
+        """Return the unstretched lengths (nu,) m of the lines at the present time."""
+        return self.model.line_lengths(self.t)
+
+    def _winch_parameters(self, system: config.SystemConfig, names: Sequence[str]) -> None:
+        """Apply changed ``line.<line>.winch_target`` parameters."""
+        for index, line in enumerate(system.lines):
+            if config.line_parameter_name(line.name, 'winch_target') in names:
+                self.set_length_target(index, line.winch_target)
 
     # ------------------------------------------------------------- services
     def reset(self, system: Optional[config.SystemConfig] = None) -> None:
@@ -273,6 +309,7 @@ class Simulation:
         for index, line in enumerate(system.lines):
             self.model.set_end_point(index, motion=None, position=line.end_point)
         self._trackers.clear()
+        self.winches = self._start_winches(system, self.t)
         self.failure = None
         self._restart(self.y0, self.t)
 

@@ -37,6 +37,7 @@ from buoy_mooring_ros.model import rotation
 from buoy_mooring_ros.model import tension
 from buoy_mooring_ros.model import trajectory
 from buoy_mooring_ros.model import waves
+from buoy_mooring_ros.model import winch
 from buoy_mooring_ros.model.compiled import helper
 from buoy_mooring_ros.model.compiled import kernel
 from buoy_mooring_ros.model.config import SystemConfig
@@ -72,6 +73,7 @@ class Inputs(NamedTuple):
     end_velocities: np.ndarray  # (nu, K, 3) knot velocities, m/s
     end_knots: np.ndarray       # (nu,) number of knots in use (>= 1)
     sea: waves.Sea              # waves and current
+    winches: np.ndarray         # (nu, 4) length ramps (L_a m, t_a s, rate m/s, t_b s), winch.py
 
 
 class Workspace(NamedTuple):
@@ -95,6 +97,7 @@ class Workspace(NamedTuple):
     mass_accel: np.ndarray      # (M, 3) (m_j I + Q_j)^-1 F_j, m/s^2
     wrench: np.ndarray          # (6,) lines' force and moment about G on the buoy, N, N m
     buoy: np.ndarray            # (21,) the buoy's loads and fluid at G (see evaluate)
+    scaled: winch.Scaled        # layout, mass blocks and buoy masses at the present lengths
 
 
 @kernel
@@ -213,14 +216,27 @@ def point_positions(y: np.ndarray, layout: LineLayout, c: np.ndarray, k: int,
             points[end, d] = e[0] * c[0, d] + e[1] * c[1, d] + e[2] * c[2, d]
 
 
+@helper
+def present_lengths(layout: LineLayout, blocks: MassBlocks, buoy: BuoyData, inputs: Inputs,
+                    t: float, work: Workspace) -> None:
+    """Write the layout, blocks and buoy masses at the winches' lengths at ``t`` (s)."""
+    winch.scale_lines(layout, blocks, buoy.translational_mass, buoy.inertia, inputs.winches,
+                      t, work.scaled)
+
+
 @kernel
-def evaluate(t: float, y: np.ndarray, layout: LineLayout, blocks: MassBlocks,
+def evaluate(t: float, y: np.ndarray, base_layout: LineLayout, base_blocks: MassBlocks,
              buoy: BuoyData, inputs: Inputs, ydot: np.ndarray, work: Workspace) -> None:
     """
     Write dy/dt of state ``y`` at time ``t`` (s) into ``ydot``: eqs. (3.1)-(3.3), (9.25).
 
-    Everything else it computes (points, tensions, line loads) is left in ``work``.
+    ``base_layout`` and ``base_blocks`` are at the configured line lengths; the winches'
+    present lengths are applied first (:mod:`winch`, ``work.scaled``).  Everything else
+    it computes (points, tensions, line loads) is left in ``work``.
     """
+    present_lengths(base_layout, base_blocks, buoy, inputs, t, work)
+    layout, blocks = work.scaled.layout, work.scaled.blocks
+    buoy_mass = work.scaled.buoy_mass
     k = 3 if buoy.angles else 4
     n_masses = layout.mass_index.size
     n_q = k + 3 + 3 * n_masses
@@ -310,10 +326,9 @@ def evaluate(t: float, y: np.ndarray, layout: LineLayout, blocks: MassBlocks,
     turning = (omega[1] * v[2] - omega[2] * v[1], omega[2] * v[0] - omega[0] * v[2],
                omega[0] * v[1] - omega[1] * v[0])
     for d in range(3):
-        ydot[n_q + d] = ((torque[d] + work.wrench[3 + d] - buoy.gyroscopic[d] * gyro[d])
-                         / buoy.inertia[d])
-        ydot[n_q + 3 + d] = (force[d] + work.wrench[d]) / buoy.translational_mass[d] \
-            - turning[d]
+        ydot[n_q + d] = ((torque[d] + work.wrench[3 + d] - buoy_mass[3 + d] * gyro[d])
+                         / buoy_mass[d])
+        ydot[n_q + 3 + d] = (force[d] + work.wrench[d]) / buoy_mass[6 + d] - turning[d]
 
     # Kinematics of the buoy (3.1)-(3.2).
     if buoy.angles:
@@ -325,8 +340,8 @@ def evaluate(t: float, y: np.ndarray, layout: LineLayout, blocks: MassBlocks,
     ydot[k + 2] = v[2] - (omega[0] * og[1] - omega[1] * og[0])
 
 
-def workspace(layout: LineLayout) -> Workspace:
-    """Return fresh scratch arrays for a model of ``layout``."""
+def workspace(layout: LineLayout, blocks: MassBlocks) -> Workspace:
+    """Return fresh scratch arrays for a model of ``layout`` and mass ``blocks``."""
     n_points, n_lines = layout.n_points, layout.attachment_index.size
     rows = n_points - 1
     return Workspace(
@@ -338,7 +353,7 @@ def workspace(layout: LineLayout) -> Workspace:
         forces=np.zeros((n_points, 3)), world=np.zeros((n_points, 3)),
         world_velocity=np.zeros((n_points, 3)), world_accel=np.zeros((n_points, 3)),
         ends=np.zeros((n_lines, 6)), mass_accel=np.zeros((layout.n_masses, 3)),
-        wrench=np.zeros(6), buoy=np.zeros(21))
+        wrench=np.zeros(6), buoy=np.zeros(21), scaled=winch.scratch(layout, blocks))
 
 
 class MooringModel:
@@ -383,7 +398,7 @@ class MooringModel:
             isotropic_drag=buoy.drag_model == 'isotropic', angles=self.angles,
             seabed_stiffness=float(config.seabed_stiffness), density=float(rho))
         self.mass_blocks = fluid_inertia.mass_blocks(layout)
-        self.work = workspace(layout)
+        self.work = workspace(layout, self.mass_blocks)
         self._inputs: Optional[Inputs] = None
         self.fluid = None
         self.set_fluid(waves.FluidField(config.waves.components, config.waves.theory,
@@ -392,6 +407,7 @@ class MooringModel:
                                config.external.frame)
         self._end_positions = np.array([line.end_point for line in config.lines], float)
         self._end_motions: list = [None] * len(config.lines)
+        self._winch_ramps = np.array([unit.ramp for unit in winch.start(config.lines)])
 
     # ----------------------------------------------------------------- inputs
     def set_fluid(self, fluid) -> None:
@@ -419,6 +435,21 @@ class MooringModel:
             self._end_positions[line] = position
         self._inputs = None
 
+    def set_winch(self, line: int, ramp: Sequence[float]) -> None:
+        """Set the length ramp (L_a m, t_a s, rate m/s, t_b s) of ``line`` (:mod:`winch`)."""
+        self._winch_ramps[line] = ramp
+        self._inputs = None
+
+    def line_lengths(self, t: float) -> np.ndarray:
+        """Return the unstretched lengths (nu,) m of all lines at ``t`` (s)."""
+        return np.array([winch.length_at(ramp, float(t)) for ramp in self._winch_ramps])
+
+    def layout_at(self, t: float) -> LineLayout:
+        """Return the layout at the lengths at ``t`` (s): arrays of ``work``, overwritten."""
+        winch.scale(self.layout, self.mass_blocks, self.buoy.translational_mass,
+                    self.buoy.inertia, self.inputs.winches, float(t), self.work.scaled)
+        return self.work.scaled.layout
+
     @property
     def inputs(self) -> Inputs:
         """Return the compiled inputs, built again after any of the setters."""
@@ -441,7 +472,7 @@ class MooringModel:
         return Inputs(force=force, torque=torque, world_load=frame == 'world',
                       end_position=np.array([m.position for m in motions], dtype=float),
                       end_times=times, end_velocities=velocities, end_knots=knots,
-                      sea=self.fluid.sea)
+                      sea=self.fluid.sea, winches=self._winch_ramps.copy())
 
     def end_points(self, t: float) -> tuple:
         """Return positions and velocities (nu, 3) of all end points at ``t``, world."""

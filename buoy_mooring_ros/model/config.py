@@ -30,6 +30,7 @@ documented choices, never hidden constants.
 
 from dataclasses import dataclass
 from dataclasses import field
+from dataclasses import replace
 import math
 from pathlib import Path
 import re
@@ -306,6 +307,18 @@ LINE_PARAMETERS: tuple = (
     _spec('max_strain', 'double', 1.0, '',
           'largest strain with which the line may reach its end point at start-up',
           minimum=0.0, exclusive_minimum=True),
+    _spec('winch_speed', 'double', 0.2, 'm/s',
+          "pay-out and haul-in speed of the line's winch (lines/<line>/length_target, "
+          'winch_target)', minimum=0.0, exclusive_minimum=True),
+    _spec('winch_min_length', 'double', -1.0, 'm',
+          'shortest unstretched length the winch reaches; -1: half of length',
+          minimum=-1.0),
+    _spec('winch_max_length', 'double', -1.0, 'm',
+          'longest unstretched length the winch reaches; -1: twice length', minimum=-1.0),
+    _spec('winch_target', 'double', -1.0, 'm',
+          'unstretched length the winch heads for from length at winch_speed (within the '
+          'winch limits); -1: length (no motion). Changing it at run time replans from the '
+          'present length', minimum=-1.0, runtime=True),
 )
 
 _FLOAT = re.compile(r"""^[-+]?(?:[0-9][0-9_]*\.[0-9_]*(?:[eE][-+]?[0-9]+)?
@@ -368,6 +381,8 @@ class LineConfig:
     lumping: str                     # 'half' | 'paper'
     end_point_max_speed: float       # m/s, for a sampled towing point
     max_strain: float
+    winch: tuple = (0.2, 0.0, math.inf)  # pay-out speed m/s, min and max length m
+    winch_target: float = math.nan       # m, the length to head for (nan: stay)
 
 
 @dataclass(frozen=True)
@@ -980,8 +995,35 @@ def _line(params: Mapping[str, Any], name: str, buoy: BuoyConfig,
         name=name, attachment=get('attachment'), end_point=end_point, masses=masses,
         segment_length=np.full(segments, length / segments), lumping=get('lumping'),
         end_point_max_speed=get('end_point_max_speed'), max_strain=get('max_strain'),
-        **value)
+        winch=_winch_limits(name, length, get), winch_target=get('winch_target'), **value)
     _check_reach(line, buoy)
+    return _check_winch_target(line)
+
+
+def _winch_limits(name: str, length: float, get) -> tuple:
+    """Return (speed m/s, min m, max m) of line ``name``'s winch; -1 limits defaulted."""
+    low, high = get('winch_min_length'), get('winch_max_length')
+    low = 0.5 * length if low == -1.0 else low
+    high = 2.0 * length if high == -1.0 else high
+    if not 0.0 < low <= length:
+        raise ConfigError(line_parameter_name(name, 'winch_min_length'),
+                          f'must be > 0 and <= length {length:g} m (got {low:g})')
+    if not high >= length:
+        raise ConfigError(line_parameter_name(name, 'winch_max_length'),
+                          f'must be >= length {length:g} m (got {high:g})')
+    return (get('winch_speed'), low, high)
+
+
+def _check_winch_target(line: LineConfig) -> LineConfig:
+    """Return ``line`` with its winch target (-1: its length) checked against the limits."""
+    target = line.winch_target
+    if target == -1.0:
+        return replace(line, winch_target=float(line.segment_length.sum()))
+    _, low, high = line.winch
+    if not low <= target <= high:
+        raise ConfigError(line_parameter_name(line.name, 'winch_target'),
+                          f'must be within the winch limits [{low:g}, {high:g}] m '
+                          f'(got {target:g})')
     return line
 
 

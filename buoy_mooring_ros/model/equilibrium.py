@@ -82,7 +82,7 @@ def _residual(model: MooringModel, x: np.ndarray, reference: np.ndarray, t: floa
     drag, no fluid acceleration) and the buoy's own loads.  Without ``turns`` the moment
     is left out (no load can turn the buoy).
     """
-    layout, work = model.layout, model.work
+    layout, work = model.layout_at(t), model.work     # at the winches' present lengths
     g_pos, c, masses = _unpack(x, reference, turns)
     points = work.points
     arms = layout.attachment @ c.T
@@ -131,8 +131,8 @@ def catenary_guess(model: MooringModel, position: np.ndarray, c: np.ndarray,
     guesses = []
     for i, line in enumerate(model.config.lines):
         top = position + c @ line.attachment
-        length, ea, w = config.catenary_properties(line, model.config.water)
-        s = length - np.cumsum(line.segment_length)[:-1]
+        length, ea, w = _catenary_properties(model, i, t)
+        s = length - np.cumsum(line.segment_length)[:-1] * (length / line.segment_length.sum())
         if w > 0.0:
             points = catenary.node_positions(end_positions[i], top, length, ea, w, s)
         else:
@@ -169,10 +169,10 @@ def catenary_pose(model: MooringModel, position: np.ndarray, c: np.ndarray, scal
     coordinates of the buoy are solved for: the start of the full lumped-mass solve.
     """
     end_positions, _ = model.end_points(t)
-    lines = [config.catenary_properties(line, model.config.water) for line in model.config.lines]
+    lines = [_catenary_properties(model, i, t) for i in range(len(model.config.lines))]
 
     turns = _rotates(model)
-    attached_weight = model.layout.point_weight[model.layout.attachment_index].sum()
+    attached_weight = model.layout_at(t).point_weight[model.layout.attachment_index].sum()
 
     def fun(x):
         g_pos = x[:3]
@@ -191,6 +191,12 @@ def catenary_pose(model: MooringModel, position: np.ndarray, c: np.ndarray, scal
     if not turns:
         return result.x[:3], c
     return result.x[:3], rotation.rotation_vector_matrix(result.x[3:]) @ c
+
+
+def _catenary_properties(model: MooringModel, line: int, t: float) -> tuple:
+    """Return (L m, EA N, w N/m) of ``line`` as ``config.catenary_properties``, L at ``t``."""
+    _, ea, w = config.catenary_properties(model.config.lines[line], model.config.water)
+    return float(model.line_lengths(t)[line]), ea, w
 
 
 def _rotates(model: MooringModel) -> bool:

@@ -284,14 +284,19 @@ def _segment_blocks(unstretched: np.ndarray, stiffness: np.ndarray, damping: np.
 
 
 @kernel
-def linearize(t: float, y: np.ndarray, layout: LineLayout, blocks: MassBlocks,
+def linearize(t: float, y: np.ndarray, base_layout: LineLayout, base_blocks: MassBlocks,
               buoy: BuoyData, inputs: Inputs, st: Structure, slack_as_taut: bool,
               lin: Linearization, work: Workspace) -> None:
     """
     Write the blocks of the stiff Jacobian at (``t`` s, ``y``) into ``lin``.
 
     ``slack_as_taut``: slack segments get the blocks of a taut one (:func:`_segment_blocks`).
+    The springs and mass blocks are those at the winches' lengths at ``t``
+    (:func:`assembly.present_lengths`); the buoy rows keep the configured buoy masses
+    of ``st`` (an approximation the W-method tolerates).
     """
+    assembly.present_lengths(base_layout, base_blocks, buoy, inputs, t, work)
+    layout, blocks = work.scaled.layout, work.scaled.blocks
     k = 3 if buoy.angles else 4
     n_masses = layout.mass_index.size
     n_q = k + 3 + 3 * n_masses

@@ -20,6 +20,9 @@ weights per segment, ``to_left`` (onto P_{k-1}) and ``to_right`` (onto P_k):
   buoy (at P_0) and to the prescribed end point (where they do nothing);
 * ``paper``: S_1 wholly on P_1 and S_{n+1} wholly on P_n, interior segments half and
   half (eqs. (7.17), (8.19)-(8.21), (8.23)); end masses then carry 1.5 segments.
+
+The layout is built at the configured line lengths; a winch scales its length-dependent
+arrays at run time (:mod:`~buoy_mooring_ros.model.winch`).
 """
 
 import math
@@ -58,6 +61,7 @@ class LineLayout(NamedTuple):
     to_right: np.ndarray             # (P - 1,) lumping weight onto P_k
     point_mass: np.ndarray           # (P,) lumped line mass m_j, kg
     point_weight: np.ndarray         # (P,) net weight (m_j - rho_f V_j) g, N
+    line_length: np.ndarray          # (nu,) unstretched length of each line, m
 
     @property
     def n_points(self) -> int:
@@ -128,6 +132,7 @@ def build_layout(config: SystemConfig) -> LineLayout:
         mass_line=mass_line.astype(np.int64), is_segment=is_segment,
         attachment=np.array([line.attachment for line in config.lines], dtype=float),
         point_mass=point_mass, point_weight=(point_mass - rho * point_volume) * g,
+        line_length=np.array([line.segment_length.sum() for line in config.lines], float),
         **per_row)
 
 

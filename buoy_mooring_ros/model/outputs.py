@@ -139,7 +139,7 @@ def world_outputs(t: float, y: np.ndarray, layout: LineLayout, blocks: MassBlock
     slack = 0
     for r in range(n_points - 1):
         out[tensions + r] = work.tension[r]
-        if layout.is_segment[r] and work.length[r] <= layout.length[r]:
+        if layout.is_segment[r] and work.length[r] <= work.scaled.layout.length[r]:
             slack += 1
     out[SLACK] = slack
     for d in range(MOORING_MOMENT + 3 - MOORING_FORCE):

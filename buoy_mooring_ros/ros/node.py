@@ -48,6 +48,7 @@ from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
 from rclpy.qos_overriding_options import QoSOverridingOptions
 from rosgraph_msgs.msg import Clock
+from std_msgs.msg import Float64
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import SetBool
 from std_srvs.srv import Trigger
@@ -57,6 +58,7 @@ import yaml
 from buoy_mooring_ros.model import assembly
 from buoy_mooring_ros.model import config
 from buoy_mooring_ros.ros import parameters
+from buoy_mooring_ros.ros import winches
 from buoy_mooring_ros.ros.inputs import checked
 from buoy_mooring_ros.ros.inputs import InputChecks
 from buoy_mooring_ros.ros.inputs import Rejections
@@ -125,7 +127,7 @@ class MooringNode(Node):
         self.reporter = Reporter(self.state_publisher.diagnostics, self.get_logger().info,
                                  lambda: self.rejections.count, time.monotonic(), sim.t)
         self._log_startup(system, sim)
-        self.loop = SimulationLoop(sim, runtime.publish_rate, self.state_publisher,
+        self.loop = SimulationLoop(sim, runtime.publish_rate, self._with_lengths(system, sim),
                                    self.reporter, self.get_logger().error,
                                    alive=self.context.ok)
         self._create_inputs(system)
@@ -153,6 +155,12 @@ class MooringNode(Node):
             diagnostics=publisher(DiagnosticArray, '/diagnostics'),
             clock=publisher(Clock, '/clock') if system.runtime.publish_clock else None)
 
+    def _with_lengths(self, system: config.SystemConfig, sim: Simulation):
+        """Return the state publisher with ``lines/<line>/length`` added (winches.py)."""
+        return winches.LengthPublisher(self.state_publisher, sim, [
+            self.create_publisher(Float64, f'lines/{line.name}/length', STATE_QOS)
+            for line in system.lines])
+
     def _create_inputs(self, system: config.SystemConfig) -> None:
         """Subscriptions (checked, then latched in the loop's inbox) and services."""
         def subscription(kind, topic, check, accept):
@@ -167,6 +175,10 @@ class MooringNode(Node):
         for index, line in enumerate(system.lines):
             subscription(PointStamped, f'lines/{line.name}/end_point', checks.end_point,
                          functools.partial(loop.latch_end_point, index))
+        targets = winches.TargetCommands(loop.sim, loop.submit, self.get_logger().warning)
+        for index, line in enumerate(system.lines):
+            subscription(Float64, f'lines/{line.name}/length_target', winches.length_target,
+                         functools.partial(targets.accept, index))
         services = ReentrantCallbackGroup()
         self.create_service(Trigger, '~/reset', self._on_reset, callback_group=services)
         self.create_service(SetBool, '~/pause', self._on_pause, callback_group=services)

@@ -15,6 +15,7 @@ here too (``config.ConfigError``, ``config.SystemConfig``, ``config.GLOBAL_PARAM
 ``config.wave_table``, ...), so that a caller needs one import for the configuration.
 """
 
+from dataclasses import replace
 import math
 from typing import Any, Mapping, Sequence
 
@@ -120,8 +121,35 @@ def _line(params: Mapping[str, Any], name: str, buoy: BuoyConfig,
         name=name, attachment=get('attachment'), end_point=end_point, masses=masses,
         segment_length=np.full(segments, length / segments), lumping=get('lumping'),
         end_point_max_speed=get('end_point_max_speed'), max_strain=get('max_strain'),
-        **value)
+        winch=_winch_limits(name, length, get), winch_target=get('winch_target'), **value)
     _check_reach(line, buoy)
+    return _check_winch_target(line)
+
+
+def _winch_limits(name: str, length: float, get) -> tuple:
+    """Return (speed m/s, min m, max m) of line ``name``'s winch; -1 limits defaulted."""
+    low, high = get('winch_min_length'), get('winch_max_length')
+    low = 0.5 * length if low == -1.0 else low
+    high = 2.0 * length if high == -1.0 else high
+    if not 0.0 < low <= length:
+        raise ConfigError(line_parameter_name(name, 'winch_min_length'),
+                          f'must be > 0 and <= length {length:g} m (got {low:g})')
+    if not high >= length:
+        raise ConfigError(line_parameter_name(name, 'winch_max_length'),
+                          f'must be >= length {length:g} m (got {high:g})')
+    return (get('winch_speed'), low, high)
+
+
+def _check_winch_target(line: LineConfig) -> LineConfig:
+    """Return ``line`` with its winch target (-1: its length) checked against the limits."""
+    target = line.winch_target
+    if target == -1.0:
+        return replace(line, winch_target=float(line.segment_length.sum()))
+    _, low, high = line.winch
+    if not low <= target <= high:
+        raise ConfigError(line_parameter_name(line.name, 'winch_target'),
+                          f'must be within the winch limits [{low:g}, {high:g}] m '
+                          f'(got {target:g})')
     return line
 
 

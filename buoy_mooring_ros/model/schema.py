@@ -244,6 +244,18 @@ LINE_PARAMETERS: tuple = (
     _spec('max_strain', 'double', 1.0, '',
           'largest strain with which the line may reach its end point at start-up',
           minimum=0.0, exclusive_minimum=True),
+    _spec('winch_speed', 'double', 0.2, 'm/s',
+          "pay-out and haul-in speed of the line's winch (lines/<line>/length_target, "
+          'winch_target)', minimum=0.0, exclusive_minimum=True),
+    _spec('winch_min_length', 'double', -1.0, 'm',
+          'shortest unstretched length the winch reaches; -1: half of length',
+          minimum=-1.0),
+    _spec('winch_max_length', 'double', -1.0, 'm',
+          'longest unstretched length the winch reaches; -1: twice length', minimum=-1.0),
+    _spec('winch_target', 'double', -1.0, 'm',
+          'unstretched length the winch heads for from length at winch_speed (within the '
+          'winch limits); -1: length (no motion). Changing it at run time replans from the '
+          'present length', minimum=-1.0, runtime=True),
 )
 
 

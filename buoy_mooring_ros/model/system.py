@@ -12,6 +12,7 @@ S_1..S_{n+1}, index 0 at the buoy.
 
 from dataclasses import dataclass
 from dataclasses import field
+import math
 
 import numpy as np
 
@@ -67,6 +68,8 @@ class LineConfig:
     lumping: str                     # 'half' | 'paper'
     end_point_max_speed: float       # m/s, for a sampled towing point
     max_strain: float
+    winch: tuple = (0.2, 0.0, math.inf)  # pay-out speed m/s, min and max length m
+    winch_target: float = math.nan       # m, the length to head for (nan: stay)
 
 
 @dataclass(frozen=True)

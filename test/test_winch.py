@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.model import catenary
 from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import equilibrium
@@ -28,7 +29,7 @@ DEFAULT = CONFIG / 'default.yaml'
 
 def build(path: Path = PAPER_10_1, **overrides) -> MooringModel:
     """Return the model of a parameter file with flat-name overrides."""
-    return MooringModel(config.load_system(path, overrides))
+    return MooringModel(parameter_files.load_system(path, overrides))
 
 
 def pay_out(model: MooringModel, line: int, new_length: float, speed: float) -> float:

@@ -238,7 +238,7 @@ def cmd_run(args) -> int:
                     snapshot = outputs.snapshot(model, t, state)
                     snapshots.append(snapshot)
                     if writer is not None:
-                        writer.write(snapshot.to_dict())
+                        writer.write(series.csv_row(snapshot, model))
                     progress.update(t)
     except KeyboardInterrupt:
         status, message = EXIT_INTERRUPTED, 'interrupted'

@@ -198,14 +198,16 @@ class Simulation:
         Change waves (k, 4) rows, current (3,) m/s and/or theory; ramp over ``ramp_time``.
 
         What is not given stays.  ``ramp_time`` defaults to ``waves.ramp_time``; 0 steps.
+        The components of the present ``waves.spectrum`` (``system.waves.spectral``) add
+        to ``components``.
         """
         old_components, old_current, old_theory = self._sea
         self._sea = (old_components if components is None else np.asarray(components),
                      old_current if current is None else np.asarray(current, dtype=float),
                      old_theory if theory is None else theory)
         water = self.system.water
-        new = waves.FluidField(self._sea[0], self._sea[2], water.depth, water.gravity,
-                               self._sea[1])
+        rows = np.concatenate([np.reshape(self._sea[0], (-1, 4)), self.system.waves.spectral])
+        new = waves.FluidField(rows, self._sea[2], water.depth, water.gravity, self._sea[1])
         duration = self.system.waves.ramp_time if ramp_time is None else ramp_time
         if duration > 0.0:
             new = waves.RampedField(self.model.fluid, new, self.t, duration)
@@ -248,6 +250,8 @@ class Simulation:
             sea.update(components=system.waves.components, theory=system.waves.theory)
         if 'current' in names:
             sea.update(current=system.current)
+        if any(name.startswith('waves.spectrum.') for name in names):
+            sea.setdefault('theory', system.waves.theory)   # spectral rows: from system
         if sea:     # what did not change (a sea state from the topic, say) stays
             self.set_sea(**sea)
         if any(name.startswith('external.') for name in names):
@@ -266,8 +270,9 @@ class Simulation:
         self.system = system
         self._sea = (system.waves.components, system.current, system.waves.theory)
         water = system.water
-        self.model.set_fluid(waves.FluidField(system.waves.components, system.waves.theory,
-                                              water.depth, water.gravity, system.current))
+        self.model.set_fluid(waves.FluidField(system.waves.sea_components,
+                                              system.waves.theory, water.depth,
+                                              water.gravity, system.current))
         self.model.set_external_load(system.external.force, system.external.torque,
                                      system.external.frame)
         for index, line in enumerate(system.lines):

@@ -55,7 +55,7 @@ def expected_columns(lines: dict) -> list:
     for line, masses in lines.items():
         names += [f'lines.{line}.nodes.{k}.{j}' for k in range(masses + 2) for j in range(3)]
         names += [f'lines.{line}.tensions.{k}' for k in range(masses + 1)]
-    return names
+    return names + ['sea.elevation']
 
 
 def read_csv(path: Path) -> tuple:

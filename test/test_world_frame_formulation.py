@@ -298,7 +298,7 @@ def _model(cfg: config.SystemConfig, state: dict, t: float) -> assembly.MooringM
 
 
 def _fluid(cfg: config.SystemConfig) -> waves.FluidField:
-    return waves.FluidField(cfg.waves.components, cfg.waves.theory, cfg.water.depth,
+    return waves.FluidField(cfg.waves.sea_components, cfg.waves.theory, cfg.water.depth,
                             cfg.water.gravity, cfg.current)
 
 

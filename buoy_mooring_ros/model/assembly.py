@@ -386,7 +386,7 @@ class MooringModel:
         self.work = workspace(layout)
         self._inputs: Optional[Inputs] = None
         self.fluid = None
-        self.set_fluid(waves.FluidField(config.waves.components, config.waves.theory,
+        self.set_fluid(waves.FluidField(config.waves.sea_components, config.waves.theory,
                                         water.depth, water.gravity, config.current))
         self.set_external_load(config.external.force, config.external.torque,
                                config.external.frame)

@@ -37,6 +37,7 @@ from typing import Any, Mapping, Optional, Sequence
 
 import numpy as np
 
+from buoy_mooring_ros.model import spectrum as spectra
 from buoy_mooring_ros.model.waves import wave_number
 
 # Physical and practical limits of the inputs, each with its reason.  The parameter
@@ -80,6 +81,16 @@ URSELL_LIMIT = 8.0 * math.pi**2 / 3.0
 """Stokes second order holds for Ursell numbers H L^2 / h^3 below 8 pi^2 / 3 ~ 26: there
 the second harmonic of the elevation reaches 1/4 of the first and a secondary crest
 appears in the trough (waves.py, "Validity")."""
+
+SPECTRUM_PEAK_PERIOD_RANGE = (4.0, 150.0)
+"""s: peak periods of a spectral sea.  Its components span 0.5-4 omega_p (model/spectrum.py)
+and must have periods within :data:`WAVE_PERIOD_RANGE`: the shortest, Tp / 4, at least
+1 s, the longest, 2 Tp, at most 300 s."""
+
+SPECTRUM_COMPONENTS = (20, 1000)
+"""Linear components of a spectral sea.  Below 20 the bins of the band 0.5-4 omega_p are
+wider (0.175 omega_p) than the JONSWAP peak (sigma = 0.07 omega_p), which then is not
+resolved; above 1000 the right-hand side costs as much as 1000 explicit components."""
 
 MAX_CURRENT = 12.0
 """m/s: above any current at sea (the fastest tidal current, Saltstraumen, reaches about
@@ -224,6 +235,37 @@ GLOBAL_PARAMETERS: tuple = (
     _spec('waves.ramp_time', 'double', 10.0, 's',
           'time over which a new sea state is blended in at run time', minimum=0.0,
           runtime=True),
+    _spec('waves.spectrum.type', 'string', 'none', '',
+          'sea state as a spectrum, added to waves.components: none, jonswap or '
+          'pierson_moskowitz (DNV-RP-C205 3.5.5), discretised into waves.spectrum.components '
+          'linear components (docs/model.md, "Spectral sea")', choices=spectra.TYPES,
+          runtime=True),
+    _spec('waves.spectrum.hs', 'double', 0.0, 'm',
+          'significant wave height Hs = 4 sqrt(m0); at most the breaking limit of a wave of '
+          'period Tp in the depth (as for waves.components)', minimum=0.0, runtime=True),
+    _spec('waves.spectrum.tp', 'double', 10.0, 's',
+          'peak period Tp, 4-150 s: the components span 0.5-4 times the peak frequency, '
+          'whose periods must lie within 1-300 s (as those of waves.components)',
+          minimum=SPECTRUM_PEAK_PERIOD_RANGE[0], maximum=SPECTRUM_PEAK_PERIOD_RANGE[1],
+          runtime=True),
+    _spec('waves.spectrum.gamma', 'double', 3.3, '',
+          'JONSWAP peak enhancement factor, 1-20 (1: Pierson-Moskowitz; 3.3 the mean of '
+          'the JONSWAP data; DNV-RP-C205 quotes 1-7)', minimum=1.0, maximum=20.0,
+          runtime=True),
+    _spec('waves.spectrum.direction', 'double', 0.0, 'rad',
+          'mean direction of propagation, from +x toward +y', runtime=True),
+    _spec('waves.spectrum.spreading', 'double', 0.0, '',
+          'exponent s of the cos-2s directional spreading cos^(2s)((beta - beta_0) / 2); '
+          '0: long-crested (all components along the mean direction)', minimum=0.0,
+          runtime=True),
+    _spec('waves.spectrum.components', 'int', 100, '',
+          'number of linear components, 20-1000: fewer leave bins wider than the JONSWAP '
+          'peak (0.175 omega_p against its width 0.07 omega_p); each costs as much as an '
+          'explicit component in every right-hand side', minimum=SPECTRUM_COMPONENTS[0],
+          maximum=SPECTRUM_COMPONENTS[1], runtime=True),
+    _spec('waves.spectrum.seed', 'int', 0, '',
+          "seed of numpy's PCG64 generator for the components' frequencies, phases and "
+          'directions: same seed, same sea', minimum=0.0, runtime=True),
     _spec('current', 'vector', [0.0, 0.0, 0.0], 'm/s',
           'uniform current velocity, world frame; speed at most 12 m/s (the fastest tidal '
           'current, Saltstraumen, reaches about 11 m/s)', size=3, runtime=True),
@@ -372,11 +414,23 @@ class LineConfig:
 
 @dataclass(frozen=True)
 class WavesConfig:
-    """Sea state: ``components`` has shape (k, 4), rows of [H m, T s, direction rad, phase rad]."""
+    """
+    Sea state: ``components`` has shape (k, 4), rows of [H m, T s, direction rad, phase rad].
+
+    ``spectral`` holds the linear components of ``spectrum`` (same layout, added to
+    ``components``); :attr:`sea_components` is the whole table.
+    """
 
     theory: str
     components: np.ndarray
     ramp_time: float
+    spectrum: spectra.Spectrum = spectra.Spectrum()
+    spectral: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)))
+
+    @property
+    def sea_components(self) -> np.ndarray:
+        """Return the explicit components followed by the spectral ones, (k + N, 4)."""
+        return np.concatenate([np.reshape(self.components, (-1, 4)), self.spectral])
 
 
 @dataclass(frozen=True)
@@ -1001,6 +1055,16 @@ def _check_reach(line: LineConfig, buoy: BuoyConfig) -> None:
                           f'the attachment (more than {line.max_strain:g} strain)')
 
 
+def _spectrum(get, water: WaterConfig) -> spectra.Spectrum:
+    """Return the ``waves.spectrum.*`` parameters, Hs checked against breaking at Tp."""
+    value = spectra.Spectrum(*(get(f'waves.spectrum.{key}') for key in (
+        'type', 'hs', 'tp', 'gamma', 'direction', 'spreading', 'components', 'seed')))
+    if value.active:
+        _check_wave_height('waves.spectrum.hs', value.hs, value.tp, water.depth,
+                           water.gravity, False)
+    return value
+
+
 def from_params(params: Mapping[str, Any]) -> SystemConfig:
     """
     Build and validate the system from a flat parameter dictionary.
@@ -1018,9 +1082,11 @@ def from_params(params: Mapping[str, Any]) -> SystemConfig:
     water = WaterConfig(get('water.density'), get('water.depth'), get('water.gravity'))
     buoy = _buoy(params, water)
     theory = get('waves.theory')
+    sea_spectrum = _spectrum(get, water)
     waves = WavesConfig(theory, wave_table('waves.components', get('waves.components'),
                                            water.depth, water.gravity, theory),
-                        get('waves.ramp_time'))
+                        get('waves.ramp_time'), sea_spectrum,
+                        spectra.components(sea_spectrum))
     runtime = RuntimeConfig(get('real_time_factor'), get('publish_rate'),
                             get('publish_clock'), get('world_frame'), get('buoy_frame'))
     for frame in ('world_frame', 'buoy_frame'):

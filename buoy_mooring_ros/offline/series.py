@@ -11,8 +11,10 @@ The CSV has one row per output time and one column per scalar of the snapshot, i
 snapshot's order, named by the path of keys and list indices joined with dots: ``t``,
 ``buoy.position.0`` .. ``buoy.angular_velocity.2``, then per line ``lines.<line>.nodes.<i>.<j>``
 (node P_i, i = 0 at the attachment, n + 1 at the end point; j = 0, 1, 2 for x, y, z) and
-``lines.<line>.tensions.<k>`` (segment S_{k+1}, k = 0 at the buoy).  The JSON file is a
-list of snapshots in time order.
+``lines.<line>.tensions.<k>`` (segment S_{k+1}, k = 0 at the buoy), and last
+``sea.elevation``: the free-surface elevation eta (m) above the still water level at the
+buoy's start position (x, y of ``buoy.position``), so that a run can be checked against
+its spectrum.  The JSON file is a list of snapshots in time order.
 """
 
 import csv
@@ -38,6 +40,20 @@ def flatten(snapshot: Any, prefix: str = '') -> Iterator[Tuple[str, float]]:
 def columns(snapshot: dict) -> List[str]:
     """Return the CSV column names of a snapshot dict."""
     return [name for name, _ in flatten(snapshot)]
+
+
+def csv_row(snapshot: Any, model: Any) -> dict:
+    """
+    Return the CSV row of one snapshot: its dict and ``sea.elevation`` (m).
+
+    ``model`` is the run's :class:`~buoy_mooring_ros.model.assembly.MooringModel`; the
+    elevation is that of its fluid field at the buoy's start position and the
+    snapshot's time, above the still water level.
+    """
+    row = snapshot.to_dict()
+    start = np.asarray(model.config.buoy.position, dtype=float)[None, :2]
+    row['sea'] = {'elevation': float(model.fluid.elevation(start, snapshot.t)[0])}
+    return row
 
 
 class CsvWriter:

@@ -5,7 +5,7 @@ Reads the node's parameter files (``buoy_mooring: ros__parameters:``) through th
 configuration layer (:mod:`buoy_mooring_ros.model.config`) and imports no ROS package::
 
     buoy-mooring-sim equilibrium PARAMS.yaml [--set key=value ...]
-    buoy-mooring-sim run PARAMS.yaml --duration S [--output-step S] [--csv FILE]
+    buoy-mooring-sim run PARAMS.yaml --duration S [--output-step S] [--csv FILE] [--events FILE]
         [--json FILE] [--plot FILE.png] [--figure KIND] [--profile-times T ...]
         [--set key=value ...] [--quiet]
     buoy-mooring-sim compare RUN.csv REFERENCE.csv [--columns PATTERN ...] [--json]
@@ -144,7 +144,7 @@ def _check_run_options(args) -> None:
         if not (math.isfinite(value) and value > 0.0):
             raise config.ConfigError(name, f'must be a positive number of seconds (got '
                                            f'{value:g})')
-    for option in ('csv', 'json', 'plot'):
+    for option in ('csv', 'json', 'plot', 'events'):
         path = getattr(args, option)
         if path is not None and not Path(path).resolve().parent.is_dir():
             raise config.ConfigError(f'--{option}', f'directory of {path} does not exist')
@@ -228,6 +228,7 @@ def cmd_run(args) -> int:
     with np.errstate(all='ignore'):   # a failure is an exception, not a warning line
         stepper = integrate.Stepper(model, _initial_state(model))
     writer = series.CsvWriter(args.csv) if args.csv else None
+    events = series.EventWriter(args.events, model) if args.events else None
     progress = Progress(args.duration, enabled=not args.quiet)
     interrupt = HeldInterrupt()
     try:
@@ -239,6 +240,8 @@ def cmd_run(args) -> int:
                     snapshots.append(snapshot)
                     if writer is not None:
                         writer.write(series.csv_row(snapshot, model))
+                    if events is not None:
+                        events.write(snapshot)
                     progress.update(t)
     except KeyboardInterrupt:
         status, message = EXIT_INTERRUPTED, 'interrupted'
@@ -248,6 +251,8 @@ def cmd_run(args) -> int:
         progress.close()
     if writer is not None:
         writer.close()
+    if events is not None:
+        events.close()
     if status:
         reached = f'; kept {len(snapshots)} outputs up to t = {snapshots[-1].t:g} s' \
             if snapshots else ''
@@ -332,6 +337,8 @@ def build_parser() -> argparse.ArgumentParser:
                      help=f'time between outputs (s, default {DEFAULT_OUTPUT_STEP:g})')
     run.add_argument('--csv', metavar='FILE', help='write one row per output time')
     run.add_argument('--json', metavar='FILE', help='write the list of snapshots')
+    run.add_argument('--events', metavar='FILE.csv',
+                     help='write the slack and snap events (t, line, segment, kind, tension)')
     run.add_argument('--plot', metavar='FILE.png', help='draw a figure (needs matplotlib)')
     run.add_argument('--figure', choices=('auto', 'profiles', 'tension',
                                           'normalised-tension', 'overview'),

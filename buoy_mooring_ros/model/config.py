@@ -38,6 +38,7 @@ from typing import Any, Mapping, Optional, Sequence
 import numpy as np
 
 from buoy_mooring_ros.model import spectrum as spectra
+from buoy_mooring_ros.model.events import EventThresholds
 from buoy_mooring_ros.model.waves import wave_number
 
 # Physical and practical limits of the inputs, each with its reason.  The parameter
@@ -266,6 +267,18 @@ GLOBAL_PARAMETERS: tuple = (
     _spec('waves.spectrum.seed', 'int', 0, '',
           "seed of numpy's PCG64 generator for the components' frequencies, phases and "
           'directions: same seed, same sea', minimum=0.0, runtime=True),
+    _spec('events.slack_tension', 'double', 0.0, 'N',
+          'a segment is slack at or below this tension (events, docs/interface.md); 0: the '
+          'segments are tension-only springs, exactly 0 N while slack (eq. (6.1))',
+          minimum=0.0, runtime=True),
+    _spec('events.snap_tension', 'double', 0.0, 'N',
+          'least peak tension after a slack episode reported as a snap; 0: every '
+          're-tautening is reported with its peak', minimum=0.0, runtime=True),
+    _spec('events.snap_window', 'double', 0.5, 's',
+          'how long after a slack end the snap peak is looked for (or until slack again), '
+          '0-1 s: at most the shortest wave period the model follows (1 s), so that the '
+          "next wave's load is not taken for the snap", minimum=0.0,
+          maximum=WAVE_PERIOD_RANGE[0], runtime=True),
     _spec('current', 'vector', [0.0, 0.0, 0.0], 'm/s',
           'uniform current velocity, world frame; speed at most 12 m/s (the fastest tidal '
           'current, Saltstraumen, reaches about 11 m/s)', size=3, runtime=True),
@@ -481,6 +494,7 @@ class SystemConfig:
     initial_state: str = 'as_given'
     orientation_coordinates: str = 'quaternion'
     params: dict = field(default_factory=dict, compare=False, repr=False)
+    events: EventThresholds = EventThresholds()
 
 
 def catenary_properties(line: LineConfig, water: WaterConfig) -> tuple:
@@ -1105,7 +1119,9 @@ def from_params(params: Mapping[str, Any]) -> SystemConfig:
                                     get('integrator.min_step'),
                                     get('integrator.realtime_budget')),
         runtime=runtime, initial_state=get('initial_state'),
-        orientation_coordinates=get('orientation_coordinates'), params=dict(params))
+        orientation_coordinates=get('orientation_coordinates'), params=dict(params),
+        events=EventThresholds(get('events.slack_tension'), get('events.snap_tension'),
+                               get('events.snap_window')))
 
 
 def load_system(path, overrides: Optional[Mapping[str, Any]] = None,

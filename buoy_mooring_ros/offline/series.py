@@ -24,6 +24,8 @@ from typing import Any, Iterator, List, Sequence, TextIO, Tuple
 
 import numpy as np
 
+from buoy_mooring_ros.model.events import EventDetector
+
 
 def flatten(snapshot: Any, prefix: str = '') -> Iterator[Tuple[str, float]]:
     """Yield ``(column name, value)`` for every scalar of a snapshot dict, in order."""
@@ -84,6 +86,45 @@ class CsvWriter:
     def close(self) -> None:
         """Close the file."""
         self._file.close()
+
+
+class EventWriter:
+    """
+    Write the slack and snap events of a run to a CSV file, flushed after each tick.
+
+    Columns ``t, line, segment, kind, tension`` (s, name, index from 0 at the buoy,
+    ``slack_start`` | ``slack_end`` | ``snap``, N), one row per event in the order
+    found (:mod:`buoy_mooring_ros.model.events`).  The detector is fed the tensions of
+    every output time.
+    """
+
+    COLUMNS = ('t', 'line', 'segment', 'kind', 'tension')
+
+    def __init__(self, path: Path, model: Any) -> None:
+        lines = model.config.lines
+        self._detector = EventDetector([line.name for line in lines],
+                                       [line.masses + 1 for line in lines],
+                                       model.config.events)
+        self._file: TextIO = open(Path(path), 'w', newline='')
+        self._writer = csv.writer(self._file)
+        self._writer.writerow(self.COLUMNS)
+        self.rows = 0
+
+    def write(self, snapshot: Any) -> None:
+        """Feed one snapshot's tensions to the detector and write the events it finds."""
+        self._rows(self._detector.update(
+            snapshot.t, [line.tensions for line in snapshot.lines.values()]))
+
+    def close(self) -> None:
+        """Write the snaps whose window is still open, and close the file."""
+        self._rows(self._detector.finish())
+        self._file.close()
+
+    def _rows(self, events) -> None:
+        for event in events:
+            self._writer.writerow(event.row())
+        self._file.flush()
+        self.rows += len(events)
 
 
 def write_json(path: Path, snapshots: Sequence[dict]) -> None:

@@ -1,0 +1,148 @@
+"""
+Slack and snap events of the mooring lines, found in the tensions tick by tick.
+
+A segment S_k of a line is *slack* while its tension is at most ``slack_tension`` (N);
+the model's segments are tension-only springs (eq. (6.1), Z_9 = max(0, stretch)), so
+their tension is exactly 0 while slack and the default threshold is 0 N.  Per line and
+segment, from the tensions of successive ticks (times t_j, the node's publish ticks or
+the offline command's output times), :class:`EventDetector` reports
+
+* ``slack_start`` at the first tick of a slack episode (its tension),
+* ``slack_end`` at the first tick taut again (its tension),
+* ``snap`` when the snap window after a slack end closes: the largest tension of the
+  episode's re-tautening and its time, the window running from the slack end for
+  ``snap_window`` seconds or until the segment goes slack again, whichever comes first.
+  Only peaks of at least ``snap_tension`` (N) are reported; with the default 0 N every
+  episode ends in a reported snap, its largest tension.
+
+A segment already slack at the first tick starts an episode there.  Events come out in
+the order found; a ``snap`` carries the time of its peak, which is before the tick that
+closes its window.  The defaults and their reasons are in docs/interface.md
+("Events").  Plain numpy over the tension arrays of each line; no ROS.
+"""
+
+from dataclasses import dataclass
+from typing import Dict, List, Sequence
+
+import numpy as np
+
+KINDS = ('slack_start', 'slack_end', 'snap')
+"""The kinds of event, in the order of an episode."""
+
+
+@dataclass(frozen=True)
+class EventThresholds:
+    """
+    Thresholds of :class:`EventDetector` (the ``events.*`` parameters).
+
+    ``slack_tension`` (N): a segment is slack at or below it.  ``snap_tension`` (N): the
+    least peak reported as a snap.  ``snap_window`` (s): how long after a slack end the
+    peak is looked for.
+    """
+
+    slack_tension: float = 0.0
+    snap_tension: float = 0.0
+    snap_window: float = 0.5
+
+
+@dataclass(frozen=True)
+class Event:
+    """One event: time t (s), line name, segment index (0 at the buoy), kind, tension (N)."""
+
+    t: float
+    line: str
+    segment: int
+    kind: str
+    tension: float
+
+    def row(self) -> list:
+        """Return the CSV row ``[t, line, segment, kind, tension]``."""
+        return [repr(self.t), self.line, self.segment, self.kind, repr(self.tension)]
+
+
+class _LineState:
+    """Per-segment state of one line: slack flags and the open snap windows."""
+
+    def __init__(self, segments: int) -> None:
+        self.slack = np.zeros(segments, dtype=bool)
+        self.window = np.zeros(segments, dtype=bool)
+        self.window_end = np.zeros(segments)
+        self.peak = np.zeros(segments)
+        self.peak_t = np.zeros(segments)
+
+
+class EventDetector:
+    """
+    Detect slack starts, slack ends and snaps per line and segment (module docstring).
+
+    Parameters
+    ----------
+    lines : sequence of str
+        Line names, in the order of the tension arrays given to :meth:`update`.
+    segments : sequence of int
+        Number of segments of each line (masses + 1).
+    thresholds : EventThresholds
+        Slack threshold, snap threshold and window.
+
+    """
+
+    def __init__(self, lines: Sequence[str], segments: Sequence[int],
+                 thresholds: EventThresholds = EventThresholds()) -> None:
+        self.lines = list(lines)
+        self.thresholds = thresholds
+        self._states = [_LineState(int(n)) for n in segments]
+        self._started = False
+        self.counts: Dict[str, int] = dict.fromkeys(KINDS, 0)
+        """Events found so far, per kind."""
+
+    def update(self, t: float, tensions: Sequence[np.ndarray]) -> List[Event]:
+        """
+        Take the segment tensions (N) of every line at tick time t (s); return new events.
+
+        ``tensions[i]`` has the shape (segments of line i,), index 0 at the buoy.  Times
+        must increase from call to call.
+        """
+        found: List[Event] = []
+        limits = self.thresholds
+        for name, state, values in zip(self.lines, self._states, tensions):
+            values = np.asarray(values, dtype=float)
+            slack = values <= limits.slack_tension
+            start = slack & ~state.slack if self._started else slack
+            end = ~slack & state.slack
+            inside = state.window & ~slack
+            higher = inside & (values > state.peak)
+            state.peak[higher] = values[higher]
+            state.peak_t[higher] = t
+            # A window closes at its end time or when the segment goes slack again.
+            close = state.window & ((t >= state.window_end) | slack)
+            for k in np.flatnonzero(close):
+                if state.peak[k] >= limits.snap_tension:
+                    found.append(Event(float(state.peak_t[k]), name, int(k), 'snap',
+                                       float(state.peak[k])))
+            state.window &= ~close
+            for k in np.flatnonzero(start):
+                found.append(Event(float(t), name, int(k), 'slack_start', float(values[k])))
+            for k in np.flatnonzero(end):
+                found.append(Event(float(t), name, int(k), 'slack_end', float(values[k])))
+            state.window |= end
+            state.window_end[end] = t + limits.snap_window
+            state.peak[end] = values[end]
+            state.peak_t[end] = t
+            state.slack = slack
+        self._started = True
+        for event in found:
+            self.counts[event.kind] += 1
+        return found
+
+    def finish(self) -> List[Event]:
+        """Close the snap windows still open (end of a run); return their snaps."""
+        found: List[Event] = []
+        for name, state in zip(self.lines, self._states):
+            for k in np.flatnonzero(state.window):
+                if state.peak[k] >= self.thresholds.snap_tension:
+                    found.append(Event(float(state.peak_t[k]), name, int(k), 'snap',
+                                       float(state.peak[k])))
+            state.window[:] = False
+        for event in found:
+            self.counts[event.kind] += 1
+        return found

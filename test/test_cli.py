@@ -137,7 +137,7 @@ def test_run_writes_csv_and_json_of_the_contract(tmp_path):
         flat = [snapshot['t']] + [v for key in BUOY_KEYS for v in snapshot['buoy'][key]]
         line = snapshot['lines']['a1']
         flat += list(np.ravel(line['nodes'])) + line['tensions']
-        np.testing.assert_array_equal(row, flat)
+        np.testing.assert_array_equal(row[:-1], flat)   # the CSV adds sea.elevation
     assert json.loads(done.stdout) == snapshots[-1], 'stdout holds the final snapshot'
     column = {name: i for i, name in enumerate(header)}
     # World frame, SI: anchor at O, P_0 at G below the still-water level (z = 25 m),

@@ -22,6 +22,9 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from buoy_mooring_ros.model import rotation
+from buoy_mooring_ros.model import spectrum as spectra
+from buoy_mooring_ros.model.events import EventThresholds
+from buoy_mooring_ros.model.limits import _check_wave_height as check_wave_height
 from buoy_mooring_ros.model.limits import (  # noqa: F401 (the configuration's names)
     BUOY_DENSITY_RANGE, check_buoy_position, check_current, check_end_point,
     check_external_load, LINE_NAME, line_names, load_limits, LoadLimits, MAX_CURRENT,
@@ -165,6 +168,16 @@ def _check_reach(line: LineConfig, buoy: BuoyConfig) -> None:
                           f'the attachment (more than {line.max_strain:g} strain)')
 
 
+def _spectrum(get, water: WaterConfig) -> spectra.Spectrum:
+    """Return the ``waves.spectrum.*`` parameters, Hs checked against breaking at Tp."""
+    value = spectra.Spectrum(*(get(f'waves.spectrum.{key}') for key in (
+        'type', 'hs', 'tp', 'gamma', 'direction', 'spreading', 'components', 'seed')))
+    if value.active:
+        check_wave_height('waves.spectrum.hs', value.hs, value.tp, water.depth,
+                          water.gravity, False)
+    return value
+
+
 def from_params(params: Mapping[str, Any]) -> SystemConfig:
     """
     Build and validate the system from a flat parameter dictionary.
@@ -182,9 +195,11 @@ def from_params(params: Mapping[str, Any]) -> SystemConfig:
     water = WaterConfig(get('water.density'), get('water.depth'), get('water.gravity'))
     buoy = _buoy(params, water)
     theory = get('waves.theory')
+    sea_spectrum = _spectrum(get, water)
     waves = WavesConfig(theory, wave_table('waves.components', get('waves.components'),
                                            water.depth, water.gravity, theory),
-                        get('waves.ramp_time'))
+                        get('waves.ramp_time'), sea_spectrum,
+                        spectra.components(sea_spectrum))
     runtime = RuntimeConfig(get('real_time_factor'), get('publish_rate'),
                             get('publish_clock'), get('world_frame'), get('buoy_frame'))
     for frame in ('world_frame', 'buoy_frame'):
@@ -203,4 +218,6 @@ def from_params(params: Mapping[str, Any]) -> SystemConfig:
                                     get('integrator.min_step'),
                                     get('integrator.realtime_budget')),
         runtime=runtime, initial_state=get('initial_state'),
-        orientation_coordinates=get('orientation_coordinates'), params=dict(params))
+        orientation_coordinates=get('orientation_coordinates'), params=dict(params),
+        events=EventThresholds(get('events.slack_tension'), get('events.snap_tension'),
+                               get('events.snap_window')))

@@ -20,6 +20,22 @@ from typing import Any, Optional
 
 import numpy as np
 
+from buoy_mooring_ros.model import spectrum as spectra
+
+SPECTRUM_PEAK_PERIOD_RANGE = (4.0, 150.0)
+"""s: peak periods of a spectral sea.  Its components span 0.5-4 omega_p (model/spectrum.py)
+and must have periods within limits.WAVE_PERIOD_RANGE: the shortest, Tp / 4, at least
+1 s, the longest, 2 Tp, at most 300 s."""
+
+SPECTRUM_COMPONENTS = (20, 1000)
+"""Linear components of a spectral sea.  Below 20 the bins of the band 0.5-4 omega_p are
+wider (0.175 omega_p) than the JONSWAP peak (sigma = 0.07 omega_p), which then is not
+resolved; above 1000 the right-hand side costs as much as 1000 explicit components."""
+
+SNAP_WINDOW_LIMIT = 1.0
+"""s: longest snap window, the shortest wave period the model follows
+(limits.WAVE_PERIOD_RANGE[0])."""
+
 MAX_DEPTH = 11000.0
 """m: deepest water (the Challenger Deep is 10 935 m)."""
 
@@ -162,6 +178,49 @@ GLOBAL_PARAMETERS: tuple = (
     _spec('waves.ramp_time', 'double', 10.0, 's',
           'time over which a new sea state is blended in at run time', minimum=0.0,
           runtime=True),
+    _spec('waves.spectrum.type', 'string', 'none', '',
+          'sea state as a spectrum, added to waves.components: none, jonswap or '
+          'pierson_moskowitz (DNV-RP-C205 3.5.5), discretised into waves.spectrum.components '
+          'linear components (docs/model.md, "Spectral sea")', choices=spectra.TYPES,
+          runtime=True),
+    _spec('waves.spectrum.hs', 'double', 0.0, 'm',
+          'significant wave height Hs = 4 sqrt(m0); at most the breaking limit of a wave of '
+          'period Tp in the depth (as for waves.components)', minimum=0.0, runtime=True),
+    _spec('waves.spectrum.tp', 'double', 10.0, 's',
+          'peak period Tp, 4-150 s: the components span 0.5-4 times the peak frequency, '
+          'whose periods must lie within 1-300 s (as those of waves.components)',
+          minimum=SPECTRUM_PEAK_PERIOD_RANGE[0], maximum=SPECTRUM_PEAK_PERIOD_RANGE[1],
+          runtime=True),
+    _spec('waves.spectrum.gamma', 'double', 3.3, '',
+          'JONSWAP peak enhancement factor, 1-20 (1: Pierson-Moskowitz; 3.3 the mean of '
+          'the JONSWAP data; DNV-RP-C205 quotes 1-7)', minimum=1.0, maximum=20.0,
+          runtime=True),
+    _spec('waves.spectrum.direction', 'double', 0.0, 'rad',
+          'mean direction of propagation, from +x toward +y', runtime=True),
+    _spec('waves.spectrum.spreading', 'double', 0.0, '',
+          'exponent s of the cos-2s directional spreading cos^(2s)((beta - beta_0) / 2); '
+          '0: long-crested (all components along the mean direction)', minimum=0.0,
+          runtime=True),
+    _spec('waves.spectrum.components', 'int', 100, '',
+          'number of linear components, 20-1000: fewer leave bins wider than the JONSWAP '
+          'peak (0.175 omega_p against its width 0.07 omega_p); each costs as much as an '
+          'explicit component in every right-hand side', minimum=SPECTRUM_COMPONENTS[0],
+          maximum=SPECTRUM_COMPONENTS[1], runtime=True),
+    _spec('waves.spectrum.seed', 'int', 0, '',
+          "seed of numpy's PCG64 generator for the components' frequencies, phases and "
+          'directions: same seed, same sea', minimum=0.0, runtime=True),
+    _spec('events.slack_tension', 'double', 0.0, 'N',
+          'a segment is slack at or below this tension (events, docs/interface.md); 0: the '
+          'segments are tension-only springs, exactly 0 N while slack (eq. (6.1))',
+          minimum=0.0, runtime=True),
+    _spec('events.snap_tension', 'double', 0.0, 'N',
+          'least peak tension after a slack episode reported as a snap; 0: every '
+          're-tautening is reported with its peak', minimum=0.0, runtime=True),
+    _spec('events.snap_window', 'double', 0.5, 's',
+          'how long after a slack end the snap peak is looked for (or until slack again), '
+          '0-1 s: at most the shortest wave period the model follows (1 s), so that the '
+          "next wave's load is not taken for the snap", minimum=0.0,
+          maximum=SNAP_WINDOW_LIMIT, runtime=True),
     _spec('current', 'vector', [0.0, 0.0, 0.0], 'm/s',
           'uniform current velocity, world frame; speed at most 12 m/s (the fastest tidal '
           'current, Saltstraumen, reaches about 11 m/s)', size=3, runtime=True),

@@ -16,6 +16,9 @@ import math
 
 import numpy as np
 
+from buoy_mooring_ros.model import spectrum as spectra
+from buoy_mooring_ros.model.events import EventThresholds
+
 
 @dataclass(frozen=True)
 class WaterConfig:
@@ -74,11 +77,23 @@ class LineConfig:
 
 @dataclass(frozen=True)
 class WavesConfig:
-    """Sea state: ``components`` has shape (k, 4), rows of [H m, T s, direction rad, phase rad]."""
+    """
+    Sea state: ``components`` has shape (k, 4), rows of [H m, T s, direction rad, phase rad].
+
+    ``spectral`` holds the linear components of ``spectrum`` (same layout, added to
+    ``components``); :attr:`sea_components` is the whole table.
+    """
 
     theory: str
     components: np.ndarray
     ramp_time: float
+    spectrum: spectra.Spectrum = spectra.Spectrum()
+    spectral: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)))
+
+    @property
+    def sea_components(self) -> np.ndarray:
+        """Return the explicit components followed by the spectral ones, (k + N, 4)."""
+        return np.concatenate([np.reshape(self.components, (-1, 4)), self.spectral])
 
 
 @dataclass(frozen=True)
@@ -129,3 +144,4 @@ class SystemConfig:
     initial_state: str = 'as_given'
     orientation_coordinates: str = 'quaternion'
     params: dict = field(default_factory=dict, compare=False, repr=False)
+    events: EventThresholds = EventThresholds()

@@ -7,7 +7,7 @@ simulation layer (:class:`buoy_mooring_ros.simulation.Simulation`: the same star
 and imports no ROS package::
 
     buoy-mooring-sim equilibrium PARAMS.yaml [--set key=value ...]
-    buoy-mooring-sim run PARAMS.yaml --duration S [--output-step S] [--csv FILE]
+    buoy-mooring-sim run PARAMS.yaml --duration S [--output-step S] [--csv FILE] [--events FILE]
         [--json FILE] [--plot FILE.png] [--figure KIND] [--profile-times T ...]
         [--bag NAME [--bag-storage mcap|sqlite3]] [--set key=value ...] [--quiet]
     buoy-mooring-sim compare RUN.csv REFERENCE.csv [--columns PATTERN ...] [--json]
@@ -117,7 +117,7 @@ def _check_run_options(args) -> None:
         if not (math.isfinite(value) and value > 0.0):
             raise config.ConfigError(name, f'must be a positive number of seconds (got '
                                            f'{value:g})')
-    for option in ('csv', 'json', 'plot'):
+    for option in ('csv', 'json', 'plot', 'events'):
         path = getattr(args, option)
         if path is not None and not Path(path).resolve().parent.is_dir():
             raise config.ConfigError(f'--{option}', f'directory of {path} does not exist')
@@ -196,6 +196,7 @@ def cmd_run(args) -> int:
     bag = bags.BagWriter(args.bag, [line.name for line in run.system.lines],
                          runtime.world_frame, runtime.buoy_frame,
                          args.bag_storage) if args.bag else None
+    events = series.EventWriter(args.events, run.model) if args.events else None
     progress = Progress(args.duration, enabled=not args.quiet)
     interrupt = HeldInterrupt()
     try:
@@ -205,9 +206,11 @@ def cmd_run(args) -> int:
                 with interrupt.held():
                     snapshots.append(snapshot)
                     if writer is not None:
-                        writer.write(snapshot.to_dict())
+                        writer.write(series.csv_row(snapshot, run.model))
                     if bag is not None:
                         bag.write(snapshot)
+                    if events is not None:
+                        events.write(snapshot)
                     progress.update(t)
     except KeyboardInterrupt:
         status, message = EXIT_INTERRUPTED, 'interrupted'
@@ -219,6 +222,8 @@ def cmd_run(args) -> int:
         writer.close()
     if bag is not None:
         bag.close()
+    if events is not None:
+        events.close()
     if status:
         reached = f'; kept {len(snapshots)} outputs up to t = {snapshots[-1].t:g} s' \
             if snapshots else ''
@@ -303,6 +308,8 @@ def build_parser() -> argparse.ArgumentParser:
                      help=f'time between outputs (s, default {DEFAULT_OUTPUT_STEP:g})')
     run.add_argument('--csv', metavar='FILE', help='write one row per output time')
     run.add_argument('--json', metavar='FILE', help='write the list of snapshots')
+    run.add_argument('--events', metavar='FILE.csv',
+                     help='write the slack and snap events (t, line, segment, kind, tension)')
     run.add_argument('--plot', metavar='FILE.png', help='draw a figure (needs matplotlib)')
     run.add_argument('--figure', choices=('auto', 'profiles', 'tension',
                                           'normalised-tension', 'overview'),

@@ -11,8 +11,10 @@ The CSV has one row per output time and one column per scalar of the snapshot, i
 snapshot's order, named by the path of keys and list indices joined with dots: ``t``,
 ``buoy.position.0`` .. ``buoy.angular_velocity.2``, then per line ``lines.<line>.nodes.<i>.<j>``
 (node P_i, i = 0 at the attachment, n + 1 at the end point; j = 0, 1, 2 for x, y, z) and
-``lines.<line>.tensions.<k>`` (segment S_{k+1}, k = 0 at the buoy).  The JSON file is a
-list of snapshots in time order.
+``lines.<line>.tensions.<k>`` (segment S_{k+1}, k = 0 at the buoy), and last
+``sea.elevation``: the free-surface elevation eta (m) above the still water level at the
+buoy's start position (x, y of ``buoy.position``), so that a run can be checked against
+its spectrum.  The JSON file is a list of snapshots in time order.
 """
 
 import csv
@@ -21,6 +23,8 @@ from pathlib import Path
 from typing import Any, Iterator, List, Sequence, TextIO, Tuple
 
 import numpy as np
+
+from buoy_mooring_ros.model.events import EventDetector
 
 
 def flatten(snapshot: Any, prefix: str = '') -> Iterator[Tuple[str, float]]:
@@ -38,6 +42,20 @@ def flatten(snapshot: Any, prefix: str = '') -> Iterator[Tuple[str, float]]:
 def columns(snapshot: dict) -> List[str]:
     """Return the CSV column names of a snapshot dict."""
     return [name for name, _ in flatten(snapshot)]
+
+
+def csv_row(snapshot: Any, model: Any) -> dict:
+    """
+    Return the CSV row of one snapshot: its dict and ``sea.elevation`` (m).
+
+    ``model`` is the run's :class:`~buoy_mooring_ros.model.assembly.MooringModel`; the
+    elevation is that of its fluid field at the buoy's start position and the
+    snapshot's time, above the still water level.
+    """
+    row = snapshot.to_dict()
+    start = np.asarray(model.config.buoy.position, dtype=float)[None, :2]
+    row['sea'] = {'elevation': float(model.fluid.elevation(start, snapshot.t)[0])}
+    return row
 
 
 class CsvWriter:
@@ -68,6 +86,45 @@ class CsvWriter:
     def close(self) -> None:
         """Close the file."""
         self._file.close()
+
+
+class EventWriter:
+    """
+    Write the slack and snap events of a run to a CSV file, flushed after each tick.
+
+    Columns ``t, line, segment, kind, tension`` (s, name, index from 0 at the buoy,
+    ``slack_start`` | ``slack_end`` | ``snap``, N), one row per event in the order
+    found (:mod:`buoy_mooring_ros.model.events`).  The detector is fed the tensions of
+    every output time.
+    """
+
+    COLUMNS = ('t', 'line', 'segment', 'kind', 'tension')
+
+    def __init__(self, path: Path, model: Any) -> None:
+        lines = model.config.lines
+        self._detector = EventDetector([line.name for line in lines],
+                                       [line.masses + 1 for line in lines],
+                                       model.config.events)
+        self._file: TextIO = open(Path(path), 'w', newline='')
+        self._writer = csv.writer(self._file)
+        self._writer.writerow(self.COLUMNS)
+        self.rows = 0
+
+    def write(self, snapshot: Any) -> None:
+        """Feed one snapshot's tensions to the detector and write the events it finds."""
+        self._rows(self._detector.update(
+            snapshot.t, [line.tensions for line in snapshot.lines.values()]))
+
+    def close(self) -> None:
+        """Write the snaps whose window is still open, and close the file."""
+        self._rows(self._detector.finish())
+        self._file.close()
+
+    def _rows(self, events) -> None:
+        for event in events:
+            self._writer.writerow(event.row())
+        self._file.flush()
+        self.rows += len(events)
 
 
 def write_json(path: Path, snapshots: Sequence[dict]) -> None:

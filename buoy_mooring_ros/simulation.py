@@ -13,7 +13,8 @@ samples (:class:`~buoy_mooring_ros.model.trajectory.EndPointTracker`), winch tar
 (:class:`~buoy_mooring_ros.model.winch.Winch`), reset and settle.
 Every input change restarts the stepper, so that no integrator step straddles it.  It is
 used from one thread only (the node's simulation thread, :mod:`buoy_mooring_ros.ros.loop`).
-Units SI, world frame.
+Units SI, world frame.  (About 400 lines: one run's inputs, restarts and failure rules,
+which share its state.)
 
 Real time: while the node paces against the wall clock (:meth:`Simulation.set_pacing`
 with a real-time factor r > 0), the integrator runs in its bounded-cost mode
@@ -22,8 +23,22 @@ the measured wall time of a step c, as ``r c / integrator.realtime_budget`` (at 
 ``integrator.min_step``, at most :data:`FLOOR_LIMIT`), so that integration takes that share
 of the wall clock however stiff the moment is; steps above the floor are the adaptive
 ones, with their accuracy.
+
+Bounded work and holding (docs/interface.md, "Bad input and failures"): the node gives
+every :meth:`Simulation.advance` a wall-clock deadline; the integrator stops at the first
+step end after it and the caller goes on from there in its next call, so that no call
+blocks for long whatever the equations do.  The simulation *fails* and holds (no more
+integration, :attr:`Simulation.failure` says why) when the state is not finite, when it
+is outside the physical bounds of :func:`~buoy_mooring_ros.model.bounds.out_of_bounds`
+(speeds, tensions against ``line.<name>.breaking_load``, points outside the water
+column), or when the integrator is stalled: every call cut by its deadline for
+:data:`STALL_TIME` while simulated time advanced by less than :data:`STALL_RATE` of the
+wall time.  It recovers by
+:meth:`Simulation.reset`, :meth:`Simulation.settle`, or any new input (the cause may be
+gone: the wrench set back to 0, say), which restarts from the last good state.
 """
 
+import contextlib
 import time
 from typing import Dict, Optional, Sequence, Tuple
 import warnings
@@ -31,6 +46,7 @@ import warnings
 import numpy as np
 
 from buoy_mooring_ros.model import assembly
+from buoy_mooring_ros.model import bounds
 from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import integrate
@@ -53,6 +69,14 @@ RHS_SAMPLES = 20
 
 COST_SMOOTHING = 0.2
 """Weight of the newest tick in the running mean of the wall time per step."""
+
+STALL_TIME = 2.0
+"""s (wall): a stall is judged over this long a run of calls cut by their deadline."""
+
+STALL_RATE = 0.01
+"""Simulated seconds per wall second below which such a run is a stall.  The node's
+bounded-cost mode keeps any sane model far above it (a step at the floor of at most
+FLOOR_LIMIT is always accepted): the 1e9 N m torque of issue 11 advanced 0.18 s in 56 s."""
 
 
 class StartupError(config.ConfigError):
@@ -130,6 +154,9 @@ class Simulation:
         self.real_time_factor = 0.0
         self.step_cost = STEP_EVALUATIONS * self._rhs_cost()
         """Running mean of the wall time of one integrator step (s); at first an estimate."""
+        self._good = (self.stepper.t, self.y0)
+        self._stall: Optional[Tuple[float, float]] = None
+        self._deferred: Optional[bool] = None   # in batch(): whether a restart is due
 
     def _rhs_cost(self) -> float:
         """Return the wall time (s) of one right-hand side at the initial state (measured)."""
@@ -167,14 +194,30 @@ class Simulation:
                         / settings.realtime_budget)
         self.stepper.set_min_step(min(floor, FLOOR_LIMIT))
 
+    @contextlib.contextmanager
+    def batch(self):
+        """Apply the input changes made inside the ``with`` block with one restart."""
+        self._deferred = False
+        try:
+            yield
+        finally:
+            due, self._deferred = self._deferred, None
+            if due:
+                self._restart()
+
     def _restart(self, y: Optional[np.ndarray] = None, t: Optional[float] = None) -> None:
         """
         Restart the stepper (after an input change or a jump of the state).
+
+        Inside :meth:`batch` a restart at the present state is deferred to its end.
 
         A state whose derivative overflows (absurd loads, say a wrench of 1e300 N) fails
         here: an integrator's first step size is not defined for it (ROS2 would take
         steps of length 0).
         """
+        if self._deferred is not None and y is None and t is None:
+            self._deferred = True
+            return
         with np.errstate(all='ignore'):   # an overflow shows up as a failure
             self.stepper.reset(y, t)
             rate = self.model.rhs(self.stepper.t, self.stepper.y)
@@ -182,30 +225,64 @@ class Simulation:
                 self.failure = (f'the state derivative overflows at t = {self.stepper.t:.6g} '
                                 's (loads too large)')
 
-    def advance(self, t: float) -> outputs.Snapshot:
+    def advance(self, t: float, deadline: Optional[float] = None
+                ) -> Optional[outputs.Snapshot]:
         """
         Integrate to ``t`` (s) and return the snapshot there.
 
-        Raises RuntimeError (and keeps ``failure``) when the integration fails or the
-        state stops being finite; the simulation then holds until :meth:`reset` or
-        :meth:`settle`.
+        With a ``deadline`` (s, :func:`time.monotonic`) the integration may stop earlier
+        (:meth:`Stepper.advance_to`): it then returns None, and the next call goes on.
+        Raises RuntimeError (and keeps ``failure``) when the integration fails, the state
+        stops being finite or leaves the physical bounds (:func:`bounds.out_of_bounds`), or the
+        integrator is stalled; the simulation then holds until :meth:`reset`,
+        :meth:`settle` or a new input.
         """
         if self.failure:
             raise RuntimeError(self.failure)
         try:
             with np.errstate(all='ignore'):
-                y = self.stepper.advance_to(t)
-                snap = outputs.snapshot(self.model, t, y)
+                y = self.stepper.advance_to(t, deadline)
+                reached = self.stepper.t
+                snap = outputs.snapshot(self.model, reached, y)
             self._measure_cost()
             if not is_finite(snap):
-                raise RuntimeError(f'state is not finite at t = {t:.6g} s')
+                raise RuntimeError(f'state is not finite at t = {reached:.6g} s')
+            bound = bounds.out_of_bounds(snap, self.system, self._sea[0])
+            if bound:
+                raise RuntimeError(f'state out of bounds at t = {reached:.6g} s: {bound}')
+            self._check_progress(reached >= t)
         except Exception as error:  # any failure of the model holds the simulation
             self.failure = str(error) or type(error).__name__
             raise RuntimeError(self.failure) from None
+        self._good = (reached, y)
         fluid = self.model.fluid
-        if isinstance(fluid, waves.RampedField) and t >= fluid.t_end:
+        if isinstance(fluid, waves.RampedField) and reached >= fluid.t_end:
             self.model.set_fluid(fluid.new)   # same field from t_end on: no restart
-        return snap
+        return snap if reached >= t else None
+
+    def _check_progress(self, complete: bool) -> None:
+        """Raise RuntimeError when calls have been cut by their deadline for too long."""
+        if complete:
+            self._stall = None
+            return
+        now, t = time.monotonic(), self.stepper.t
+        if self._stall is None:
+            self._stall = (now, t)
+            return
+        wall0, t0 = self._stall
+        if now - wall0 < STALL_TIME:
+            return
+        if t - t0 < STALL_RATE * (now - wall0):
+            raise RuntimeError(f'integrator stalled: {t - t0:.3g} s simulated in '
+                               f'{now - wall0:.1f} s of wall time (t = {t:.6g} s)')
+        self._stall = (now, t)
+
+    def _recover(self) -> None:
+        """After a failure, go on from the last good state (a new input may remove the cause)."""
+        if self.failure:
+            self.failure = None
+            self._stall = None
+            self.stepper.reset(self._good[1], self.stepper.t)
 
     def _measure_cost(self) -> None:
         """Update the running mean of the wall time per step and the step floor."""
@@ -236,7 +313,9 @@ class Simulation:
         What is not given stays.  ``ramp_time`` defaults to ``waves.ramp_time``; 0 steps.
         The components of the present ``waves.spectrum`` (``system.waves.spectral``) add
         to ``components``.
+        The ramp starts from the present field (:func:`_ramp_start`).
         """
+        self._recover()
         old_components, old_current, old_theory = self._sea
         self._sea = (old_components if components is None else np.asarray(components),
                      old_current if current is None else np.asarray(current, dtype=float),
@@ -246,13 +325,15 @@ class Simulation:
         new = waves.FluidField(rows, self._sea[2], water.depth, water.gravity, self._sea[1])
         duration = self.system.waves.ramp_time if ramp_time is None else ramp_time
         if duration > 0.0:
-            new = waves.RampedField(self.model.fluid, new, self.t, duration)
+            new = waves.RampedField(_ramp_start(self.model.fluid, self.t), new, self.t,
+                                    duration)
         self.model.set_fluid(new)
         self._restart()
 
     def set_external(self, force: Sequence[float], torque: Sequence[float],
                      frame: str) -> None:
         """Set the external force (N) and torque (N m) at G, in ``frame`` world or buoy."""
+        self._recover()
         self.model.set_external_load(force, torque, frame)
         self._restart()
 
@@ -263,6 +344,7 @@ class Simulation:
 
         Returns how many were used (late or repeated ones are not).
         """
+        self._recover()
         used = 0
         for index, (position, stamp) in samples.items():
             tracker = self._trackers.get(index)
@@ -280,6 +362,7 @@ class Simulation:
 
     def apply_runtime(self, system: config.SystemConfig, names: Sequence[str]) -> None:
         """Apply the run-time parameters ``names`` that changed, from ``system``."""
+        self._recover()
         self.system = system
         sea = {}
         if 'waves.components' in names or 'waves.theory' in names:
@@ -349,6 +432,8 @@ class Simulation:
         self._trackers.clear()
         self.winches = self._start_winches(system, self.t)
         self.failure = None
+        self._stall = None
+        self._good = (self.t, self.y0)
         self._restart(self.y0, self.t)
 
     def settle(self) -> Tuple[bool, str]:
@@ -364,6 +449,8 @@ class Simulation:
             return False, (f'settle failed: the static solve gave a non-finite state '
                            f'(largest force residual {result.residual:.3g} N)')
         self.failure = None
+        self._stall = None
+        self._good = (self.t, result.state)
         self._restart(result.state, self.t)
         position = self.snapshot().position
         return True, (f'settled at t = {self.t:.3f} s: buoy at [{position[0]:.4f}, '
@@ -375,3 +462,26 @@ def is_finite(snap: outputs.Snapshot) -> bool:
     """Return True when every number that the node publishes from ``snap`` is finite."""
     return snap.is_finite() and bool(np.all(np.isfinite(snap.velocity_body))
                                      and np.all(np.isfinite(snap.angular_velocity_body)))
+
+
+def _ramp_start(fluid, t: float):
+    """
+    Return the field that a new ramp at ``t`` (s) starts from: ramps nest twice at most.
+
+    A change during a ramp ramps from that ramp (continuous).  A change during a ramp
+    that itself started during a ramp ramps from the inner ramp instead, dropping the
+    outer one's blend: a jump of the field by the outer weight times the change of its
+    target, once the integrator restarts anyway.  Otherwise a stream of sea states (a
+    topic at 50 Hz) nests one ramp per tick, with the fields of every state since the
+    first: each right-hand side costs more and more, the step floor of the bounded-cost
+    mode follows the cost up to FLOOR_LIMIT, and in such a stream steps that long on the
+    approximate Jacobian diverged within 2 s of simulated time.
+    """
+    if not isinstance(fluid, waves.RampedField):
+        return fluid
+    if t >= fluid.t_end:
+        return fluid.new
+    inner = fluid.old
+    if isinstance(inner, waves.RampedField):
+        return inner.new if t >= inner.t_end else inner
+    return fluid

@@ -12,14 +12,19 @@ import threading
 import numpy as np
 import pytest
 
+from buoy_mooring_ros.model import config
 from buoy_mooring_ros.ros import inputs
 from buoy_mooring_ros.ros.inputs import InputChecks
 from buoy_mooring_ros.ros.inputs import InputError
 from buoy_mooring_ros.ros.inputs import Rejections
 
 
+LIMITS = config.LoadLimits(force=2e4, torque=1e4)
+
+
 def checks():
-    return InputChecks('world', 'buoy', depth=30.0, gravity=9.81, theory='stokes2')
+    return InputChecks('world', 'buoy', depth=30.0, gravity=9.81, theory='stokes2',
+                       limits=LIMITS)
 
 
 def waves_message(rows):
@@ -71,7 +76,11 @@ def test_good_messages_become_plain_values():
     ('current', (0.5, 0.0, 0.0), 'buoy', 'unknown frame_id "buoy"'),
     ('end_point', (math.inf, 0.0, 0.0), 'world', 'point must be finite'),
     ('end_point', (1.0, 0.0, 0.0), 'map', 'unknown frame_id "map"'),
-    ('end_point', (1.0, 0.0, -2.0), 'world', 'point is below the seabed (z = -2 m)'),
+    ('end_point', (1.0, 0.0, -2.0), 'world', 'point: below the seabed (z = -2 m)'),
+    # config's validators, as for the parameter file (the reported crashes of issue 11)
+    ('end_point', (1.0, 0.0, 31.0), 'world', 'point: above the still water level'),
+    ('end_point', (1e300, 0.0, 0.0), 'world', 'point: 1e+300 m from the origin'),
+    ('current', (0.0, 1e6, 0.0), 'world', 'vector: speed 1e+06 m/s is above any current'),
 ])
 def test_bad_messages_are_refused_naming_the_problem(kind, values, frame, reason):
     from geometry_msgs.msg import PointStamped
@@ -129,3 +138,31 @@ def test_a_checked_callback_hands_good_values_on_and_counts_bad_ones():
     callback(stamped(Vector3Stamped, 'map', (0.1, 0.0, 0.0), 'vector'))
     assert [value.tolist() for value in accepted] == [[0.1, 0.0, 0.0]]
     assert rejections.count == 1
+
+
+@pytest.mark.parametrize('rows, reason', [
+    ([1e300, 6.0, 0.0, 0.0], 'waves[0]: height 1e+300 m is beyond the breaking limit'),
+    ([0.3, 1e9, 0.0, 0.0], 'waves[0]: period 1e+09 s is outside'),
+])
+def test_sea_states_beyond_the_limits_of_the_depth_are_refused(rows, reason):
+    """The wave of issue 11's crash (OverflowError in the node) is refused, and cached."""
+    check = checks()
+    for _ in range(2):      # the second time from the cache of check results
+        with pytest.raises(InputError, match=re.escape(reason)):
+            check.waves(waves_message(rows))
+
+
+@pytest.mark.parametrize('force, torque, reason', [
+    ((0.0, 1e9, 0.0), (0.0, 0.0, 0.0), 'wrench.force: magnitude 1e+09 N is above 2e+04 N'),
+    ((1e15, 0.0, 0.0), (0.0, 0.0, 0.0), 'wrench.force: magnitude 1e+15 N'),
+    ((0.0, 0.0, 0.0), (0.0, 0.0, 1e9), 'wrench.torque: magnitude 1e+09 N m is above'),
+])
+def test_wrenches_beyond_the_load_limits_are_refused(force, torque, reason):
+    from geometry_msgs.msg import WrenchStamped
+
+    message = WrenchStamped()
+    message.header.frame_id = 'buoy'
+    message.wrench.force.x, message.wrench.force.y, message.wrench.force.z = force
+    message.wrench.torque.x, message.wrench.torque.y, message.wrench.torque.z = torque
+    with pytest.raises(InputError, match=re.escape(reason)):
+        checks().wrench(message)

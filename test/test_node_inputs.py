@@ -1,5 +1,5 @@
 """
-Inputs of the node: towing point, waves, current, wrench; bad messages; a state blow-up.
+Inputs of the node: towing point, waves, current, wrench; bad messages; a divergence.
 
 One node for the module: §10.1 (one line, horizontal force 1000 N) starting at static
 equilibrium, four masses, as fast as possible, with ``/clock`` (stamps are simulated
@@ -9,6 +9,7 @@ times), in 30 m of water so that waves reach the buoy.  Each test starts with
 import math
 from pathlib import Path
 import re
+import time
 
 import numpy as np
 import pytest
@@ -254,6 +255,19 @@ BAD_MESSAGES = [
      '/buoy/wrench', 'torque must be finite'),
     ('wrench', lambda: wrench_message('', (100.0, 0.0, 0.0)), '/buoy/wrench',
      'frame_id ""'),
+    # The crashes and freezes of issue 11, now refused by config's validators.
+    ('waves', lambda: waves_message([[1e300, 6.0, 0.0, 0.0]]), '/waves',
+     'beyond the breaking limit'),
+    ('wrench', lambda: wrench_message('buoy', (0.0, 0.0, 0.0), (0.0, 0.0, 1e9)),
+     '/buoy/wrench', 'wrench.torque: magnitude 1e+09 N m is above'),
+    ('wrench', lambda: wrench_message('world', (1e15, 0.0, 0.0)), '/buoy/wrench',
+     'wrench.force: magnitude 1e+15 N is above'),
+    ('wrench', lambda: wrench_message('world', (0.0, 1e9, 0.0)), '/buoy/wrench',
+     'wrench.force: magnitude 1e+09 N is above'),
+    ('end_point', lambda: _point('world', (1e300, 0.0, 0.0)), '/lines/a1/end_point',
+     'is beyond any mooring'),
+    ('current', lambda: _vector3('world', (1e6, 0.0, 0.0)), '/current',
+     'above any current at sea'),
 ]
 
 
@@ -291,24 +305,62 @@ def test_bad_messages_are_rejected_with_a_warning_and_the_state_goes_on(node):
     assert all(all_finite(m) for received in recorder.messages.values() for m in received)
 
 
-def test_blown_up_state_is_never_published_error_then_reset_recovers(node):
+RUNAWAY_TORQUE = 17000.0
+"""N m, about the vertical in the buoy frame: 0.9 x the largest torque that the wrench topic
+takes here (config.load_limits: 1.89e4 N for the one line of §10.1 times the arm), so it is
+accepted; it spins the buoy up until its surface speed |omega| R_B passes
+bounds.MAX_SPEED (about 8 s of simulated time, measured offline)."""
+
+SERVICE_DEADLINE = 1.0
+"""s: docs/interface.md promises an answer within 1 s whatever the integrator does (the
+loop integrates for at most loop.WORK_BUDGET, 0.1 s, between two looks at its inbox)."""
+
+
+def test_divergence_is_error_holds_and_recovers(node):
+    """
+    A load that drives the state out of bounds: ERROR, hold, services answer, recovery.
+
+    Recovery twice: by removing the cause (the wrench set back to 0: the run goes on from
+    the last good state) and by ``~/reset`` (back to the initial state).
+    """
     from diagnostic_msgs.msg import DiagnosticStatus
+    from std_srvs.srv import SetBool
     from std_srvs.srv import Trigger
 
     process, probe, recorder, inputs, first = node
-    inputs.send(recorder, 'wrench', wrench_message('world', (1e300, 0.0, 0.0)), process)
 
     def level():
         diagnostics = recorder.messages['/diagnostics']
         return diagnostics[-1].status[0].level if diagnostics else None
 
-    recorder.wait(lambda: level() == DiagnosticStatus.ERROR, WAIT, process,
-                  'ERROR on /diagnostics')
+    def diverge():
+        inputs.send(recorder, 'wrench', wrench_message('buoy', (0.0, 0.0, 0.0),
+                                                       (0.0, 0.0, RUNAWAY_TORQUE)), process)
+        recorder.wait(lambda: level() == DiagnosticStatus.ERROR, WAIT, process,
+                      'ERROR on /diagnostics')
+        assert 'out of bounds' in recorder.messages['/diagnostics'][-1].status[0].message
+
+    diverge()
     held = len(recorder.messages['/buoy/pose'])
-    recorder.spin(1.0)
+    recorder.spin(1.5)
     assert len(recorder.messages['/buoy/pose']) == held, 'poses published while failed'
-    assert all(all_finite(m) for topic, received in recorder.messages.items()
-               if topic != '/diagnostics' for m in received)
+    times = [{v.key: v.value for v in m.status[0].values}['simulated time (s)']
+             for m in recorder.messages['/diagnostics'][-2:]]
+    assert len(set(times)) == 1, f'simulated time went on while holding: {times}'
+    for request in range(3):
+        start = time.monotonic()
+        response = call(probe, SetBool, '/buoy_mooring/pause', SetBool.Request(data=False),
+                        recorder=recorder)
+        assert time.monotonic() - start < SERVICE_DEADLINE and response.success
+    assert all(all_finite(m) for received in recorder.messages.values() for m in received)
+
+    inputs.send(recorder, 'wrench', wrench_message('buoy', (0.0, 0.0, 0.0)), process)
+    recorder.wait(lambda: len(recorder.messages['/buoy/pose']) > held + 10, WAIT, process,
+                  'poses again after the wrench went back to 0')
+    recorder.wait(lambda: level() != DiagnosticStatus.ERROR, WAIT, process,
+                  'no ERROR once the cause is gone')
+
+    diverge()
     response = call(probe, Trigger, '/buoy_mooring/reset', Trigger.Request(),
                     recorder=recorder)
     assert response.success, response.message
@@ -316,3 +368,4 @@ def test_blown_up_state_is_never_published_error_then_reset_recovers(node):
     recorder.wait(lambda: level() == DiagnosticStatus.OK, WAIT, process, 'OK after reset')
     poses = wait_sim_time(recorder, process, 1.0)
     np.testing.assert_allclose(position(poses[-1]), position(first), atol=1e-6)
+    assert all(all_finite(m) for received in recorder.messages.values() for m in received)

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from buoy_mooring_ros import parameter_files
+from buoy_mooring_ros.model import config
 from buoy_mooring_ros.ros.loop import COMMAND
 from buoy_mooring_ros.ros.loop import Inbox
 from buoy_mooring_ros.ros.loop import SimulationLoop
@@ -270,3 +271,58 @@ def test_paced_ticks_follow_the_wall_clock():
     assert 0.5 <= t <= elapsed + 1.0 / RATE, (t, elapsed)
     stamps = np.diff(publisher.states())
     np.testing.assert_allclose(stamps, 1.0 / RATE)   # one period of simulated time per tick
+
+
+def test_a_tick_over_its_work_budget_is_finished_over_several_passes(monkeypatch):
+    """
+    With no work budget every pass takes one integrator step: the tick stays pending.
+
+    Commands run between the passes, nothing is published before the tick's time is
+    reached, and the state then published is the tick's, with every step counted.
+    """
+    from buoy_mooring_ros.ros import loop as loop_module
+
+    monkeypatch.setattr(loop_module, 'WORK_BUDGET', 0.0)
+    loop, publisher, errors, _ = make_loop()
+    loop.begin()
+    ran = []
+    passes = 0
+    while publisher.kinds().count('state') == 0:
+        loop.submit(lambda: ran.append(loop.sim.t))
+        loop.tick()
+        passes += 1
+        assert passes < 1000
+    assert passes > 1 and len(ran) == passes
+    assert ran[-1] < 1 / RATE and sorted(ran) == ran     # commands ran between passes
+    assert publisher.states() == [pytest.approx(1 / RATE)]
+    assert loop._reporter.counters.steps == loop.sim.stepper.n_steps
+    assert errors == []
+
+
+def test_a_divergence_holds_and_a_new_input_goes_on_from_the_last_good_state():
+    """A runaway torque (accepted: within the load limits) fails; a wrench of 0 recovers."""
+    loop, publisher, errors, diagnostics = make_loop()
+    loop.begin()
+    limits = config.load_limits(loop.sim.system.water, loop.sim.system.buoy,
+                                loop.sim.system.lines)
+    loop.latch_wrench((np.zeros(3), np.array([0.0, 0.0, 0.9 * limits.torque]), 'buoy'))
+    for _ in range(2000):
+        loop.tick()
+        if loop.sim.failure:
+            break
+    assert 'out of bounds' in loop.sim.failure, loop.sim.failure
+    published = publisher.kinds().count('state')
+    good = loop.sim._good[1].copy()
+    for _ in range(3):
+        loop.tick()
+    assert publisher.kinds().count('state') == published
+    report_now(loop)
+    loop.tick()
+    assert diagnostics[-1][0] == 2 and 'out of bounds' in diagnostics[-1][1]
+    assert len(errors) == 1
+    loop.latch_wrench((np.zeros(3), np.zeros(3), 'world'))
+    loop.tick()
+    assert loop.sim.failure is None
+    np.testing.assert_array_equal(loop.sim.stepper.y, good)
+    loop.tick()
+    assert publisher.kinds().count('state') == published + 1

@@ -1,10 +1,14 @@
 """The simulation layer without ROS (buoy_mooring_ros.simulation): inputs and services."""
 from pathlib import Path
+import time
 
 import numpy as np
 import pytest
 
 from buoy_mooring_ros import parameter_files
+from buoy_mooring_ros import simulation
+from buoy_mooring_ros.model import bounds
+from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import waves
 from buoy_mooring_ros.simulation import FLOOR_LIMIT
 from buoy_mooring_ros.simulation import Simulation
@@ -163,3 +167,88 @@ def test_a_catenary_start_that_fails_is_a_startup_error_naming_initial_state(mon
     with pytest.raises(StartupError) as error:
         Simulation(parameter_files.load_system(CONFIG / 'default.yaml'))
     assert str(error.value).startswith('initial_state: static solve failed: elastic catenary')
+
+
+def test_a_deadline_cuts_the_integration_at_a_step_and_the_next_call_goes_on(sim):
+    """
+    Cut into one step per call, the run reaches the same state as in one call.
+
+    Exactly the same: the cut falls at the end of a step and the next call takes the
+    steps that the single call would have taken (only where Python re-enters differs).
+    """
+    whole = Simulation(sim.system)
+    expected = whole.advance(0.5).position
+    calls = 0
+    while True:
+        snap = sim.advance(0.5, time.monotonic())
+        calls += 1
+        if snap is not None:
+            break
+        assert 0.0 < sim.t < 0.5 and sim.stepper.last_steps == 1
+    assert calls > 2 and sim.t == 0.5
+    np.testing.assert_array_equal(snap.position, expected)
+
+
+def test_a_state_out_of_bounds_fails_and_removing_the_cause_recovers():
+    """
+    A torque within the load limits spins the buoy up past MAX_SPEED: failure, hold.
+
+    The torque set back to 0 goes on from the last good state, and the buoy's rotation
+    then decays under rotational drag (§10.1 from equilibrium, as the node test).
+    """
+    sim = Simulation(parameter_files.load_system(
+        CONFIG / 'paper_10_1_catenary.yaml', {**OVERRIDES, 'initial_state': 'equilibrium'}))
+    limits = config.load_limits(sim.system.water, sim.system.buoy, sim.system.lines)
+    sim.set_external([0.0, 0.0, 0.0], [0.0, 0.0, 0.9 * limits.torque], 'buoy')
+    t = sim.t
+    with pytest.raises(RuntimeError, match='out of bounds.*surface speed'):
+        for _ in range(2000):
+            t += 0.02
+            sim.advance(t)
+    good_t, good_y = sim._good
+    assert good_t < sim.t
+    with pytest.raises(RuntimeError):
+        sim.advance(sim.t + 0.02)      # holds
+    sim.set_external([0.0, 0.0, 0.0], [0.0, 0.0, 0.0], 'world')
+    assert sim.failure is None
+    np.testing.assert_array_equal(sim.stepper.y, good_y)
+    for _ in range(50):
+        snap = sim.advance(sim.t + 0.02)
+    assert bounds.out_of_bounds(snap, sim.system, sim._sea[0]) is None
+
+
+def test_tensions_above_the_breaking_load_are_out_of_bounds():
+    system = parameter_files.load_system(CONFIG / 'paper_10_1_catenary.yaml',
+                                         {**OVERRIDES, 'line.a1.breaking_load': 10.0,
+                                          'initial_state': 'equilibrium'})
+    sim = Simulation(system)
+    snap = sim.snapshot()
+    reason = bounds.out_of_bounds(snap, system, sim._sea[0])
+    assert reason and 'line.a1.breaking_load' in reason
+    default = Simulation(parameter_files.load_system(CONFIG / 'paper_10_1_catenary.yaml',
+                                                     OVERRIDES))
+    line = default.system.lines[0]
+    assert line.breaking_load == pytest.approx(
+        config.BREAKING_STRAIN * np.min(line.youngs_modulus * np.pi / 4 * line.diameter**2))
+
+
+def test_calls_cut_by_their_deadline_without_progress_are_a_stall(sim, monkeypatch):
+    """With STALL_RATE above any progress, a run of cut calls longer than STALL_TIME fails."""
+    monkeypatch.setattr(simulation, 'STALL_TIME', 0.05)
+    monkeypatch.setattr(simulation, 'STALL_RATE', 1e9)
+    start = time.monotonic()
+    with pytest.raises(RuntimeError, match='integrator stalled'):
+        while time.monotonic() - start < 30.0:
+            sim.advance(100.0, time.monotonic())
+    assert 'stalled' in sim.failure
+    sim.reset()
+    assert sim.failure is None
+
+
+def test_a_stream_of_sea_states_nests_ramps_twice_at_most(sim):
+    for k in range(20):
+        sim.set_sea(components=np.array([[0.2 + 0.01 * k, 6.0, 0.0, 0.0]]))
+        sim.advance(sim.t + 0.02)
+    fluid = sim.model.fluid
+    assert isinstance(fluid, waves.RampedField) and isinstance(fluid.old, waves.RampedField)
+    assert not isinstance(fluid.old.old, waves.RampedField)

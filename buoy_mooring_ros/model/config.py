@@ -26,7 +26,7 @@ from buoy_mooring_ros.model import spectrum as spectra
 from buoy_mooring_ros.model.events import EventThresholds
 from buoy_mooring_ros.model.limits import _check_wave_height as check_wave_height
 from buoy_mooring_ros.model.limits import (  # noqa: F401 (the configuration's names)
-    BUOY_DENSITY_RANGE, check_buoy_position, check_current, check_end_point,
+    BREAKING_STRAIN, BUOY_DENSITY_RANGE, check_buoy_position, check_current, check_end_point,
     check_external_load, LINE_NAME, line_names, load_limits, LoadLimits, MAX_CURRENT,
     MAX_LINE_NAME, MAX_LINES, MCCOWAN_RATIO, MICHE_STEEPNESS, URSELL_LIMIT,
     WAVE_PERIOD_RANGE, wave_table)
@@ -124,7 +124,10 @@ def _line(params: Mapping[str, Any], name: str, buoy: BuoyConfig,
         name=name, attachment=get('attachment'), end_point=end_point, masses=masses,
         segment_length=np.full(segments, length / segments), lumping=get('lumping'),
         end_point_max_speed=get('end_point_max_speed'), max_strain=get('max_strain'),
-        winch=_winch_limits(name, length, get), winch_target=get('winch_target'), **value)
+        winch=_winch_limits(name, length, get), winch_target=get('winch_target'),
+        breaking_load=get('breaking_load') or BREAKING_STRAIN * float(np.min(
+            value['youngs_modulus'] * math.pi / 4.0 * value['diameter']**2)),
+        **value)
     _check_reach(line, buoy)
     return _check_winch_target(line)
 

@@ -125,7 +125,16 @@ MAX_STEPS = 20_000
 """Most integrator steps in one :meth:`Stepper.advance_to` before it gives up."""
 
 CHUNK_STEPS = 500
-"""Steps of one call of the compiled loop (between them the Stepper checks its limits)."""
+"""Most steps of one call of the compiled loop (between them the Stepper checks its limits)."""
+
+CHUNK_WALL = 0.01
+"""s: with a deadline, one call of the compiled loop is sized to take about this long.
+
+The compiled loop holds Python's global lock while it runs, so this is also about the
+longest that the node's other threads (services, parameters, subscriptions) wait for it."""
+
+FIRST_CHUNK = 20
+"""Steps of the first call with a deadline, before the Stepper has measured a step."""
 
 
 class Stepper:
@@ -136,9 +145,11 @@ class Stepper:
     (``'running'`` or ``'failed'``) and ``message``; counters ``n_steps``, ``nfev`` and
     ``njev`` since construction, ``floor_steps`` (steps accepted at ``min_step`` above
     the tolerance), ``last_floor_error`` (their largest error estimate in the last
-    :meth:`advance_to`, in units of the tolerance), ``last_steps`` (its steps) and
-    ``last_wall_time`` (s).  ``min_step`` (s, default ``integrator.min_step``) > 0 bounds
-    the cost of a simulated second (Rosenbrock-W methods only; see :mod:`rosenbrock`).
+    :meth:`advance_to`, in units of the tolerance), ``last_steps`` (its steps),
+    ``last_wall_time`` (s) and ``step_wall_time`` (s, the wall time of one step in
+    the last call of the compiled loop, 0 before one).  ``min_step`` (s, default
+    ``integrator.min_step``) > 0 bounds the cost of a simulated second (Rosenbrock-W
+    methods only; see :mod:`rosenbrock`).
     """
 
     def __init__(self, model: MooringModel, y0: np.ndarray, t0: float = 0.0,
@@ -158,6 +169,7 @@ class Stepper:
         self.last_floor_error = 0.0
         self.last_steps = 0
         self.last_wall_time = 0.0
+        self.step_wall_time = 0.0
         self.reset(y0, t0)
 
     def reset(self, y: Optional[np.ndarray] = None, t: Optional[float] = None) -> None:
@@ -218,26 +230,58 @@ class Stepper:
             self._entry_for = arrays
         return self._entry(*args)
 
-    def advance_to(self, t: float) -> np.ndarray:
-        """Integrate up to ``t`` (s, >= present time) and return the state there."""
+    def advance_to(self, t: float, deadline: Optional[float] = None) -> np.ndarray:
+        """
+        Integrate up to ``t`` (s, >= present time) and return the state there.
+
+        With a ``deadline`` (s, :func:`time.monotonic`) the integration stops at the end of
+        the first step after it (calls of the compiled loop are sized to about
+        :data:`CHUNK_WALL`), and ``self.t`` is then the time reached, earlier than ``t``:
+        the caller calls again to go on.  At least one step is taken per call.
+        """
         if self.status != 'running':
             raise RuntimeError(f'integration failed: {self.message}')
         start = time.perf_counter()
-        steps = self._advance_compiled(t) if self.compiled else self._advance_scipy(t)
+        if self.compiled:
+            steps, reached = self._advance_compiled(t, deadline)
+        else:
+            steps, reached = self._advance_scipy(t, deadline)
         self.n_steps += steps
         self.last_steps = steps
-        self.t = float(t)
+        self.t = float(reached)
         self.last_wall_time = time.perf_counter() - start
         return self.y
 
-    def _advance_compiled(self, t: float) -> int:
+    def _chunk(self, deadline: Optional[float]) -> int:
+        """Return the steps of the next call of the compiled loop (0: the deadline passed)."""
+        if deadline is None:
+            return CHUNK_STEPS
+        remaining = deadline - time.monotonic()
+        if remaining <= 0.0:
+            return 0
+        if self.step_wall_time <= 0.0:
+            return FIRST_CHUNK
+        return int(max(1.0, min(CHUNK_STEPS, min(remaining, CHUNK_WALL)
+                                / self.step_wall_time)))
+
+    def _advance_compiled(self, t: float, deadline: Optional[float]) -> tuple:
         s = self._state
         sc = s.scalars
         steps_before = sc[rosenbrock.STEPS]
         sc[rosenbrock.FLOOR_ERROR] = 0.0
         y = np.empty_like(s.y)
+        reached = float(t)
         while True:
-            status = self._loop(t, CHUNK_STEPS, y)
+            chunk = self._chunk(deadline)
+            if chunk == 0 and sc[rosenbrock.STEPS] > steps_before:
+                reached = float(sc[rosenbrock.T])   # cut at a step's end: its own state
+                y[:] = s.y
+                break
+            chunk_start, chunk_steps = time.perf_counter(), sc[rosenbrock.STEPS]
+            status = self._loop(t, max(chunk, 1), y)
+            taken = sc[rosenbrock.STEPS] - chunk_steps
+            if taken > 0:
+                self.step_wall_time = (time.perf_counter() - chunk_start) / taken
             steps = int(sc[rosenbrock.STEPS] - steps_before)
             if status == rosenbrock.REACHED:
                 break
@@ -254,12 +298,16 @@ class Stepper:
         self.floor_steps += counts[2] - self._counted[2]
         self.last_floor_error = float(sc[rosenbrock.FLOOR_ERROR])
         self._counted = counts
-        return steps
+        return int(sc[rosenbrock.STEPS] - steps_before), reached
 
-    def _advance_scipy(self, t: float) -> int:
+    def _advance_scipy(self, t: float, deadline: Optional[float]) -> tuple:
         solver = self._solver
         steps = 0
+        reached = float(t)
         while solver.t < t:
+            if steps and deadline is not None and time.monotonic() > deadline:
+                reached = float(solver.t)
+                break
             message = solver.step()
             steps += 1
             if solver.status == 'failed':
@@ -267,15 +315,15 @@ class Stepper:
             self._check(solver.y, solver.t)
             if steps > MAX_STEPS:
                 self._fail(f'more than {MAX_STEPS} steps for {t - self.t:.6g} s', solver.t)
-        if solver.t == t:
+        if solver.t == reached:
             self.y = solver.y.copy()
         elif steps > 0 or t != self.t:
-            self.y = solver.dense_output()(t)
+            self.y = solver.dense_output()(reached)
         nfev, njev = solver.nfev, getattr(solver, 'njev', 0)
         self.nfev += nfev - self._counted[0]
         self.njev += njev - self._counted[1]
         self._counted = (nfev, njev)
-        return steps
+        return steps, reached
 
     def _check(self, y: np.ndarray, t: float) -> None:
         """Fail when the state is not finite or has blown up."""

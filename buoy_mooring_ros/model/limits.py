@@ -45,6 +45,16 @@ URSELL_LIMIT = 8.0 * math.pi**2 / 3.0
 the second harmonic of the elevation reaches 1/4 of the first and a secondary crest
 appears in the trough (waves.py, "Validity")."""
 
+MAX_HORIZONTAL = 1.0e6
+"""m: largest |x| or |y| of an end point (1000 km: days of towing at any end_point_max_speed
+that a line survives; it keeps sums of squares of coordinates far from overflow)."""
+
+BREAKING_STRAIN = 10.0
+"""Default ``line.<name>.breaking_load`` in units of E A of the weakest segment: no line
+survives 1000 % strain (steel breaks near 2 %, fibre ropes below 30 %), so only a runaway
+integration passes it, while the very elastic line of the paper's §10.1 reaches E A
+(strain 1) at its equilibrium."""
+
 MAX_CURRENT = 12.0
 """m/s: above any current at sea (the fastest tidal current, Saltstraumen, reaches about
 11 m/s; ocean currents such as the Gulf Stream 2.5 m/s)."""
@@ -101,9 +111,13 @@ def check_end_point(name: str, point, depth: float) -> np.ndarray:
     Return an end point (3,) m, world frame, checked to lie in the water column.
 
     0 <= z <= ``depth``: on the seabed (an anchor) up to the still water level (a towing
-    point at the surface).
+    point at the surface); |x|, |y| <= :data:`MAX_HORIZONTAL`.
     """
     point = _vector(name, point)
+    reach = float(np.max(np.abs(point[:2])))
+    if reach > MAX_HORIZONTAL:
+        raise ConfigError(name, f'{reach:.3g} m from the origin is beyond any mooring '
+                                f'(|x|, |y| at most {MAX_HORIZONTAL:g} m)')
     if point[2] < 0.0:
         raise ConfigError(name, f'below the seabed (z = {point[2]:g} m)')
     if point[2] > depth:

@@ -315,6 +315,13 @@ LINE_PARAMETERS: tuple = (
           'unstretched length the winch heads for from length at winch_speed (within the '
           'winch limits); -1: length (no motion). Changing it at run time replans from the '
           'present length', minimum=-1.0, runtime=True),
+    _spec('breaking_load', 'double', 0.0, 'N',
+          'tension above which the running simulation stops with ERROR (the line has '
+          'failed or the integration has run away); 0 means 10 E A of the weakest '
+          'segment, the tension of a linear-elastic line stretched to 11 times its '
+          'length (the elastic line of §10.1 in the paper reaches E A at rest): give '
+          'the catalogue breaking load of a real line instead',
+          minimum=0.0),
 )
 
 

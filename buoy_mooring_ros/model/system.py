@@ -73,6 +73,7 @@ class LineConfig:
     max_strain: float
     winch: tuple = (0.2, 0.0, math.inf)  # pay-out speed m/s, min and max length m
     winch_target: float = math.nan       # m, the length to head for (nan: stay)
+    breaking_load: float = 0.0       # N; 0: BREAKING_STRAIN x E A of the weakest segment
 
 
 @dataclass(frozen=True)

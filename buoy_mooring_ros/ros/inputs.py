@@ -32,6 +32,10 @@ from buoy_mooring_ros.model import waves
 WARNING_THROTTLE = 2.0
 """A rejected input of one kind on one topic is logged at most once per this (s, wall)."""
 
+WAVE_CACHE = 32
+"""Sea-state messages whose check result is kept: a stream that repeats itself (or a flood)
+costs a dictionary look-up per message, not a wave-number solve per row."""
+
 WAVE_FIELDS = 4
 """Columns of a ``waves`` row: height H (m), period T (s), direction (rad), phase (rad)."""
 
@@ -56,6 +60,14 @@ def point(p: Point, what: str) -> np.ndarray:
     return _finite(np.array([p.x, p.y, p.z], dtype=float), what)
 
 
+def _checked(validator: Callable, *args):
+    """Return ``validator(*args)`` (a config check), its ConfigError as an InputError."""
+    try:
+        return validator(*args)
+    except config.ConfigError as error:
+        raise InputError(str(error)) from None
+
+
 def check_frame(frame_id: str, allowed: Sequence[str]) -> str:
     """Return ``frame_id`` if it is one of ``allowed``, else raise InputError."""
     if frame_id not in allowed:
@@ -64,13 +76,15 @@ def check_frame(frame_id: str, allowed: Sequence[str]) -> str:
     return frame_id
 
 
-def wave_rows(message: Float64MultiArray) -> np.ndarray:
+def wave_rows(message: Float64MultiArray, depth: Optional[float] = None,
+              gravity: float = 9.81, theory: str = 'airy') -> np.ndarray:
     """
     Return the sea state of a ``waves`` message as a validated (k, 4) array.
 
     ``layout.dim`` must be [component (k), field (4)] with ``data`` holding exactly
     k * 4 values after ``layout.data_offset``; the rows are checked like the parameter
-    ``waves.components`` (finite, H >= 0 m, T > 0 s).
+    ``waves.components`` (:func:`config.wave_table`: finite, H >= 0 m, T within the
+    periods of sea waves, and given the ``depth`` m, H within the breaking limit).
     """
     dims = message.layout.dim
     if len(dims) != 2 or dims[1].size != WAVE_FIELDS:
@@ -82,7 +96,7 @@ def wave_rows(message: Float64MultiArray) -> np.ndarray:
         raise InputError(f'{rows} components need {rows * WAVE_FIELDS} values after '
                          f'data_offset (got {data.size})')
     try:
-        return config.wave_table('waves', data)
+        return config.wave_table('waves', data, depth, gravity, theory)
     except config.ConfigError as error:
         raise InputError(str(error)) from None
 
@@ -103,18 +117,27 @@ class InputChecks:
     world_frame, buoy_frame : str
         The frame ids (parameters ``world_frame``, ``buoy_frame``).
     depth : float
-        Water depth (m); an end point below the seabed (z < 0) is refused.
+        Water depth (m): sea states within its breaking limit, end points in the column.
     gravity : float
         Gravitational acceleration (m/s^2), to check a sea state as the model builds it.
     theory : str
         Present ``waves.theory``; changed with :meth:`set_theory`.
+    limits : LoadLimits, optional
+        Largest wrench (:func:`config.load_limits`); None checks finiteness only.
+
+    Notes
+    -----
+    Each input is checked by the validator of its kind in :mod:`config`, the one that the
+    parameter file and run-time parameter updates go through (docs/interface.md).
 
     """
 
     def __init__(self, world_frame: str, buoy_frame: str, depth: float, gravity: float,
-                 theory: str) -> None:
+                 theory: str, limits: Optional[config.LoadLimits] = None) -> None:
         self.world_frame, self.buoy_frame = world_frame, buoy_frame
         self._depth, self._gravity = float(depth), float(gravity)
+        self._limits = limits
+        self._wave_checks: Dict[tuple, object] = {}
         self._lock = threading.Lock()
         self._theory = theory
 
@@ -125,33 +148,55 @@ class InputChecks:
 
     def waves(self, message) -> np.ndarray:
         """Return the (k, 4) rows [H m, T s, direction rad, phase rad] of a ``waves`` message."""
-        rows = wave_rows(message)
         with self._lock:
             theory = self._theory
+        dims = tuple((d.size, d.stride) for d in message.layout.dim)
+        key = (theory, dims, message.layout.data_offset,
+               np.asarray(message.data, dtype=float).tobytes())
+        with self._lock:
+            result = self._wave_checks.get(key)
+        if result is None:
+            try:
+                result = self._check_waves(message, theory)
+            except InputError as error:
+                result = error
+            with self._lock:
+                if len(self._wave_checks) >= WAVE_CACHE:
+                    self._wave_checks.pop(next(iter(self._wave_checks)))
+                self._wave_checks[key] = result
+        if isinstance(result, InputError):
+            raise InputError(str(result))
+        return result.copy()
+
+    def _check_waves(self, message, theory: str) -> np.ndarray:
+        rows = wave_rows(message, self._depth, self._gravity, theory)
         try:   # the field is built (and so checked) here; the simulation builds its own
-            waves.FluidField(rows, theory, self._depth, self._gravity)
-        except ValueError as error:
-            raise InputError(str(error)) from None
+            with np.errstate(all='raise'):
+                waves.FluidField(rows, theory, self._depth, self._gravity)
+        except (ValueError, ArithmeticError) as error:
+            raise InputError(f'waves: no sea state from these rows ({error})') from None
         return rows
 
     def current(self, message) -> np.ndarray:
         """Return the velocity (3,) m/s of a ``current`` message (Vector3Stamped)."""
         check_frame(message.header.frame_id, [self.world_frame])
-        return vector(message.vector, 'vector')
+        return _checked(config.check_current, 'vector', vector(message.vector, 'vector'))
 
     def wrench(self, message) -> Tuple[np.ndarray, np.ndarray, str]:
         """Return (force (3,) N, torque (3,) N m, 'world' or 'buoy') of a ``buoy/wrench``."""
         frame = check_frame(message.header.frame_id, [self.world_frame, self.buoy_frame])
         force = vector(message.wrench.force, 'wrench.force')
         torque = vector(message.wrench.torque, 'wrench.torque')
+        if self._limits is not None:
+            force, torque = _checked(config.check_external_load, force, torque,
+                                     self._limits, ('wrench.force', 'wrench.torque'))
         return force, torque, 'world' if frame == self.world_frame else 'buoy'
 
     def end_point(self, message) -> Tuple[np.ndarray, Optional[float]]:
         """Return (position (3,) m, stamp s or None) of a ``lines/<line>/end_point``."""
         check_frame(message.header.frame_id, [self.world_frame])
-        position = point(message.point, 'point')
-        if position[2] < 0.0:
-            raise InputError(f'point is below the seabed (z = {position[2]:g} m)')
+        position = _checked(config.check_end_point, 'point', point(message.point, 'point'),
+                            self._depth)
         return position, header_seconds(message.header)
 
 

@@ -1,7 +1,8 @@
 """
 The simulation thread of the node: a paced loop over a Simulation, fed by an inbox.
 
-ROS-free.  docs/interface.md, "Time and pacing" and "Services".
+ROS-free.  docs/interface.md, "Time and pacing" and "Services".  (About 420 lines, half
+of them docstrings: the loop and its inbox are one protocol between the threads.)
 
 Threads and ownership.  :class:`SimulationLoop` runs in a thread of its own and is the
 only one that touches its :class:`~buoy_mooring_ros.simulation.Simulation`, its
@@ -23,6 +24,14 @@ inputs in the order in which they came.
 A tick: wait until it is due (running the commands that wake the loop), take the
 inbox, report, integrate to the tick's time, publish, account for the wall time.  While
 paused or failed the loop only takes its inbox and reports, every :data:`IDLE_WAIT`.
+
+Bounded work: one pass of the loop integrates for at most :data:`WORK_BUDGET` of wall
+time (a deadline handed to :meth:`Simulation.advance`).  A tick that is not done by then
+stays pending: the next pass takes the inbox, reports and goes on integrating towards
+the same tick's time without waiting, and publishes when it gets there.  So commands
+(services, parameters) wait for at most about one budget, ``/diagnostics`` keeps its rate
+and a stop is seen within a budget, however long the tick takes; simulated time lags,
+and the pacer counts the overruns.
 """
 
 from concurrent.futures import Future
@@ -47,6 +56,14 @@ WAKE_CHECK = 0.05
 
 SERVICE_TIMEOUT = 120.0
 """Longest wait (s) of a service for the simulation thread."""
+
+WORK_BUDGET = 0.1
+"""Longest integration (s, wall) in one pass of the loop: services wait about this long for
+the simulation thread at most, well inside the 1 s of docs/interface.md, and it is five
+ticks at the default 50 Hz, so that a tick that only overruns a little is not split."""
+
+FAILURE_LOG_THROTTLE = 2.0
+"""s (wall): a failure of the integration is logged at most once in this long."""
 
 COMMAND = 'command'
 """Kind of an :class:`Inbox` item that is a command (the others are latched inputs)."""
@@ -143,6 +160,11 @@ class SimulationLoop:
         self._paused = False
         self._moved: Tuple[str, ...] = ()
         self._logged_failure: Optional[str] = None
+        self._failure_logged_at = -FAILURE_LOG_THROTTLE
+        self._steps, self._integration = 0, 0.0
+        """Steps and integration wall time (s) of the passes of a pending tick."""
+        self._pending: Optional[Tuple[float, int]] = None
+        """A tick not finished in its pass: (simulated time s, pacer generation)."""
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self.run, name='simulation', daemon=True)
 
@@ -242,19 +264,24 @@ class SimulationLoop:
         self._reporter.published(snap)
 
     def tick(self) -> None:
-        """Run one tick: wait until due, take the inbox, report, integrate, publish."""
+        """Run one pass: wait until due, take the inbox, report, integrate, publish."""
         sim, pacer = self.sim, self._pacer
         if self._paused or sim.failure:
+            self._pending = None
             self._idle()
             return
-        generation = pacer.generation
-        t, due = pacer.next_tick()
-        while not self._stop.is_set():
-            remaining = due - self._clock()
-            if remaining <= 0.0:
-                break
-            if self.inbox.wait(min(remaining, WAKE_CHECK)):
-                self.take_inbox()
+        if self._pending is None:
+            generation = pacer.generation
+            t, due = pacer.next_tick()
+            while not self._stop.is_set():
+                remaining = due - self._clock()
+                if remaining <= 0.0:
+                    break
+                if self.inbox.wait(min(remaining, WAKE_CHECK)):
+                    self.take_inbox()
+        else:
+            t, generation = self._pending
+        self._pending = None
         self.take_inbox()
         self._reporter.report(self._clock(), self.run_state)
         if (self._stop.is_set() or self._paused or sim.failure
@@ -262,23 +289,32 @@ class SimulationLoop:
             return      # a command moved the schedule or the state: plan this tick again
         start = self._clock()
         try:
-            snap = sim.advance(t)
+            snap = sim.advance(t, start + WORK_BUDGET)
         except RuntimeError:
             return      # sim.failure is set: logged and reported from the next tick on
         integrated = self._clock()
+        self._integration += integrated - start
+        if snap is None:
+            self._pending = (t, generation)
+            self._steps += sim.stepper.last_steps
+            return
         self._publisher.state(snap, self._moved)
         now = self._clock()
         stepper = sim.stepper
+        steps, self._steps = self._steps + stepper.last_steps, 0
+        integration, self._integration = self._integration, 0.0
         self._reporter.tick(snap, Tick(
-            steps=stepper.last_steps, floor_steps=stepper.floor_steps,
-            floor_error=stepper.last_floor_error, integration=integrated - start,
+            steps=steps, floor_steps=stepper.floor_steps,
+            floor_error=stepper.last_floor_error, integration=integration,
             publishing=now - integrated, overrun=pacer.finished(now)))
 
     def _idle(self) -> None:
         """Paused or failed: take the inbox, report, wait a little."""
         sim = self.sim
-        if sim.failure and sim.failure != self._logged_failure:
-            self._logged_failure = sim.failure
+        now = self._clock()
+        if (sim.failure and sim.failure != self._logged_failure
+                and now - self._failure_logged_at >= FAILURE_LOG_THROTTLE):
+            self._logged_failure, self._failure_logged_at = sim.failure, now
             self._log_error(f'integration failed, holding the last good state '
                             f'(call ~/reset or ~/settle): {sim.failure}')
         self.take_inbox()
@@ -320,7 +356,12 @@ class SimulationLoop:
             future.set_result(result)
 
     def _apply_inputs(self, inputs: Dict[Hashable, Any]) -> None:
-        """Apply latched inputs: one sea-state change, one wrench, the end-point samples."""
+        """
+        Apply latched inputs: one sea-state change, one wrench, the end-point samples.
+
+        Any of them also ends a failure (the simulation goes on from its last good state:
+        the input may have removed the cause).
+        """
         if not inputs:
             return
         sim = self.sim
@@ -331,15 +372,17 @@ class SimulationLoop:
             changes.append(lambda: sim.set_sea(**sea))
         if 'wrench' in inputs:
             changes.append(lambda: sim.set_external(*inputs['wrench']))
-        for change in changes:
-            try:
-                change()
-            except Exception as error:  # a bad input must not stop the simulation
-                self._log_error(f'input not applied: {error}')
         samples = {key[1]: value for key, value in inputs.items()
                    if isinstance(key, tuple) and key[0] == 'end_point'}
-        if samples and not sim.failure:
-            sim.end_point_samples(samples)
+        if samples:
+            changes.append(lambda: sim.end_point_samples(samples))
+        with sim.batch():   # one restart of the integrator for all of them
+            for change in changes:
+                try:
+                    change()
+                except Exception as error:  # a bad input must not stop the simulation
+                    self._log_error(f'input not applied: {error}')
+        if samples:
             moved = tuple(sim.moved_lines)
             if moved != self._moved:
                 self._moved = moved

@@ -23,6 +23,7 @@ inbox.
 """
 
 import functools
+import gc
 import sys
 import threading
 import time
@@ -127,7 +128,8 @@ class MooringNode(Node):
         runtime = system.runtime
         self.rejections = Rejections(self.get_logger().warning, self.resolve_topic_name)
         self.checks = InputChecks(runtime.world_frame, runtime.buoy_frame, system.water.depth,
-                                  system.water.gravity, system.waves.theory)
+                                  system.water.gravity, system.waves.theory,
+                                  config.load_limits(system.water, system.buoy, system.lines))
         self.state_publisher = StatePublisher(
             self._create_publishers(system), runtime.world_frame, runtime.buoy_frame,
             system.buoy.radius, runtime.publish_clock, time.time(),
@@ -333,4 +335,8 @@ def main(args=None) -> int:
         executor.shutdown()
         node.destroy_node()
         rclpy.try_shutdown()
+    # The process ends now: spare it the collector's walks over the compiled model's object
+    # graph at interpreter exit (1.5 s of a SIGINT's 1.8 s on a loaded 2-core machine).
+    gc.disable()
+    gc.freeze()
     return 0

@@ -24,6 +24,9 @@ overwrites.  :func:`line_loads` is the one place where the line loads on the poi
 their wrench on the buoy are summed; the static solve (:mod:`equilibrium`) calls it too.
 :class:`MooringModel` is the Python face of all this: it builds the arrays from a
 configuration and keeps the inputs; ``rhs`` is pure (inputs are set between calls).
+
+(About 550 lines: the assembly of eqs. (9.1)-(9.27) and the arrays it works on; the load
+groups themselves live in their own modules.)
 """
 
 from typing import NamedTuple, Optional, Sequence

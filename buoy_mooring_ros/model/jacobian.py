@@ -32,6 +32,10 @@ eliminated by block LU (block Thomas), bordered by the buoy's six speeds, which 
 solved through their 6x6 Schur complement (an arrow): O(number of masses) work and memory,
 no matrix of the whole system.  :func:`solve` applies it.  :func:`matrix` assembles the
 Jacobian as a sparse matrix, for checks.
+
+(About 700 lines in one module: the blocks of J, the factorization of W and its solve
+read and write the same block layout, spelled out entry by entry in the kernels that run
+every step; kept together, a change of the layout is made in one place.)
 """
 
 from typing import NamedTuple

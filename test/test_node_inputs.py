@@ -181,9 +181,15 @@ def test_streamed_towing_samples_move_the_buoy_the_same_way(node):
     for k in range(40):
         inputs.send(recorder, 'end_point',
                     vector_message(PointStamped, 'world', (0.0, -0.05 * k, 0.0)), process)
-    wait_sim_time(recorder, process, 10.0)
-    moved = position(recorder.messages['/buoy/pose'][-1]) - start
-    assert moved[1] < -0.5, f'buoy moved {moved} m after the anchor moved -2 m in y'
+    # As fast as possible, the node may cover seconds of simulated time while a sample is
+    # on its way: wait for the last one to arrive (the end point at it), so that none of
+    # them reaches the node after the next test's reset, then for the buoy to follow.
+    last = -0.05 * 39
+    recorder.wait(lambda: recorder.messages['/lines/a1/nodes'] and abs(
+        recorder.messages['/lines/a1/nodes'][-1].poses[-1].position.y - last) < 1e-9,
+        WAIT, process, f'the end point at the last sample, y = {last} m')
+    recorder.wait(lambda: position(recorder.messages['/buoy/pose'][-1])[1] - start[1] < -0.5,
+                  WAIT, process, 'the buoy 0.5 m along -y after the anchor moved -2 m in y')
 
 
 def tension_amplitude(wrenches, period, since, periods=4):
@@ -229,8 +235,10 @@ def test_current_drags_the_buoy_downstream(node):
 def test_wrench_in_the_buoy_frame_pushes_the_buoy(node):
     process, probe, recorder, inputs, first = node
     inputs.send(recorder, 'wrench', wrench_message('buoy', (0.0, 0.0, -3000.0)), process)
-    wait_sim_time(recorder, process, 10.0)
-    assert position(recorder.messages['/buoy/pose'][-1])[2] < position(first)[2] - 0.2
+    # As fast as possible, seconds of simulated time may pass before the message arrives:
+    # wait for the effect (3000 N down against the line's ~1000 N pull moves G by metres).
+    recorder.wait(lambda: position(recorder.messages['/buoy/pose'][-1])[2]
+                  < position(first)[2] - 0.2, WAIT, process, 'the buoy 0.2 m lower')
 
 
 BAD_MESSAGES = [

@@ -122,6 +122,9 @@ def node(session):
     from std_srvs.srv import Trigger
 
     process, probe, recorder, inputs = session
+    # Let messages of the previous test still on their way arrive before the reset (as
+    # fast as possible, a towing sample that came after it would drag this test's anchor).
+    recorder.spin(0.5)
     response = call(probe, Trigger, '/buoy_mooring/reset', Trigger.Request(),
                     recorder=recorder)
     assert response.success, response.message
@@ -181,13 +184,8 @@ def test_streamed_towing_samples_move_the_buoy_the_same_way(node):
     for k in range(40):
         inputs.send(recorder, 'end_point',
                     vector_message(PointStamped, 'world', (0.0, -0.05 * k, 0.0)), process)
-    # As fast as possible, the node may cover seconds of simulated time while a sample is
-    # on its way: wait for the last one to arrive (the end point at it), so that none of
-    # them reaches the node after the next test's reset, then for the buoy to follow.
-    last = -0.05 * 39
-    recorder.wait(lambda: recorder.messages['/lines/a1/nodes'] and abs(
-        recorder.messages['/lines/a1/nodes'][-1].poses[-1].position.y - last) < 1e-9,
-        WAIT, process, f'the end point at the last sample, y = {last} m')
+    # As fast as possible, the node covers seconds of simulated time while a sample is on
+    # its way: wait for the effect, not for a span of simulated time.
     recorder.wait(lambda: position(recorder.messages['/buoy/pose'][-1])[1] - start[1] < -0.5,
                   WAIT, process, 'the buoy 0.5 m along -y after the anchor moved -2 m in y')
 

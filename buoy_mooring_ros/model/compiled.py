@@ -8,6 +8,10 @@ start after an install; these options keep that first compilation short:
   reports as a non-finite state) instead of raising ZeroDivisionError, so there is no
   exception branch per division;
 * ``no_cfunc_wrapper``: no kernel is used as a first-class (C-callable) function;
+* ``nogil``: a kernel releases Python's GIL while it runs (it touches no Python object),
+  so that the node's executor threads take messages and answer services while the
+  simulation thread integrates; holding it, as fast as possible (real_time_factor 0) the
+  node took inputs seconds of simulated time late;
 * :func:`helper` functions, called only from other kernels, get no CPython wrapper either
   (unboxing a named tuple of twenty arrays is a large piece of code).  Numba cannot call
   such a function from Python: the call crashes the interpreter.  Call helpers from
@@ -26,7 +30,7 @@ Under ``NUMBA_DISABLE_JIT=1`` both decorators return the plain Python function.
 
 import numba
 
-_OPTIONS = {'cache': True, 'no_cfunc_wrapper': True, 'error_model': 'numpy'}
+_OPTIONS = {'cache': True, 'no_cfunc_wrapper': True, 'error_model': 'numpy', 'nogil': True}
 
 
 def kernel(function=None, **options):

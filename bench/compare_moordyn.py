@@ -48,7 +48,12 @@ makes an untimed ``--warmup`` run (compilation, caches).  Per case:
    the median over pairs of the ratio of throughputs (ours / MoorDyn, simulated s per
    wall s) with its range, each code's median throughput, and the 1-minute load average
    sampled around every timed run of the case (:class:`report.LoadMonitor`);
-6. snap loads, where the reference has slack episodes (§11): per snap of the reference
+6. ours at MoorDyn's accuracy: the fastest run of the sweep that covered the window at an
+   RMS no larger than that of MoorDyn's fastest accurate configuration (issue 10: speed
+   at an RMS tension error no worse than MoorDyn's), run against it ABAB in the same way
+   (:func:`matched`; none where no sweep entry is both faster than the default and that
+   accurate);
+7. snap loads, where the reference has slack episodes (§11): per snap of the reference
    (a buoy-end tension rising from 0, :mod:`tension_events`) its peak and time of peak,
    and those of ours and of MoorDyn's fastest accurate and converged runs; per run, the
    peak and time errors over all snaps.
@@ -413,19 +418,21 @@ def setup_case(name: str, args) -> dict:
             'lines': [line.name for line in model.config.lines]}
 
 
-def pairs(case: dict, fastest: dict, args) -> dict:
+def pairs(case: dict, fastest: dict, args, method: str = None, rtol: float = None,
+          label: str = 'auto (default tolerances)') -> dict:
     """
-    Run ours (auto, default tolerances) and MoorDyn's ``fastest`` in turn, ``--pairs`` times.
+    Run ours and MoorDyn's ``fastest`` in turn, ``--pairs`` times.
 
-    Returns ``ours`` (figures of the first run, throughputs of all), ``moordyn``
-    (throughputs) and ``ratios`` (ours / MoorDyn per pair).
+    Ours: ``method`` at rtol = atol = ``rtol`` (default: the model's configuration, i.e.
+    auto at the default tolerances).  Returns ``ours`` (figures of the first run,
+    throughputs of all), ``moordyn`` (throughputs) and ``ratios`` (ours / MoorDyn per pair).
     """
     model, y0, ticks = case['model'], case['y0'], case['ticks']
-    warm_up(model, y0, args)
+    warm_up(model, y0, args, method)
     ours, theirs, first = [], [], None
     for _ in range(args.pairs):
         case['load'].sample()
-        run = run_ours(model, y0, ticks)
+        run = run_ours(model, y0, ticks, method=method, rtol=rtol)
         case['load'].sample()
         first = first or run
         ours.append(run['simulated'] / run['wall'] if run['wall'] else math.nan)
@@ -435,9 +442,31 @@ def pairs(case: dict, fastest: dict, args) -> dict:
             theirs.append(md['throughput'])
         print(f'# {case["name"]} pair: ours {ours[-1]:.3g} s/s, MoorDyn '
               f'{theirs[-1] if theirs else math.nan:.3g} s/s', flush=True)
-    figures = ours_figures(case, first, 'auto (default tolerances)', None)
+    figures = ours_figures(case, first, label, rtol)
     ratios = [a / b for a, b in zip(ours, theirs)]
     return {'ours': dict(figures, throughputs=ours), 'moordyn': theirs, 'ratios': ratios}
+
+
+def matched(case: dict, result: dict, args) -> dict:
+    """
+    Run ours at MoorDyn's accuracy against MoorDyn's fastest accurate, ABAB (item 6).
+
+    The run of ours is the fastest sweep entry over the whole window whose RMS is at most
+    that of MoorDyn's fastest accurate configuration, if it ran faster than the default;
+    returns :func:`pairs` of it with ``method`` and ``rtol``, or None.
+    """
+    fastest, default = result['fastest'], result['headline']['ours']
+    if fastest is None:
+        return None
+    candidates = [f for f in result['sweep'] if f['full'] and f['rms'] <= fastest['rms']
+                  and f['throughput'] > default['throughput']]
+    if not candidates:
+        return None
+    best = max(candidates, key=lambda f: f['throughput'])
+    method = best['label'].split()[0]
+    solver = None if method == 'auto' else method
+    out = pairs(case, fastest, args, solver, best['rtol'], best['label'])
+    return dict(out, method=best['method'], rtol=best['rtol'])
 
 
 def case_snaps(case: dict, result: dict) -> dict:
@@ -469,6 +498,7 @@ def bench_case(name: str, args) -> dict:
     result.update(measure_moordyn(case, args))
     result['headline'] = pairs(case, result['fastest'], args)
     result['sweep'] = sweep(case, args)
+    result['matched'] = matched(case, result, args)
     result['snaps'] = case_snaps(case, result)
     result['load'] = case['load'].summary()
     return result
@@ -524,6 +554,31 @@ def headline_table(results: list) -> str:
             len(line['ours']['throughputs']), res['load'],
             f'{fmt(line["ours"]["rms"])} / {fmt(fastest["rms"]) if fastest else "n/a"} / '
             f'{fmt(floor)}', f'{1e6 * res["rhs_per_mass"]:.2f}'])
+    return report.table(head, rows)
+
+
+def matched_table(results: list) -> str:
+    """Return the table of ours at MoorDyn's accuracy against MoorDyn's fastest accurate."""
+    head = ['case', 'masses', "ours at MoorDyn's accuracy: integrator, rtol = atol",
+            'ours sim s / wall s (median)', 'MoorDyn fastest accurate',
+            'MoorDyn sim s / wall s (median)', 'ours / MoorDyn: median (range)', 'pairs',
+            'RMS (N): ours / MoorDyn']
+    rows = []
+    for res in results:
+        line, fastest = res.get('matched'), res['fastest']
+        if line is None:
+            why = 'no MoorDyn configuration accurate' if fastest is None else \
+                'none of the sweep faster than the default at that accuracy'
+            rows.append([res['case'], res['masses'], why, '', config_label(fastest), '', '',
+                         '', ''])
+            continue
+        ratios = line['ratios']
+        rows.append([
+            res['case'], res['masses'], f'{line["ours"]["label"]} ({line["method"]})',
+            fmt(median(line['ours']['throughputs'])), config_label(fastest),
+            fmt(median(line['moordyn'])),
+            f'{fmt(median(ratios))} ({fmt(min(ratios))}-{fmt(max(ratios))})', len(ratios),
+            f'{fmt(line["ours"]["rms"])} / {fmt(fastest["rms"])}'])
     return report.table(head, rows)
 
 
@@ -644,6 +699,9 @@ def markdown(results: list, head: str, margin: float) -> str:
              "### Ours (auto, default tolerances) against MoorDyn's fastest accurate "
              'configuration, ABAB pairs (ours / MoorDyn > 1: ours faster)',
              headline_table(results), slopes_line(results),
+             "### Ours at MoorDyn's accuracy (the fastest of our sweep with an RMS no larger "
+             "than MoorDyn's fastest accurate configuration's) against it, ABAB pairs",
+             matched_table(results),
              f'### MoorDyn configurations (accurate: over the whole window, RMS within '
              f'{margin:.0%} of MoorDyn converged with the same waves)', moordyn_table(results),
              '### Ours: default and rtol sweep', sweep_table(results)]
@@ -725,7 +783,8 @@ def parse(argv=None):
     parser.add_argument('--methods', nargs='*', default=['ROS34PW2', 'ROS2', 'RK45'],
                         choices=['auto', *integrate.SOLVERS],
                         help='our integrators of the rtol sweep (none: no sweep)')
-    parser.add_argument('--rtols', nargs='+', type=float, default=[5e-5, 1e-5, 5e-4],
+    parser.add_argument('--rtols', nargs='+', type=float,
+                        default=[1e-5, 5e-5, 5e-4, 1e-3, 2e-3],
                         help='our rtol (= atol) values of the sweep')
     parser.add_argument('--seconds', type=float, default=None,
                         help='simulated seconds of every case (default: 60 on §11, 20)')

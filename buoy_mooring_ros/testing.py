@@ -136,6 +136,20 @@ def installed_executable(name: str = 'mooring_node') -> Path:
     return _prefix() / 'lib' / PACKAGE / name
 
 
+def offline_command() -> list:
+    """
+    Return the command line of the offline command ``buoy-mooring-sim``.
+
+    The installed script next to the running Python when there is one (``make test``),
+    else the module run with ``-P``, so that the package is imported from ``sys.path``
+    (``PYTHONPATH``, the venv) and not from the current directory.
+    """
+    script = venv_executable('buoy-mooring-sim')
+    if script.exists():
+        return [str(script)]
+    return [sys.executable, '-P', '-m', 'buoy_mooring_ros.offline.cli']
+
+
 def _prefix() -> Path:
     """Return the install prefix of the package: the venv, else the ament index's."""
     if (Path(sys.prefix) / 'share' / PACKAGE / 'package.xml').is_file():

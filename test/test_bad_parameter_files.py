@@ -23,7 +23,6 @@ offline command's line.
 from pathlib import Path
 import re
 import subprocess
-import sys
 
 import pytest
 
@@ -32,10 +31,10 @@ from buoy_mooring_ros.model import config
 from buoy_mooring_ros.simulation import Simulation
 from buoy_mooring_ros.testing import clean_env
 from buoy_mooring_ros.testing import installed_executable
+from buoy_mooring_ros.testing import offline_command
 
 CORPUS = Path(__file__).resolve().parent / 'bad_parameter_files'
 FILES = sorted(CORPUS.glob('*.yaml'))
-SCRIPT = Path(sys.executable).parent / 'buoy-mooring-sim'
 CATEGORIES = ('water_column', 'waves', 'masses', 'lines', 'loads', 'values', 'file')
 """File name prefixes: what the corpus covers (issue 11, "Bad parameter files")."""
 HANG_LIMIT = 120.0
@@ -59,13 +58,6 @@ def expected_parameter(path: Path) -> str:
 def category(path: Path) -> str:
     """Return the category of a corpus file (the prefix of its name)."""
     return next(c for c in CATEGORIES if path.stem.startswith(c + '_'))
-
-
-def command() -> list:
-    """Return the command line of buoy-mooring-sim: the installed script, else the module."""
-    if SCRIPT.exists():
-        return [str(SCRIPT)]
-    return [sys.executable, '-m', 'buoy_mooring_ros.offline.cli']
 
 
 def sample() -> list:
@@ -106,7 +98,7 @@ def test_each_file_is_refused_naming_its_parameter(path):
 
 @pytest.mark.parametrize('path', sample(), ids=[p.stem for p in sample()])
 def test_the_offline_command_refuses_with_one_line(path):
-    done = subprocess.run(command() + ['run', str(path), '--duration', '0.1', '--quiet'],
+    done = subprocess.run(offline_command() + ['run', str(path), '--duration', '0.1', '--quiet'],
                           capture_output=True, text=True, timeout=HANG_LIMIT)
     assert done.returncode == 2, f'{path.name}: status {done.returncode}\n{done.stderr}'
     assert done.stdout == ''

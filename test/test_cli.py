@@ -26,26 +26,21 @@ from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.model import catenary
 from buoy_mooring_ros.offline import plots
 from buoy_mooring_ros.offline import progress
+from buoy_mooring_ros.testing import offline_command
+from buoy_mooring_ros.testing import venv_executable
 
 REPO = Path(__file__).resolve().parents[1]
 CONFIG = REPO / 'config'
-SCRIPT = Path(sys.executable).parent / 'buoy-mooring-sim'
+SCRIPT = venv_executable('buoy-mooring-sim')
 TIMEOUT = 120.0
 PNG_SIGNATURE = b'\x89PNG\r\n\x1a\n'
 BUOY_KEYS = ('position', 'orientation', 'velocity', 'angular_velocity')
 
 
-def command() -> list:
-    """Return the command line of buoy-mooring-sim: the installed script, else the module."""
-    if SCRIPT.exists():
-        return [str(SCRIPT)]
-    return [sys.executable, '-m', 'buoy_mooring_ros.offline.cli']
-
-
 def sim(*args, cwd=None) -> subprocess.CompletedProcess:
     """Run buoy-mooring-sim with ``args`` and return the finished process (text output)."""
-    return subprocess.run(command() + [str(a) for a in args], capture_output=True, text=True,
-                          timeout=TIMEOUT, cwd=cwd)
+    return subprocess.run(offline_command() + [str(a) for a in args], capture_output=True,
+                          text=True, timeout=TIMEOUT, cwd=cwd)
 
 
 def expected_columns(lines: dict) -> list:
@@ -271,9 +266,10 @@ def test_interrupted_run_writes_what_it_computed(tmp_path):
     csv_path, json_path = tmp_path / 'run.csv', tmp_path / 'run.json'
     env = dict(os.environ)
     process = subprocess.Popen(
-        command() + ['run', str(CONFIG / 'paper_10_3_sphere_in_waves.yaml'), '--duration',
-                     '1000', '--output-step', '0.05', '--set', 'line.a1.masses=3', '--csv',
-                     str(csv_path), '--json', str(json_path)],
+        offline_command() + ['run', str(CONFIG / 'paper_10_3_sphere_in_waves.yaml'),
+                             '--duration', '1000', '--output-step', '0.05', '--set',
+                             'line.a1.masses=3', '--csv', str(csv_path), '--json',
+                             str(json_path)],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
     try:
         deadline = time.monotonic() + TIMEOUT
@@ -332,8 +328,9 @@ def test_no_ros_and_no_matplotlib_without_plot():
             f'status = cli.main(["equilibrium", "{CONFIG / "paper_10_3_sphere_in_waves.yaml"}"])\n'
             'loaded = [m for m in ("rclpy", "rclpy.node", "matplotlib") if m in sys.modules]\n'
             'sys.exit(f"{status} {loaded}" if status or loaded else 0)\n')
-    done = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
-                          timeout=TIMEOUT)
+    # -P: the installed package (its kernels compiled at install), not the source tree
+    done = subprocess.run([sys.executable, '-P', '-c', code], capture_output=True,
+                          text=True, timeout=TIMEOUT)
     assert done.returncode == 0, done.stderr
     assert json.loads(done.stdout)['lines']['a1']['tensions'][0] > 0.0
 

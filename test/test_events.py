@@ -8,7 +8,6 @@ checked against the slack episodes read from the tension columns of the same run
 import csv
 from pathlib import Path
 import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -17,19 +16,14 @@ from buoy_mooring_ros.model.events import Event
 from buoy_mooring_ros.model.events import EventDetector
 from buoy_mooring_ros.model.events import EventThresholds
 from buoy_mooring_ros.offline import series
+from buoy_mooring_ros.testing import offline_command
 
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
 PAPER_11 = CONFIG / 'paper_11_three_lines_in_waves.yaml'
-SCRIPT = Path(sys.executable).parent / 'buoy-mooring-sim'
 TICK = 0.02
 """s: output step of the §11 run (the node's publish tick at 50 Hz)."""
 DURATION = 8.0
 """s: §11's first 8 s, more than one and a half wave periods (T = 5 s)."""
-
-
-def command() -> list:
-    """Return the command line of buoy-mooring-sim: the installed script, else the module."""
-    return [str(SCRIPT)] if SCRIPT.exists() else [sys.executable, '-m', 'buoy_mooring_ros.cli']
 
 
 def detect(series_of_tensions, times, thresholds=EventThresholds()):
@@ -91,7 +85,7 @@ def read_events(path: Path):
 def paper_11_run(tmp_path_factory):
     """One offline run of §11 with --csv and --events: (names, values, header, events)."""
     folder = tmp_path_factory.mktemp('events')
-    done = subprocess.run(command() + [
+    done = subprocess.run(offline_command() + [
         'run', str(PAPER_11), '--duration', str(DURATION), '--output-step', str(TICK),
         '--csv', str(folder / 'run.csv'), '--events', str(folder / 'events.csv'),
         '--quiet'], capture_output=True, text=True, timeout=1800)
@@ -133,7 +127,7 @@ def test_paper_11_slack_episodes_of_a1_match_the_tension_series(paper_11_run):
 
 def test_calm_equilibrium_reports_no_event(tmp_path):
     path = tmp_path / 'events.csv'
-    done = subprocess.run(command() + [
+    done = subprocess.run(offline_command() + [
         'run', str(PAPER_11), '--duration', '2.0', '--output-step', str(TICK), '--events',
         str(path), '--quiet', '--set', 'initial_state=equilibrium',
         '--set', 'waves.components=[]'], capture_output=True, text=True, timeout=1800)

@@ -8,7 +8,6 @@ hour of sea; test_cli-style process runs check the column itself.
 import math
 from pathlib import Path
 import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -19,11 +18,11 @@ from buoy_mooring_ros.model import spectrum
 from buoy_mooring_ros.model import waves
 from buoy_mooring_ros.offline import series
 from buoy_mooring_ros.simulation import Simulation
+from buoy_mooring_ros.testing import offline_command
 
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
 SPECTRAL = CONFIG / 'spectral_sea.yaml'
 CORPUS = Path(__file__).resolve().parent / 'bad_parameter_files'
-SCRIPT = Path(sys.executable).parent / 'buoy-mooring-sim'
 DURATION = 3600.0
 """s: one hour of sea, the usual length of a sea-state record (DNV-RP-C205 3.5.1)."""
 SAMPLE = 0.25
@@ -247,21 +246,16 @@ def test_bad_spectrum_parameters_are_refused_by_name(name, value, reason):
     assert error.value.parameter == name and reason in error.value.reason, str(error.value)
 
 
-def command() -> list:
-    """Return the command line of buoy-mooring-sim: the installed script, else the module."""
-    return [str(SCRIPT)] if SCRIPT.exists() else [sys.executable, '-m', 'buoy_mooring_ros.cli']
-
-
 def test_offline_csv_has_the_elevation_and_set_changes_the_seed(tmp_path):
     small = ['--set', 'line.a1.masses=2', '--set', 'line.a2.masses=2', '--set',
              'line.a3.masses=2']
     files = []
     for seed in (1, 2):
         path = tmp_path / f'seed{seed}.csv'
-        done = subprocess.run(command() + ['run', str(SPECTRAL), '--duration', '1.0',
-                                           '--output-step', '0.25', '--csv', str(path),
-                                           '--quiet', '--set', f'waves.spectrum.seed={seed}']
-                              + small, capture_output=True, text=True, timeout=600)
+        arguments = ['run', str(SPECTRAL), '--duration', '1.0', '--output-step', '0.25',
+                     '--csv', str(path), '--quiet', '--set', f'waves.spectrum.seed={seed}']
+        done = subprocess.run(offline_command() + arguments + small, capture_output=True,
+                              text=True, timeout=600)
         assert done.returncode == 0, done.stderr
         names, values = series.read_csv(path)
         assert names[-1] == 'sea.elevation'
@@ -275,7 +269,7 @@ def test_offline_csv_has_the_elevation_and_set_changes_the_seed(tmp_path):
 
 def test_offline_refuses_a_bad_spectrum_with_one_line():
     path = CORPUS / 'waves_spectrum_unknown_type.yaml'
-    done = subprocess.run(command() + ['run', str(path), '--duration', '0.1', '--quiet'],
+    done = subprocess.run(offline_command() + ['run', str(path), '--duration', '0.1', '--quiet'],
                           capture_output=True, text=True, timeout=600)
     assert done.returncode == 2 and done.stdout == ''
     assert done.stderr.splitlines() == [done.stderr.strip()]

@@ -18,7 +18,7 @@ the offline command's output times), :class:`EventDetector` reports
 A segment already slack at the first tick starts an episode there.  Events come out in
 the order found; a ``snap`` carries the time of its peak, which is before the tick that
 closes its window.  The defaults and their reasons are in docs/interface.md
-("Events").  Plain numpy over the tension arrays of each line; no ROS.
+("Events").  Plain numpy over the tension arrays of the lines; no ROS.
 
 :func:`message_contents` gives the content of the messages on the topic
 ``mooring_events`` (docs/interface.md, "Published topics"), ROS-free, so that the node
@@ -27,6 +27,7 @@ message classes: the same fields from one place.
 """
 
 from dataclasses import dataclass
+import math
 from typing import Dict, Iterable, List, Sequence, Tuple
 
 import numpy as np
@@ -102,17 +103,6 @@ def message_contents(events: Iterable[Event]) -> List[Tuple[float, List[Dict[str
     return list(by_time.items())
 
 
-class _LineState:
-    """Per-segment state of one line: slack flags and the open snap windows."""
-
-    def __init__(self, segments: int) -> None:
-        self.slack = np.zeros(segments, dtype=bool)
-        self.window = np.zeros(segments, dtype=bool)
-        self.window_end = np.zeros(segments)
-        self.peak = np.zeros(segments)
-        self.peak_t = np.zeros(segments)
-
-
 class EventDetector:
     """
     Detect slack starts, slack ends and snaps per line and segment (module docstring).
@@ -126,13 +116,23 @@ class EventDetector:
     thresholds : EventThresholds
         Slack threshold, snap threshold and window.
 
+    The per-segment state (slack flags, open snap windows, their peaks) is kept in flat
+    arrays over the segments of all lines, line after line, so that a tick costs the same
+    few array operations whatever the number of lines.
+
     """
 
     def __init__(self, lines: Sequence[str], segments: Sequence[int],
                  thresholds: EventThresholds = EventThresholds()) -> None:
         self.lines = list(lines)
         self.thresholds = thresholds
-        self._states = [_LineState(int(n)) for n in segments]
+        self._offsets = np.concatenate([[0], np.cumsum(segments, dtype=int)])
+        n = int(self._offsets[-1])
+        self._slack = np.zeros(n, dtype=bool)
+        self._window = np.zeros(n, dtype=bool)
+        self._window_end = np.zeros(n)
+        self._peak = np.zeros(n)
+        self._peak_t = np.zeros(n)
         self._started = False
         self.counts: Dict[str, int] = dict.fromkeys(KINDS, 0)
         """Events found so far, per kind."""
@@ -144,47 +144,52 @@ class EventDetector:
         ``tensions[i]`` has the shape (segments of line i,), index 0 at the buoy.  Times
         must increase from call to call.
         """
-        found: List[Event] = []
         limits = self.thresholds
-        for name, state, values in zip(self.lines, self._states, tensions):
-            values = np.asarray(values, dtype=float)
-            slack = values <= limits.slack_tension
-            start = slack & ~state.slack if self._started else slack
-            end = ~slack & state.slack
-            inside = state.window & ~slack
-            higher = inside & (values > state.peak)
-            state.peak[higher] = values[higher]
-            state.peak_t[higher] = t
-            # A window closes at its end time or when the segment goes slack again.
-            close = state.window & ((t >= state.window_end) | slack)
-            for k in np.flatnonzero(close):
-                if state.peak[k] >= limits.snap_tension:
-                    found.append(Event(float(state.peak_t[k]), name, int(k), 'snap',
-                                       float(state.peak[k])))
-            state.window &= ~close
-            for k in np.flatnonzero(start):
-                found.append(Event(float(t), name, int(k), 'slack_start', float(values[k])))
-            for k in np.flatnonzero(end):
-                found.append(Event(float(t), name, int(k), 'slack_end', float(values[k])))
-            state.window |= end
-            state.window_end[end] = t + limits.snap_window
-            state.peak[end] = values[end]
-            state.peak_t[end] = t
-            state.slack = slack
+        values = np.concatenate([np.asarray(v, dtype=float) for v in tensions])
+        slack = values <= limits.slack_tension
+        start = slack & ~self._slack if self._started else slack
+        end = ~slack & self._slack
+        higher = self._window & ~slack & (values > self._peak)
+        self._peak[higher] = values[higher]
+        self._peak_t[higher] = t
+        # A window closes at its end time or when the segment goes slack again.
+        close = self._window & ((t >= self._window_end) | slack)
+        snaps = close & (self._peak >= limits.snap_tension)
+        found = self._events(t, values, snaps, start, end) if (snaps | start | end).any() \
+            else []
+        self._window &= ~close
+        self._window |= end
+        self._window_end[end] = t + limits.snap_window
+        self._peak[end] = values[end]
+        self._peak_t[end] = t
+        self._slack = slack
         self._started = True
-        for event in found:
-            self.counts[event.kind] += 1
         return found
 
     def finish(self) -> List[Event]:
         """Close the snap windows still open (end of a run); return their snaps."""
+        snaps = self._window & (self._peak >= self.thresholds.snap_tension)
+        none = np.zeros_like(snaps)
+        found = self._events(math.nan, self._peak, snaps, none, none) if snaps.any() else []
+        self._window[:] = False
+        return found
+
+    def _events(self, t: float, values: np.ndarray, snaps: np.ndarray, start: np.ndarray,
+                end: np.ndarray) -> List[Event]:
+        """
+        Return the events of the flat masks, line by line: snaps, slack starts, slack ends.
+
+        A snap carries its peak and the peak's time; a start or an end ``t`` and
+        ``values`` at it.  Counts them in :attr:`counts`.
+        """
         found: List[Event] = []
-        for name, state in zip(self.lines, self._states):
-            for k in np.flatnonzero(state.window):
-                if state.peak[k] >= self.thresholds.snap_tension:
-                    found.append(Event(float(state.peak_t[k]), name, int(k), 'snap',
-                                       float(state.peak[k])))
-            state.window[:] = False
+        for name, a, b in zip(self.lines, self._offsets[:-1], self._offsets[1:]):
+            for k in np.flatnonzero(snaps[a:b]):
+                found.append(Event(float(self._peak_t[a + k]), name, int(k), 'snap',
+                                   float(self._peak[a + k])))
+            for kind, mask in (('slack_start', start), ('slack_end', end)):
+                for k in np.flatnonzero(mask[a:b]):
+                    found.append(Event(float(t), name, int(k), kind, float(values[a + k])))
         for event in found:
             self.counts[event.kind] += 1
         return found

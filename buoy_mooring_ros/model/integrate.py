@@ -23,6 +23,7 @@ from scipy import integrate
 from scipy import sparse
 
 from buoy_mooring_ros.model import compiled
+from buoy_mooring_ros.model import jacobian
 from buoy_mooring_ros.model import rosenbrock
 from buoy_mooring_ros.model.assembly import MooringModel
 
@@ -135,6 +136,8 @@ longest that the node's other threads (services, parameters, subscriptions) wait
 
 FIRST_CHUNK = 20
 """Steps of the first call with a deadline, before the Stepper has measured a step."""
+LOOP_TUPLES = 7
+"""Named tuples of arrays that the compiled loop takes (:meth:`Stepper._loop`)."""
 
 
 def _type_key(value) -> tuple:
@@ -187,6 +190,11 @@ class Stepper:
         self.last_steps = 0
         self.last_wall_time = 0.0
         self.step_wall_time = 0.0
+        # what a restart keeps: the Jacobian's index structure (the model's layout and
+        # buoy, fixed), and the compiled loop with the type keys of its arguments
+        self._structure = jacobian.structure(model) if self.compiled else None
+        self._entry_for, self._entry_key = None, None
+        self._keys = (None,) * LOOP_TUPLES
         self.reset(y0, t0)
 
     def reset(self, y: Optional[np.ndarray] = None, t: Optional[float] = None) -> None:
@@ -216,9 +224,8 @@ class Stepper:
                 float(options['rtol']), float(options['atol']),
                 float(options.get('max_step', np.inf)), self.min_step)
             self._state = rosenbrock.solver_state(self.model, self._tableau, self.t, self.y,
-                                                  self._controls)
+                                                  self._controls, self._structure)
             self._counted = (0, 0, 0)
-            self._entry_for = None
             self._compile()
         else:
             self._solver = SOLVERS[self.method](self.model.rhs, self.t, self.y, np.inf,
@@ -234,8 +241,11 @@ class Stepper:
         Call the compiled loop :func:`rosenbrock.advance` up to ``t`` (s); return its status.
 
         Its compiled code is looked up once (:func:`compiled.entry_point`) and again only
-        when one of the named tuples of arrays it takes is a new object (a new model
-        input); the Controls are floats only and keep their types when replaced.
+        when the types of its arguments change.  Those are checked when one of the named
+        tuples of arrays it takes is a new object (a new model input, a restart's
+        SolverState), and only that tuple's type key is computed again (typing the
+        hundred arrays of them all cost about a millisecond a restart); the Controls are
+        floats only and keep their types when replaced.
         """
         model, s = self.model, self._state
         arrays = (self._tableau, model.layout, model.mass_blocks, model.buoy, model.inputs,
@@ -243,8 +253,11 @@ class Stepper:
         args = (float(t), max_steps, self._tableau, self._controls, model.layout,
                 model.mass_blocks, model.buoy, model.inputs, model.work, s, out)
         if self._entry_for is None or any(a is not b for a, b in zip(arrays, self._entry_for)):
-            key = _type_key(args)       # numba's typeof of it all costs ms: only if new
-            if key != getattr(self, '_entry_key', None):
+            previous = self._entry_for or (None,) * LOOP_TUPLES
+            self._keys = tuple(key if a is b else _type_key(a)
+                               for a, b, key in zip(arrays, previous, self._keys))
+            key = self._keys + (_type_key(self._controls), _type_key(out))
+            if key != self._entry_key:
                 self._entry = compiled.entry_point(rosenbrock.advance, args)
                 self._entry_key = key
             self._entry_for = arrays

@@ -363,8 +363,12 @@ def initial_step(y: np.ndarray, f: np.ndarray, rtol: float, atol: float,
 
 
 def solver_state(model: MooringModel, tab: Tableau, t: float, y: np.ndarray,
-                 ctl: Controls) -> SolverState:
-    """Return a fresh :class:`SolverState` of ``model`` at (``t`` s, ``y``)."""
+                 ctl: Controls, structure: Structure = None) -> SolverState:
+    """
+    Return a fresh :class:`SolverState` of ``model`` at (``t`` s, ``y``).
+
+    ``structure``: the model's :func:`jacobian.structure`, if already computed.
+    """
     n = model.size
     y = np.array(y, dtype=float)
     f = model.rhs(t, y)
@@ -379,7 +383,8 @@ def solver_state(model: MooringModel, tab: Tableau, t: float, y: np.ndarray,
                        rhs=np.zeros(n), stages=np.zeros((tab.m.size, n)),
                        lin=jacobian.empty_linearization(model),
                        fac=jacobian.empty_factorization(model),
-                       structure=jacobian.structure(model))
+                       structure=jacobian.structure(model) if structure is None
+                       else structure)
 
 
 class Rosenbrock(OdeSolver):

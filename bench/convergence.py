@@ -1,14 +1,17 @@
 """
 Convergence in the number of lumped masses: slack episodes and buoy-end tensions in waves.
 
-Each case (``--cases``, files of :data:`moordyn_cases.CASES`; default §11 and the 3-line
-fine and long files, whose lines the 8-line files repeat) is rebuilt with every line cut
-into each of ``--masses`` (10 25 50 100) masses (``line.<name>.masses``; all else as in
-the file) and run over ``--seconds`` (60) simulated seconds in the file's waves, from its
-static equilibrium (:func:`moordyn_cases.start_state`; waves at full height from t = 0,
-as in ``compare_moordyn.py``), with our integrator ``--method`` (auto) at ``--rtol``
-(= atol; default 1e-6, so that the time-stepping error stays well below the differences
-between discretisations), sampled every ``--tick`` (0.01 s).
+Each case (``--cases``, files of :data:`moordyn_cases.CASES`; default §11 and the four
+files of the scaling series: the 8-line files repeat the lines of the 3-line ones, but
+hold the buoy otherwise, and the fine 8 lines go slack in the waves where the 3 do not)
+is rebuilt with every line cut into each of ``--masses`` (10 25 50 100) masses
+(``line.<name>.masses``; all else as in the file) and run over ``--seconds`` (60)
+simulated seconds in the file's waves, from its static equilibrium
+(:func:`moordyn_cases.start_state`; waves at full height from t = 0, as in
+``compare_moordyn.py``), with our integrator ``--method`` (auto) at ``--rtol``
+(= atol; default 1e-5: on §11 a run at 1e-6 moves the buoy-end peaks by at most 0.6 N,
+below the differences between 25, 50 and 100 masses, docs/benchmarks.md), sampled every
+``--tick`` (0.01 s).
 
 Per run and line it reports, from the tick samples:
 
@@ -51,7 +54,7 @@ from buoy_mooring_ros.model import integrate  # noqa: E402
 from buoy_mooring_ros.model import outputs  # noqa: E402
 from buoy_mooring_ros.model.assembly import MooringModel  # noqa: E402
 
-CASES = ('paper_11', 'fine_3x50', 'long_3x50')
+CASES = ('paper_11', 'fine_3x50', 'long_3x50', 'fine_8x100', 'long_8x100')
 MASSES = (10, 25, 50, 100)
 
 
@@ -162,7 +165,7 @@ def parse(argv=None) -> argparse.Namespace:
     parser.add_argument('--seconds', type=float, default=60.0, help='simulated seconds')
     parser.add_argument('--tick', type=float, default=0.01, help='sampling step (s)')
     parser.add_argument('--method', default='auto', choices=['auto', *integrate.SOLVERS])
-    parser.add_argument('--rtol', type=float, default=1e-6, help='rtol = atol')
+    parser.add_argument('--rtol', type=float, default=1e-5, help='rtol = atol')
     parser.add_argument('--markdown', type=Path, default=None,
                         help='also write the table to this Markdown file')
     parser.add_argument('--json', type=Path,

@@ -6,6 +6,7 @@ publisher that records the calls; the reporter is the real one with recording ca
 Most tests call :meth:`SimulationLoop.tick` themselves, in the test's thread, as fast as
 possible (real_time_factor 0); the threaded ones start the loop's own thread.
 """
+from dataclasses import fields
 from pathlib import Path
 import threading
 import time
@@ -20,6 +21,7 @@ from buoy_mooring_ros.ros.loop import Inbox
 from buoy_mooring_ros.ros.loop import SimulationLoop
 from buoy_mooring_ros.ros.reporting import Reporter
 from buoy_mooring_ros.ros.settings import node_settings
+from buoy_mooring_ros.ros.settings import NodeSettings
 from buoy_mooring_ros.simulation import Simulation
 
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
@@ -82,6 +84,14 @@ def count_calls(monkeypatch, sim, name):
         return method(*args, **kwargs)
     monkeypatch.setattr(sim, name, counted)
     return calls
+
+
+# ------------------------------------------------------------------ settings
+def test_node_settings_are_the_front_end_parameters_that_the_validator_checks():
+    # config.from_params checks config.FRONT_END_PARAMETERS with the rest of a file, and
+    # node_settings reads NodeSettings' fields: a setting missing from either list would
+    # go unchecked, or unread
+    assert {field.name for field in fields(NodeSettings)} == set(config.FRONT_END_PARAMETERS)
 
 
 # ------------------------------------------------------------------ inbox

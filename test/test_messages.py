@@ -195,6 +195,15 @@ def test_vertex_tensions_average_the_segments_meeting_there():
                                   [10.0, 15.0, 8.0, -4.0])
 
 
+def test_vertex_colours_of_all_lines_at_once_are_those_of_each_line():
+    lines = [np.array([10.0, 20.0, -4.0]), np.array([300.0]), np.array([0.0, 5.0, 6.0, 1e4])]
+    colours = messages.vertex_rgba(lines, REFERENCE)
+    assert len(colours) == len(lines)
+    for tensions, rgba in zip(lines, colours):
+        np.testing.assert_array_equal(
+            rgba, messages.tension_rgba(messages.vertex_tensions(tensions), REFERENCE))
+
+
 @pytest.mark.parametrize('seed', range(4))
 def test_serialized_messages_are_the_builders_messages(seed):
     snap = make_snapshot(seed, masses=(10, 2 + seed, 10), t=1e9 + 0.02 * seed)

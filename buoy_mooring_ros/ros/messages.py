@@ -147,10 +147,40 @@ def vertex_tensions(tensions: np.ndarray) -> np.ndarray:
     Inner vertices average the two segments meeting there; the ends take their segment's.
     """
     t = np.asarray(tensions, dtype=float)
-    vertex = np.empty(t.size + 1)
-    vertex[0], vertex[-1] = t[0], t[-1]
-    vertex[1:-1] = 0.5 * (t[:-1] + t[1:])
-    return vertex
+    before, after, _ = _vertex_segments((t.size,))
+    return 0.5 * (t[before] + t[after])
+
+
+def vertex_rgba(tensions: Sequence[np.ndarray], reference: float) -> List[np.ndarray]:
+    """
+    Return :func:`tension_rgba` of :func:`vertex_tensions` of each line, (n_i + 2, 4) each.
+
+    ``tensions``: the segment tensions (n_i + 1,) N of every line; computed for all lines
+    together, a few array operations per tick whatever the number of lines.
+    """
+    before, after, splits = _vertex_segments(tuple(len(t) for t in tensions))
+    segments = np.concatenate(tensions)
+    return np.split(tension_rgba(0.5 * (segments[before] + segments[after]), reference),
+                    splits)
+
+
+@functools.lru_cache(maxsize=64)
+def _vertex_segments(segments: Tuple[int, ...]) -> Tuple[np.ndarray, np.ndarray, List[int]]:
+    """
+    Return the two segments meeting at each vertex of lines of ``segments`` segments each.
+
+    Indices into the lines' segments concatenated: vertex j of a line lies between its
+    segments j - 1 and j, the end vertices on their own segment twice; and the indices
+    at which the vertices of the next line start (for ``np.split``).
+    """
+    before, after, splits, start = [], [], [], 0
+    for n in segments:
+        inner = np.arange(start, start + n)
+        before.append(np.concatenate(([start], inner)))
+        after.append(np.concatenate((inner, [start + n - 1])))
+        start += n
+        splits.append(start + len(splits) + 1)
+    return np.concatenate(before), np.concatenate(after), splits[:-1]
 
 
 def _marker(header: Header, namespace: str, index: int, kind: int) -> Marker:
@@ -413,9 +443,10 @@ def serialized_state_markers(snap: Snapshot, header: Header, buoy_radius: float,
     if template is None:
         return state_markers(snap, header, buoy_radius, tension_reference, moved)
     values = [_pose_values(snap)]
-    for line, is_moved in zip(snap.lines.values(), flags):
+    colors = vertex_rgba([line.tensions for line in snap.lines.values()], tension_reference)
+    for line, rgba, is_moved in zip(snap.lines.values(), colors, flags):
         values.append(line.nodes)
-        values.append(tension_rgba(vertex_tensions(line.tensions), tension_reference))
+        values.append(rgba)
         if is_moved:
             values.append(line.nodes[-1])
     return template.fill(header, *values)

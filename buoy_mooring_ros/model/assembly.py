@@ -469,7 +469,7 @@ class MooringModel:
 
     def line_lengths(self, t: float) -> np.ndarray:
         """Return the unstretched lengths (nu,) m of all lines at ``t`` (s)."""
-        return np.array([winch.length_at(ramp, float(t)) for ramp in self._winch_ramps])
+        return winch.lengths_at(self._winch_ramps, float(t))
 
     def layout_at(self, t: float) -> LineLayout:
         """Return the layout at the lengths at ``t`` (s): arrays of ``work``, overwritten."""

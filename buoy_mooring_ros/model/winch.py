@@ -63,6 +63,15 @@ def length_at(ramp: np.ndarray, t: float) -> float:
     return ramp[0] + ramp[2] * (min(max(t, ramp[1]), ramp[3]) - ramp[1])
 
 
+@kernel
+def lengths_at(ramps: np.ndarray, t: float) -> np.ndarray:
+    """Return the unstretched lengths (nu,) m at ``t`` (s) of every line's ramp, (nu, 4)."""
+    out = np.empty(ramps.shape[0])
+    for line in range(ramps.shape[0]):
+        out[line] = length_at(ramps[line], t)
+    return out
+
+
 @helper
 def scale_lines(base: LineLayout, base_blocks: MassBlocks, translational_mass: np.ndarray,
                 inertia: np.ndarray, ramps: np.ndarray, t: float, out: Scaled) -> None:

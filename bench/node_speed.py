@@ -64,7 +64,8 @@ RTF_KEY = 'real-time factor measured'
 PUBLISHING_KEY = 'publishing wall time per tick (ms)'
 SIM_TIME_KEY = 'simulated time (s)'
 STATUS_MARGIN = 1.5     # s of statuses recorded past --seconds (they come at about 1 Hz)
-# Environment of the node, as test/conftest.py's clean_env builds it.
+# Environment of the node, as buoy_mooring_ros.testing.clean_env builds it (this script
+# does not import the plugin, which needs pytest).
 PASSED_THROUGH = ('PATH', 'HOME', 'USER', 'LANG', 'LC_ALL', 'TMPDIR', 'RMW_IMPLEMENTATION')
 ROS_SOURCED = ('AMENT_PREFIX_PATH', 'COLCON_PREFIX_PATH', 'LD_LIBRARY_PATH', 'PYTHONPATH',
                'ROS_DISTRO', 'ROS_PYTHON_VERSION', 'ROS_VERSION')

@@ -50,7 +50,7 @@ place.  :class:`Rosenbrock` is the same integrator as a scipy ``OdeSolver``, for
 """
 
 import math
-from typing import NamedTuple
+from typing import NamedTuple, Optional
 
 import numpy as np
 from scipy.integrate import DenseOutput
@@ -363,7 +363,7 @@ def initial_step(y: np.ndarray, f: np.ndarray, rtol: float, atol: float,
 
 
 def solver_state(model: MooringModel, tab: Tableau, t: float, y: np.ndarray,
-                 ctl: Controls, structure: Structure = None) -> SolverState:
+                 ctl: Controls, structure: Optional[Structure] = None) -> SolverState:
     """
     Return a fresh :class:`SolverState` of ``model`` at (``t`` s, ``y``).
 

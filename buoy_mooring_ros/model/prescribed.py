@@ -75,23 +75,6 @@ def free(size: int = 1) -> Motion:
                   np.zeros((2, 6)), np.zeros((2, 3, 3)))
 
 
-@helper
-def _rotation_vector_matrix(phi: np.ndarray, out: np.ndarray) -> None:
-    """Write the rotation matrix (3, 3) of a rotation vector ``phi`` (3,) rad (Rodrigues)."""
-    angle = math.sqrt(phi[0] * phi[0] + phi[1] * phi[1] + phi[2] * phi[2])
-    if angle < 1e-8:        # series to second order (the rounding of the closed form)
-        a, b = 1.0, 0.5
-    else:
-        a, b = math.sin(angle) / angle, (1.0 - math.cos(angle)) / (angle * angle)
-    x, y, z = phi[0], phi[1], phi[2]
-    out[0, 0] = 1.0 - b * (y * y + z * z)
-    out[1, 1] = 1.0 - b * (x * x + z * z)
-    out[2, 2] = 1.0 - b * (x * x + y * y)
-    out[0, 1], out[1, 0] = -a * z + b * x * y, a * z + b * x * y
-    out[0, 2], out[2, 0] = a * y + b * x * z, -a * y + b * x * z
-    out[1, 2], out[2, 1] = -a * x + b * y * z, a * x + b * y * z
-
-
 @kernel
 def on_motion(motion: Motion, t: float, y: np.ndarray, angles: bool) -> np.ndarray:
     """
@@ -113,7 +96,7 @@ def on_motion(motion: Motion, t: float, y: np.ndarray, angles: bool) -> np.ndarr
     trajectory.motion_at(motion.start[1], motion.times[1], motion.velocities[1],
                          motion.knots[1], t, angular)
     turn, c = motion.frames[1], motion.frames[0]
-    _rotation_vector_matrix(angular[:3], turn)
+    rotation.matrix_from_rotation_vector(angular[:3], turn)
     for i in range(3):
         for m in range(3):
             c[i, m] = (turn[i, 0] * motion.reference[0, m] + turn[i, 1] * motion.reference[1, m]
@@ -223,8 +206,8 @@ class BuoyTracker:
         """
         position, velocity = self._linear(t)
         turn, angular_velocity = self._angular(t)
-        return Pose(position, _rotation_by(turn) @ self._reference, velocity,
-                    angular_velocity)
+        return Pose(position, rotation.rotation_vector_matrix(turn) @ self._reference,
+                    velocity, angular_velocity)
 
     def start(self, t: float, present: Pose) -> Motion:
         """
@@ -236,8 +219,8 @@ class BuoyTracker:
         self._last_stamp = None
         self.sample_period = trajectory.DEFAULT_SAMPLE_PERIOD
         a = 0.5 * self.sample_period
-        coasting = Pose(present.position + a * present.velocity,
-                        _rotation_by(a * present.angular_velocity) @ present.rotation,
+        turn = rotation.rotation_vector_matrix(a * present.angular_velocity)
+        coasting = Pose(present.position + a * present.velocity, turn @ present.rotation,
                         np.zeros(3), np.zeros(3))
         return self._plan(t, present, coasting)
 
@@ -278,11 +261,6 @@ class BuoyTracker:
             start=np.array([self._linear.position, np.zeros(3)]),
             reference=np.array(present.rotation, dtype=float))
         return self.motion
-
-
-def _rotation_by(phi: np.ndarray) -> np.ndarray:
-    """Return the rotation matrix of the rotation vector ``phi`` (3,) rad."""
-    return Rotation.from_rotvec(phi).as_matrix()
 
 
 def harmonic_sample(t: float, start: Pose, amplitude: np.ndarray, period: float,

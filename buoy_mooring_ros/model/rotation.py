@@ -118,11 +118,25 @@ def angles_from_matrix(c: np.ndarray) -> np.ndarray:
     return theta
 
 
+@kernel
+def matrix_from_rotation_vector(phi: np.ndarray, out: np.ndarray) -> None:
+    """Write the rotation matrix (3, 3) of a rotation vector ``phi`` (3,) rad (Rodrigues)."""
+    angle = math.sqrt(phi[0] * phi[0] + phi[1] * phi[1] + phi[2] * phi[2])
+    if angle < 1e-8:        # series to second order (the rounding of the closed form)
+        a, b = 1.0, 0.5
+    else:
+        a, b = math.sin(angle) / angle, (1.0 - math.cos(angle)) / (angle * angle)
+    x, y, z = phi[0], phi[1], phi[2]
+    out[0, 0] = 1.0 - b * (y * y + z * z)
+    out[1, 1] = 1.0 - b * (x * x + z * z)
+    out[2, 2] = 1.0 - b * (x * x + y * y)
+    out[0, 1], out[1, 0] = -a * z + b * x * y, a * z + b * x * y
+    out[0, 2], out[2, 0] = a * y + b * x * z, -a * y + b * x * z
+    out[1, 2], out[2, 1] = -a * x + b * y * z, a * x + b * y * z
+
+
 def rotation_vector_matrix(phi: np.ndarray) -> np.ndarray:
     """Return the rotation matrix (3, 3) of a rotation vector ``phi`` (rad), Rodrigues."""
-    angle = np.sqrt(phi @ phi)
-    k = np.array([[0.0, -phi[2], phi[1]], [phi[2], 0.0, -phi[0]], [-phi[1], phi[0], 0.0]])
-    if angle < 1e-8:
-        return np.eye(3) + k + 0.5 * k @ k
-    return (np.eye(3) + np.sin(angle) / angle * k
-            + (1.0 - np.cos(angle)) / angle**2 * k @ k)
+    out = np.empty((3, 3))
+    matrix_from_rotation_vector(np.ascontiguousarray(phi, dtype=float), out)
+    return out

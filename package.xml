@@ -12,7 +12,8 @@
 
   <!-- What the code imports (test_packaging.py checks the list against the imports). -->
   <!-- The node (buoy_mooring_ros/ros/). -->
-  <exec_depend>rclpy</exec_depend>
+  <!-- rclpy.experimental.EventsExecutor (ros/node.py) came to Jazzy in rclpy 7.1.4 -->
+  <exec_depend version_gte="7.1.4">rclpy</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>std_msgs</exec_depend>

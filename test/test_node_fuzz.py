@@ -251,7 +251,10 @@ def run_phase(recorder, publishers, inputs, services, rounds, rng, slots):
                     publishers[topic].publish(messages[k])
                     k += 1
                     sent += 1
-                recorder.executor.spin_once(timeout_sec=0.0)
+                # Take what arrives until the next message is due: a loop that polls
+                # would keep one of the machine's two cores busy, away from the node.
+                next_due = slot_start + k / FLOOD_RATE
+                recorder.executor.spin_once(timeout_sec=max(0.0, next_due - time.monotonic()))
                 if services.busy or now >= next_call:
                     services.poll(now)
                     if not services.busy:

@@ -14,12 +14,15 @@ that have their own unit tests:
 * :class:`~buoy_mooring_ros.ros.publishing.StatePublisher`: snapshots to messages;
 * :class:`~buoy_mooring_ros.ros.reporting.Reporter`: ``/diagnostics`` and status lines.
 
-Threads: the simulation thread publishes every topic.  A MultiThreadedExecutor in the
-main thread serves subscriptions, services and parameter requests; they never touch the
-simulation: they check their input and hand it to the loop's inbox (services wait for
-the result).  The flat parameter dictionary belongs to the parameter callbacks, behind
-a lock; a change reaches the simulation thread as a validated configuration, in the
-inbox.
+Threads: the simulation thread publishes every topic.  rclpy's EventsExecutor in the
+main thread serves subscriptions, services and parameter requests, one at a time; they
+never touch the simulation: they check their input and hand it to the loop's inbox
+(services wait for the result, at most about one pass of the loop).  The wait-set
+executors rebuild their wait set over every entity of the node for each message (0.5 ms
+here), so that an input stream at 1 kHz took half a core and the state topics' rate with
+it; the EventsExecutor does not (bench/input_flood.py, docs/benchmarks.md).  The flat
+parameter dictionary belongs to the parameter callbacks, behind a lock; a change reaches
+the simulation thread as a validated configuration, in the inbox.
 """
 
 import functools
@@ -38,9 +41,8 @@ from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import SetParametersResult
 import rclpy
-from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import ExternalShutdownException
-from rclpy.executors import MultiThreadedExecutor
+from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy
 from rclpy.qos import HistoryPolicy
@@ -95,6 +97,9 @@ TF_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
                     reliability=ReliabilityPolicy.RELIABLE,
                     durability=DurabilityPolicy.VOLATILE)
 """``/tf``: tf2_ros' TransformBroadcaster's QoS (``/tf_static`` has FIXED_QOS, as its own)."""
+
+SPIN_TIMEOUT = 1.0
+"""s: longest wait of the executor for work; SIGINT and shutdown wake it at once."""
 
 INPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
                        reliability=ReliabilityPolicy.BEST_EFFORT,
@@ -230,10 +235,9 @@ class MooringNode(Node):
         for index, line in enumerate(system.lines):
             subscription(Float64, f'lines/{line.name}/length_target', winches.length_target,
                          functools.partial(targets.accept, index))
-        services = ReentrantCallbackGroup()
-        self.create_service(Trigger, '~/reset', self._on_reset, callback_group=services)
-        self.create_service(SetBool, '~/pause', self._on_pause, callback_group=services)
-        self.create_service(Trigger, '~/settle', self._on_settle, callback_group=services)
+        self.create_service(Trigger, '~/reset', self._on_reset)
+        self.create_service(SetBool, '~/pause', self._on_pause)
+        self.create_service(Trigger, '~/settle', self._on_settle)
 
     def _log_startup(self, system: config.SystemConfig, settings: NodeSettings,
                      sim: Simulation) -> None:
@@ -347,10 +351,11 @@ def main(args=None) -> int:
     except (KeyboardInterrupt, ExternalShutdownException):
         rclpy.try_shutdown()
         return 0
-    executor = MultiThreadedExecutor(num_threads=4)
+    executor = EventsExecutor()
     executor.add_node(node)
     try:
-        executor.spin()
+        while node.context.ok():   # spin() of rclpy 7.1.6 keeps a core busy while idle
+            executor.spin_once(timeout_sec=SPIN_TIMEOUT)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

@@ -56,7 +56,6 @@ class BuoyData(NamedTuple):
 
     translational_mass: np.ndarray  # (3,) M_0 + attached line mass + [A] diagonal, kg (8.11)
     inertia: np.ndarray             # (3,) principal moments about G with the attachments, kg m^2
-    gyroscopic: np.ndarray          # (3,) I_3 - I_2, I_1 - I_3, I_2 - I_1 of (4.3), kg m^2
     net_weight: float               # (M_0 - rho_f V_0) g, N (5.1)
     fluid_inertia: np.ndarray       # (3,) rho_f V_0 + [A] diagonal, kg (8.10)
     drag_coefficient: np.ndarray    # (3,) 1/2 rho_f A^(i) C_D^(i), kg/m (7.12)
@@ -445,8 +444,6 @@ class MooringModel:
         self.buoy = BuoyData(
             translational_mass=np.broadcast_to(self.buoy_mass + buoy.added_mass, 3).astype(float),
             inertia=np.asarray(inertia, float),
-            gyroscopic=np.array([inertia[2] - inertia[1], inertia[0] - inertia[2],
-                                 inertia[1] - inertia[0]]),
             net_weight=float((buoy.mass - rho * buoy.volume) * water.gravity),
             fluid_inertia=np.broadcast_to(rho * buoy.volume + buoy.added_mass, 3).astype(float),
             drag_coefficient=np.broadcast_to(

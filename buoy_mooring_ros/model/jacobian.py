@@ -141,17 +141,6 @@ def _matmul(a: np.ndarray, b: np.ndarray, out: np.ndarray, scale: float,
             out[i, j] = out[i, j] + scale * s if accumulate else scale * s
 
 
-@helper('void(f8[:, :], f8[:], f8[:], f8, b1)')
-def _matvec(a: np.ndarray, x: np.ndarray, out: np.ndarray, scale: float,
-            accumulate: bool) -> None:
-    """``out (+)= scale a @ x`` for a small matrix and vector."""
-    for i in range(a.shape[0]):
-        s = 0.0
-        for m in range(a.shape[1]):
-            s += a[i, m] * x[m]
-        out[i] = out[i] + scale * s if accumulate else scale * s
-
-
 @helper('void(f8[:], f8[:, :])')
 def _skew(r: np.ndarray, out: np.ndarray) -> None:
     """Write the cross-product matrix [r]x (3, 3) of r (3,) into ``out``."""

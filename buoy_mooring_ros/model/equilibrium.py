@@ -11,13 +11,17 @@ touches its neighbours and the buoy touches the first mass of each line.
 
 The start: each line's elastic catenary with seabed contact (:mod:`seabed_catenary`: its
 sections, clump weights and floats, the length on the seabed, a heap), first as six
-unknowns of the buoy alone (:func:`catenary_pose`), then the masses on those catenaries
-(:func:`catenary_guess`).  From there Newton's method with a sparse finite-difference
-Jacobian (:func:`_newton`) solves the lumped masses; :func:`scipy.optimize.least_squares`
-takes over where it stalls.  Slack segments on the seabed (a heap, or the far end of a
-line held by friction) carry nothing and hold their masses nowhere: their directions are
-singular, and the Newton steps are regularised there (they stay where the start put them,
-which is an equilibrium).
+unknowns of the buoy alone (:func:`catenary_pose`, solved by
+:func:`scipy.optimize.least_squares`), then the masses on those catenaries
+(:func:`catenary_guess`, :mod:`lumped_catenary`).  From there Newton's method
+(:func:`_newton`: a grouped finite-difference Jacobian on the sparsity pattern, each step
+a sparse LU solve, :func:`scipy.sparse.linalg.splu`) solves the buoy and the lumped
+masses together; where it stalls, :func:`scipy.optimize.least_squares` takes over
+(trust-region reflective: exact steps on the dense Jacobian up to :data:`DENSE_LIMIT`
+unknowns, LSMR on the sparse one beyond).  Slack segments on the seabed (a heap, or the
+far end of a line held by friction) carry nothing and hold their masses nowhere: their
+directions are singular, and the Newton steps are regularised there (they stay where the
+start put them, which is an equilibrium).
 
 A prescribed buoy (a vessel, ``buoy.motion: prescribed``) is held where it is: only the
 lines are solved (``hold_buoy``), and the mooring wrench is what the host then feels.

@@ -131,8 +131,11 @@ CHUNK_STEPS = 500
 CHUNK_WALL = 0.01
 """s: with a deadline, one call of the compiled loop is sized to take about this long.
 
-The compiled loop holds Python's global lock while it runs, so this is also about the
-longest that the node's other threads (services, parameters, subscriptions) wait for it."""
+The deadline is checked between calls only, so this is about how far past it a call can
+run.  The compiled loop releases Python's global lock while it runs (``nogil``,
+:mod:`~buoy_mooring_ros.model.compiled`): the node's other threads (services,
+parameters, subscriptions) run beside it, not after it (under ``NUMBA_DISABLE_JIT=1``
+the loop is Python and holds the lock)."""
 
 FIRST_CHUNK = 20
 """Steps of the first call with a deadline, before the Stepper has measured a step."""

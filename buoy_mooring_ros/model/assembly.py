@@ -105,8 +105,18 @@ class Workspace(NamedTuple):
     ends: np.ndarray            # (nu, 6) end-point positions (m) and velocities (m/s), world
     mass_accel: np.ndarray      # (M, 3) (m_j I + Q_j)^-1 F_j, m/s^2
     wrench: np.ndarray          # (6,) lines' force and moment about G on the buoy, N, N m
-    buoy: np.ndarray            # (21,) the buoy's loads and fluid at G (see evaluate)
+    buoy: np.ndarray            # (BUOY_SIZE,) the buoy's loads and fluid at G (BUOY_*)
     scaled: winch.Scaled        # layout, mass blocks and buoy masses at the present lengths
+
+
+# Offsets into Workspace.buoy, each of a 3-vector (buoy frame) but the last:
+BUOY_FORCE = 0              # the buoy's own force at G (buoy_loads), N
+BUOY_TORQUE = 3             # its own torque, N m
+BUOY_FLUID_VELOCITY = 6     # the fluid velocity U_F at G, m/s
+BUOY_FLUID_ACCEL = 9        # the fluid acceleration a_F at G, m/s^2
+BUOY_RELATIVE = 12          # v^G - U_F, m/s
+BUOY_SCRATCH = 15           # (6,) scratch of buoy_loads and prescribed.buoy_rows
+BUOY_SIZE = 21
 
 
 @helper
@@ -312,8 +322,8 @@ def evaluate(t: float, y: np.ndarray, base_layout: LineLayout, base_blocks: Mass
     # (7.23)-(7.28), (8.9), (8.18): evaluated in the world frame, used in the buoy frame.
     # (Rows that are not segments get them too; their coefficients are zero.)
     n_rows = points.shape[0] - 1
-    fluid_g = work.buoy[6:9]
-    accel_g = work.buoy[9:12]
+    fluid_g = work.buoy[BUOY_FLUID_VELOCITY:BUOY_FLUID_VELOCITY + 3]
+    accel_g = work.buoy[BUOY_FLUID_ACCEL:BUOY_FLUID_ACCEL + 3]
     if inputs.sea.calm:
         work.fluid_velocity[:] = 0.0
         work.fluid_accel[:] = 0.0
@@ -370,10 +380,13 @@ def evaluate(t: float, y: np.ndarray, base_layout: LineLayout, base_blocks: Mass
 
     # Buoy: line loads at P_0 (6.2), (7.6); (5.1); (7.12); (8.10); (8.45); Euler's
     # equations (4.2)-(4.4) and (3.5), (8.11).
-    force, torque, relative = work.buoy[:3], work.buoy[3:6], work.buoy[12:15]
+    force = work.buoy[BUOY_FORCE:BUOY_FORCE + 3]
+    torque = work.buoy[BUOY_TORQUE:BUOY_TORQUE + 3]
+    relative = work.buoy[BUOY_RELATIVE:BUOY_RELATIVE + 3]
+    scratch = work.buoy[BUOY_SCRATCH:BUOY_SIZE]
     for d in range(3):
         relative[d] = v[d] - fluid_g[d]
-    buoy_loads(buoy, inputs, c, relative, omega, accel_g, force, torque, work.buoy[15:21])
+    buoy_loads(buoy, inputs, c, relative, omega, accel_g, force, torque, scratch)
     gyro = (omega[1] * omega[2], omega[2] * omega[0], omega[0] * omega[1])
     turning = (omega[1] * v[2] - omega[2] * v[1], omega[2] * v[0] - omega[0] * v[2],
                omega[0] * v[1] - omega[1] * v[0])
@@ -383,7 +396,7 @@ def evaluate(t: float, y: np.ndarray, base_layout: LineLayout, base_blocks: Mass
         ydot[n_q + 3 + d] = (force[d] + work.wrench[d]) / buoy_mass[6 + d] - turning[d]
     if inputs.buoy_motion.active:   # host-driven buoy (3.5): prescribed.py
         prescribed.buoy_rows(inputs.buoy_motion, t, c, omega, v, ydot[n_q:n_q + 6],
-                             work.buoy[15:21])
+                             scratch)
 
     # Kinematics of the buoy (3.1)-(3.2).
     if buoy.angles:
@@ -410,7 +423,7 @@ def workspace(layout: LineLayout, blocks: MassBlocks) -> Workspace:
         world_velocity=np.zeros((n_points + n_bodies, 3)),
         world_accel=np.zeros((n_points + n_bodies, 3)), body_fluid=np.zeros((n_bodies, 6)),
         ends=np.zeros((n_lines, 6)), mass_accel=np.zeros((layout.n_masses, 3)),
-        wrench=np.zeros(6), buoy=np.zeros(21), scaled=winch.scratch(layout, blocks))
+        wrench=np.zeros(6), buoy=np.zeros(BUOY_SIZE), scaled=winch.scratch(layout, blocks))
 
 
 class MooringModel:

@@ -41,9 +41,10 @@ which leaves, per line, a block-tridiagonal system in the masses' ``u_j`` (3x3 b
 eliminated by block LU (block Thomas), bordered by the buoy's six speeds, which are
 solved through their 6x6 Schur complement (an arrow): O(number of masses) work and memory,
 no matrix of the whole system.  :func:`solve` applies it.  :func:`matrix` assembles the
-Jacobian as a sparse matrix, for checks.
+Jacobian as a sparse matrix, for checks.  The generic algebra of the small blocks
+(products, 3x3 inverses, the LU of the 6x6 Schur complement) is :mod:`small_linalg`.
 
-(About 700 lines in one module: the blocks of J, the factorization of W and its solve
+(About 670 lines in one module: the blocks of J, the factorization of W and its solve
 read and write the same block layout, spelled out entry by entry in the kernels that run
 every step; kept together, a change of the layout is made in one place.)
 """
@@ -67,6 +68,12 @@ from buoy_mooring_ros.model.compiled import helper
 from buoy_mooring_ros.model.compiled import kernel
 from buoy_mooring_ros.model.fluid_inertia import MassBlocks
 from buoy_mooring_ros.model.layout import LineLayout
+from buoy_mooring_ros.model.small_linalg import cross_matrix
+from buoy_mooring_ros.model.small_linalg import inverse
+from buoy_mooring_ros.model.small_linalg import inverse3
+from buoy_mooring_ros.model.small_linalg import lu
+from buoy_mooring_ros.model.small_linalg import lu_solve
+from buoy_mooring_ros.model.small_linalg import matmul
 from buoy_mooring_ros.model.vector import skew
 
 
@@ -123,103 +130,6 @@ class Factorization(NamedTuple):
     y: np.ndarray               # (M, 3) scratch of solve
     rbq: np.ndarray             # (M, 3) scratch of solve
     small: np.ndarray           # (8, 6, 6) scratch
-
-
-# ---------------------------------------------------------------- small blocks
-# Compiled once each, eagerly, for 2-D arrays of any layout ('A'): the blocks passed are
-# whole C-contiguous blocks and strided slices of scratch arrays, and every combination of
-# layouts (and of a literal ``accumulate``) would otherwise be one more compilation.
-@helper('void(f8[:, :], f8[:, :], f8[:, :], f8, b1)')
-def _matmul(a: np.ndarray, b: np.ndarray, out: np.ndarray, scale: float,
-            accumulate: bool) -> None:
-    """``out (+)= scale a @ b`` for small matrices (out must not alias a or b)."""
-    for i in range(a.shape[0]):
-        for j in range(b.shape[1]):
-            s = 0.0
-            for m in range(a.shape[1]):
-                s += a[i, m] * b[m, j]
-            out[i, j] = out[i, j] + scale * s if accumulate else scale * s
-
-
-@helper('void(f8[:], f8[:, :])')
-def _skew(r: np.ndarray, out: np.ndarray) -> None:
-    """Write the cross-product matrix [r]x (3, 3) of r (3,) into ``out``."""
-    out[0, 0], out[0, 1], out[0, 2] = 0.0, -r[2], r[1]
-    out[1, 0], out[1, 1], out[1, 2] = r[2], 0.0, -r[0]
-    out[2, 0], out[2, 1], out[2, 2] = -r[1], r[0], 0.0
-
-
-@helper('void(f8[:, :], f8[:, :])')
-def _inverse3(a: np.ndarray, out: np.ndarray) -> None:
-    """Write the inverse of a 3x3 matrix (cofactors) into ``out``."""
-    c00 = a[1, 1] * a[2, 2] - a[1, 2] * a[2, 1]
-    c01 = a[1, 2] * a[2, 0] - a[1, 0] * a[2, 2]
-    c02 = a[1, 0] * a[2, 1] - a[1, 1] * a[2, 0]
-    det = a[0, 0] * c00 + a[0, 1] * c01 + a[0, 2] * c02
-    out[0, 0] = c00 / det
-    out[1, 0] = c01 / det
-    out[2, 0] = c02 / det
-    out[0, 1] = (a[0, 2] * a[2, 1] - a[0, 1] * a[2, 2]) / det
-    out[1, 1] = (a[0, 0] * a[2, 2] - a[0, 2] * a[2, 0]) / det
-    out[2, 1] = (a[0, 1] * a[2, 0] - a[0, 0] * a[2, 1]) / det
-    out[0, 2] = (a[0, 1] * a[1, 2] - a[0, 2] * a[1, 1]) / det
-    out[1, 2] = (a[0, 2] * a[1, 0] - a[0, 0] * a[1, 2]) / det
-    out[2, 2] = (a[0, 0] * a[1, 1] - a[0, 1] * a[1, 0]) / det
-
-
-@helper('void(f8[:, :], i8[:])')
-def _lu(a: np.ndarray, pivots: np.ndarray) -> None:
-    """Factor a small square matrix in place, LU with partial pivoting (as LAPACK getrf)."""
-    n = a.shape[0]
-    for k in range(n):
-        p = k
-        for i in range(k + 1, n):
-            if abs(a[i, k]) > abs(a[p, k]):
-                p = i
-        pivots[k] = p
-        if p != k:
-            for j in range(n):
-                a[k, j], a[p, j] = a[p, j], a[k, j]
-        for i in range(k + 1, n):
-            a[i, k] /= a[k, k]
-            for j in range(k + 1, n):
-                a[i, j] -= a[i, k] * a[k, j]
-
-
-@helper('void(f8[:, :], i8[:], f8[:])')
-def _lu_solve(lu: np.ndarray, pivots: np.ndarray, b: np.ndarray) -> None:
-    """Solve in place ``A x = b`` (b (n,)) with the factors of :func:`_lu`."""
-    n = lu.shape[0]
-    for k in range(n):
-        p = pivots[k]
-        if p != k:
-            b[k], b[p] = b[p], b[k]
-    for i in range(n):
-        for j in range(i):
-            b[i] -= lu[i, j] * b[j]
-    for i in range(n - 1, -1, -1):
-        for j in range(i + 1, n):
-            b[i] -= lu[i, j] * b[j]
-        b[i] /= lu[i, i]
-
-
-@helper('void(f8[:, :], f8[:, :], f8[:, :])')
-def _inverse(a: np.ndarray, out: np.ndarray, scratch: np.ndarray) -> None:
-    """Write the inverse of a small square matrix into ``out`` (``scratch`` like ``a``)."""
-    n = a.shape[0]
-    for i in range(n):
-        for j in range(n):
-            scratch[i, j] = a[i, j]
-    pivots = np.empty(n, np.int64)
-    _lu(scratch, pivots)
-    column = np.empty(n)
-    for j in range(n):
-        for i in range(n):
-            column[i] = 0.0
-        column[j] = 1.0
-        _lu_solve(scratch, pivots, column)
-        for i in range(n):
-            out[i, j] = column[i]
 
 
 # ------------------------------------------------------------------ the blocks
@@ -321,7 +231,8 @@ def linearize(t: float, y: np.ndarray, base_layout: LineLayout, base_blocks: Mas
         lin.og[d] = y[k + d]
         lin.omega[d] = y[n_q + d]
     lin.free[0] = 0.0 if inputs.buoy_motion.active else 1.0   # prescribed.py
-    stiff, damp, mass, inverse = lin.scratch[0], lin.scratch[1], lin.scratch[2], lin.scratch[3]
+    stiff, damp, mass = lin.scratch[0], lin.scratch[1], lin.scratch[2]
+    mass_inverse = lin.scratch[3]
     unstretched, stiffness, damping = layout.length, layout.stiffness, layout.damping
     length, tangent = work.length, work.tangent
     friction = buoy.seabed_friction
@@ -329,7 +240,7 @@ def linearize(t: float, y: np.ndarray, base_layout: LineLayout, base_blocks: Mas
     lin.seabed_on[0] = False
     for j in range(n_masses):
         fluid_inertia.mass_matrix(blocks, tangent, j, mass)
-        _inverse3(mass, inverse)
+        inverse3(mass, mass_inverse)
         point = layout.mass_index[j]
         height = (work.points[point, 0] * up[0] + work.points[point, 1] * up[1]
                   + work.points[point, 2] * up[2])
@@ -342,19 +253,19 @@ def linearize(t: float, y: np.ndarray, base_layout: LineLayout, base_blocks: Mas
                 for m in range(3):
                     damp[i, m] += buoy.seabed_damping * up[i] * up[m]
                     stiff[i, m] = buoy.seabed_stiffness * up[i] * up[m]
-            _matmul(inverse, damp, lin.seabed_damping[j], 1.0, False)
-            _matmul(inverse, stiff, lin.seabed_stiffness[j], 1.0, False)
+            matmul(mass_inverse, damp, lin.seabed_damping[j], 1.0, False)
+            matmul(mass_inverse, stiff, lin.seabed_stiffness[j], 1.0, False)
         else:
             lin.seabed_damping[j, :, :] = 0.0
             lin.seabed_stiffness[j, :, :] = 0.0
         _segment_blocks(unstretched, stiffness, damping, length, tangent, blocks.before[j],
                         slack_as_taut, stiff, damp)
-        _matmul(inverse, stiff, lin.k_before[j], 1.0, False)
-        _matmul(inverse, damp, lin.d_before[j], 1.0, False)
+        matmul(mass_inverse, stiff, lin.k_before[j], 1.0, False)
+        matmul(mass_inverse, damp, lin.d_before[j], 1.0, False)
         _segment_blocks(unstretched, stiffness, damping, length, tangent, blocks.after[j],
                         slack_as_taut, stiff, damp)
-        _matmul(inverse, stiff, lin.k_after[j], 1.0, False)
-        _matmul(inverse, damp, lin.d_after[j], 1.0, False)
+        matmul(mass_inverse, stiff, lin.k_after[j], 1.0, False)
+        matmul(mass_inverse, damp, lin.d_after[j], 1.0, False)
         p = layout.attachment[layout.mass_line[j]]
         for d in range(3):
             lin.arms[j, d] = p[d] + y[k + 3 + 3 * j + d]
@@ -384,8 +295,8 @@ def linearize(t: float, y: np.ndarray, base_layout: LineLayout, base_blocks: Mas
         turn[1, 0], turn[1, 1], turn[1, 2], turn[1, 3] = -2.0 * z, 2.0 * w, 2.0 * x, -2.0 * yq
         turn[2, 0], turn[2, 1], turn[2, 2], turn[2, 3] = 2.0 * yq, -2.0 * x, 2.0 * w, -2.0 * z
         for line in range(st.first_row.size):
-            _skew(work.points[layout.end_index[line]], stiff)
-            _matmul(stiff, turn, lin.end_turn[line], 1.0, False)
+            cross_matrix(work.points[layout.end_index[line]], stiff)
+            matmul(stiff, turn, lin.end_turn[line], 1.0, False)
 
 
 # --------------------------------------------------------------- factorization
@@ -434,19 +345,19 @@ def factor(lin: Linearization, st: Structure, c: float, angles: bool,
     fac.c[0] = c
     a3, b3, d3 = fac.small[0, :3, :3], fac.small[1, :3, :3], fac.small[2, :3, :3]
     # Kinematic rows: x_q = R (b_q + c x_u - c x_v + c S x_w), R = (I + c [omega]x)^-1.
-    _skew(lin.omega, a3)
+    cross_matrix(lin.omega, a3)
     for i in range(3):
         for j in range(3):
             a3[i, j] *= c
         a3[i, i] += 1.0
-    _inverse3(a3, fac.r)
+    inverse3(a3, fac.r)
     if not angles:
         a4 = fac.small[4, :4, :4]
         for i in range(4):
             for j in range(4):
                 a4[i, j] = -c * lin.self_rate[i, j]
             a4[i, i] += 1.0
-        _inverse(a4, fac.p, fac.small[5, :4, :4])
+        inverse(a4, fac.p, fac.small[5, :4, :4])
     r = fac.r
     kb, ka, db, da = lin.k_before, lin.k_after, lin.d_before, lin.d_after
     # Block-tridiagonal A in x_u: I - c J_uu - c^2 J_uq R, eliminated line by line
@@ -480,7 +391,7 @@ def factor(lin: Linearization, st: Structure, c: float, angles: bool,
                     a3[i, m] -= (lower[i, 0] * upper[0, m] + lower[i, 1] * upper[1, m]
                                  + lower[i, 2] * upper[2, m])
         pivot = fac.pivot_inverse[j]
-        _inverse3(a3, pivot)
+        inverse3(a3, pivot)
         if following:
             for i in range(3):
                 for m in range(3):
@@ -515,25 +426,25 @@ def factor(lin: Linearization, st: Structure, c: float, angles: bool,
                 border[j, i, m] = c2 * s
                 border[j, i, 3 + m] = 0.0
         if lin.seabed_on[0]:        # the seabed spring on q_j alone: q_j moves with G too
-            _matmul(lin.seabed_stiffness[j], fac.rs[j], border[j, :, :3], c2, True)
-            _matmul(lin.seabed_stiffness[j], r, border[j, :, 3:], -c2, True)
+            matmul(lin.seabed_stiffness[j], fac.rs[j], border[j, :, :3], c2, True)
+            matmul(lin.seabed_stiffness[j], r, border[j, :, 3:], -c2, True)
     for line in range(st.first.size):
         j = st.first[line]
-        _matmul(lin.d_before[j], st.arm_skew[line], border[j, :, :3], c, True)
+        matmul(lin.d_before[j], st.arm_skew[line], border[j, :, :3], c, True)
         for i in range(3):
             for m in range(3):
                 border[j, i, 3 + m] -= c * lin.d_before[j, i, m]
-        _matmul(lin.k_before[j], r, border[j, :, 3:], -c2, True)
+        matmul(lin.k_before[j], r, border[j, :, 3:], -c2, True)
         j = st.last[line]
-        _skew(lin.og, a3)
-        _matmul(r, a3, b3, 1.0, False)
-        _matmul(lin.k_after[j], b3, border[j, :, :3], c2, True)
+        cross_matrix(lin.og, a3)
+        matmul(r, a3, b3, 1.0, False)
+        matmul(lin.k_after[j], b3, border[j, :, :3], c2, True)
         if not angles:
             e34 = fac.small[6, :3, :4]
             f34 = fac.small[7, :3, :4]
-            _matmul(lin.k_after[j], lin.end_turn[line], e34, 1.0, False)
-            _matmul(e34, fac.p, f34, 1.0, False)
-            _matmul(f34, lin.rate, border[j, :, :3], -c2, True)
+            matmul(lin.k_after[j], lin.end_turn[line], e34, 1.0, False)
+            matmul(e34, fac.p, f34, 1.0, False)
+            matmul(f34, lin.rate, border[j, :, :3], -c2, True)
     _thomas_solve(st.has_previous, st.has_next, fac.lower, fac.upper, fac.pivot_inverse,
                   border)
     # Buoy rows: I - c J_BB - c^2 sum K_q R [S_f | -I] ... and C on the first masses.
@@ -550,26 +461,26 @@ def factor(lin: Linearization, st: Structure, c: float, angles: bool,
             for m in range(3):
                 pre[i, m] = st.buoy_rotation[line, i, m] * lin.free[0]
             pre[3 + i, i] = st.buoy_translation[i] * lin.free[0]
-        _matmul(pre, lin.k1[line], fac.kq[line], 1.0, False)
-        _matmul(pre, lin.d1[line], ku, 1.0, False)
+        matmul(pre, lin.k1[line], fac.kq[line], 1.0, False)
+        matmul(pre, lin.d1[line], ku, 1.0, False)
         c_rows = fac.c_rows[line]
         for i in range(6):
             for m in range(3):
                 c_rows[i, m] = -c * ku[i, m]
-        _matmul(fac.kq[line], r, c_rows, -c2, True)
-        _matmul(ku, st.arm_skew[line], schur[:, :3], -c, True)
-        _matmul(fac.kq[line], fac.rs[j], schur[:, :3], -c2, True)
+        matmul(fac.kq[line], r, c_rows, -c2, True)
+        matmul(ku, st.arm_skew[line], schur[:, :3], -c, True)
+        matmul(fac.kq[line], fac.rs[j], schur[:, :3], -c2, True)
         for i in range(6):
             for m in range(3):
                 schur[i, 3 + m] += c * ku[i, m]
-        _matmul(fac.kq[line], r, schur[:, 3:], c2, True)
+        matmul(fac.kq[line], r, schur[:, 3:], c2, True)
         for i in range(6):
             for m in range(6):
                 s = 0.0
                 for q in range(3):
                     s += c_rows[i, q] * border[j, q, m]
                 schur[i, m] -= s
-    _lu(schur, fac.pivots)
+    lu(schur, fac.pivots)
 
 
 @kernel
@@ -642,7 +553,7 @@ def solve(lin: Linearization, st: Structure, fac: Factorization, angles: bool,
             x_b[i] += (c * (kq[i, 0] * rbq[j, 0] + kq[i, 1] * rbq[j, 1] + kq[i, 2] * rbq[j, 2])
                        - (c_rows[i, 0] * y[j, 0] + c_rows[i, 1] * y[j, 1]
                           + c_rows[i, 2] * y[j, 2]))
-    _lu_solve(fac.schur, fac.pivots, x_b)
+    lu_solve(fac.schur, fac.pivots, x_b)
     for j in range(n):                      # speeds, then positions, of the masses
         iu, iq = n_q + 6 + 3 * j, k + 3 + 3 * j
         border, rs = fac.x_border[j], fac.rs[j]

@@ -1,7 +1,7 @@
 # Two commands on a fresh Debian/Ubuntu machine with Python 3.11 or 3.12 (README.md):
 #   make run    set up .venv if needed, then start the node with config/default.yaml
-#   make test   set up .venv if needed, reinstall the package, run pytest on test/, then
-#               the model's tests again as plain Python (NUMBA_DISABLE_JIT=1)
+#   make test   set up .venv if needed, reinstall the package, run pytest on test/ (every
+#               tier), then the model tier again as plain Python (NUMBA_DISABLE_JIT=1)
 #   make bench  set up .venv if needed, add MoorDyn and MoorPy to it, run
 #               bench/compare_moordyn.py (bench/compare_moorpy.py runs by hand)
 # Variables: PYTHON (interpreter for a new .venv), PARAMS (parameter file for `make run`),
@@ -50,20 +50,17 @@ run: $(VENV)/.run-deps
 	$(INSTALL_PACKAGE)
 	$(BIN)/mooring_node --ros-args --params-file $(PARAMS)
 
-# The model's tests a second time as plain Python (numba's own switch runs the same code
-# uncompiled), without those marked needs_jit; PURE_PYTHON=0 skips that run.
+# The model tier a second time as plain Python (numba's own switch runs the same code
+# uncompiled), without the tests marked needs_jit; PURE_PYTHON=0 skips that run. The tiers
+# are markers of setup.cfg that every test module sets (test/conftest.py).
 PURE_PYTHON ?= 1
-MODEL_TESTS := $(addprefix test/test_,catenary.py convergence.py energy.py friction.py \
-	orientation_coordinates.py outputs.py paper_10_1.py paper_10_2.py paper_10_3.py \
-	paper_11.py prescribed.py rosenbrock.py seabed_catenary.py trajectory.py waves.py winch.py \
-	world_frame_formulation.py)
 
 test: $(VENV)/.test-deps
 	$(INSTALL_PACKAGE)
 	$(BIN)/pytest test/ --durations=15 $(PYTEST_ARGS)
 	@if [ "$(PURE_PYTHON)" = 1 ]; then \
 		echo "the model's tests as plain Python (NUMBA_DISABLE_JIT=1):"; \
-		NUMBA_DISABLE_JIT=1 $(BIN)/pytest $(MODEL_TESTS) -m 'not slow and not needs_jit' \
+		NUMBA_DISABLE_JIT=1 $(BIN)/pytest test/ -m 'model and not slow and not needs_jit' \
 			-q -p no:cacheprovider; \
 	fi
 

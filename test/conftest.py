@@ -1,5 +1,11 @@
 """
-Configuration and fixtures of the project's tests.
+Configuration and fixtures of the project's tests, and their tiers.
+
+Every test module says which tier it belongs to with ``pytestmark`` (:data:`TIERS`, the
+markers of setup.cfg); a test without exactly one tier stops the collection.  ``make
+test`` runs every tier, then the ``model`` tier again as plain Python
+(``NUMBA_DISABLE_JIT=1``); ``pytest -m model`` (or ``simulation``, ``node``,
+``packaging``) runs one.
 
 The helpers that start the node and talk to it come from the package's pytest plugin,
 :mod:`buoy_mooring_ros.testing` (its fixtures ``ros_probe``, ``mooring_node`` and
@@ -13,6 +19,11 @@ import pytest
 
 PLUGIN = 'buoy_mooring_ros.testing'
 
+TIERS = ('model', 'simulation', 'node', 'packaging')
+"""The tiers, bottom up: the physics in-process; the ROS-free layers above it (parameters,
+files, the simulation, the offline command); the node's modules and the node over DDS;
+install, build, caches, import rules and linters."""
+
 
 def pytest_configure(config):
     """Load the package's pytest plugin unless its entry point already did."""
@@ -20,14 +31,26 @@ def pytest_configure(config):
         config.pluginmanager.import_plugin(PLUGIN)
 
 
-@pytest.fixture(scope='session', autouse=True)
+def pytest_collection_modifyitems(session, config, items):
+    """Refuse tests that are not in exactly one of :data:`TIERS`."""
+    untiered = sorted({item.nodeid.split('::')[0] for item in items
+                       if sum(item.get_closest_marker(tier) is not None
+                              for tier in TIERS) != 1})
+    if untiered:
+        raise pytest.UsageError(
+            'each test module needs exactly one tier, pytestmark = pytest.mark.<tier> with '
+            f'<tier> one of {", ".join(TIERS)} (test/conftest.py): ' + ', '.join(untiered))
+
+
+@pytest.fixture(scope='session')
 def compiled_model() -> float:
     """
-    Compile the model's kernels once, before any test (return the seconds it took).
+    Compile the model's kernels once (return the seconds it took).
 
-    numba caches them next to the modules imported, so that the processes the tests
-    start (the node, the offline command) load them instead of each compiling them
-    again.  ``make test`` has compiled them when it installed the package
+    For the tests that start processes (the node, the offline command): their modules
+    ask for it (``pytest.mark.usefixtures('compiled_model')``).  numba caches the kernels
+    next to the modules imported, so that those processes load them instead of each
+    compiling them again, and no test waits for a process that compiles.  ``make test`` has compiled them when it installed the package
     (:mod:`buoy_mooring_ros.warm_up`); a run of pytest after an install made otherwise
     compiles them here, before any test waits for a process to answer.
     """

@@ -38,6 +38,8 @@ from buoy_mooring_ros.testing import clean_env
 from buoy_mooring_ros.testing import installed_executable
 from buoy_mooring_ros.testing import offline_command
 
+pytestmark = [pytest.mark.node, pytest.mark.usefixtures('compiled_model')]
+
 CORPUS = Path(__file__).resolve().parent / 'bad_parameter_files'
 FILES = sorted(CORPUS.glob('*.yaml'))
 CATEGORIES = ('water_column', 'waves', 'masses', 'lines', 'loads', 'values', 'file')

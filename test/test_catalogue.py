@@ -20,6 +20,8 @@ import pytest
 from buoy_mooring_ros.model import catalogue
 from buoy_mooring_ros.model.catalogue import line_properties
 
+pytestmark = pytest.mark.model
+
 ROUND_OFF = 1e-12
 """Relative tolerance of a value against its formula (module docstring)."""
 

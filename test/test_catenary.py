@@ -13,6 +13,8 @@ import pytest
 
 from buoy_mooring_ros.model import catenary
 
+pytestmark = pytest.mark.model
+
 G = 9.81                                   # gravity (m/s^2) that reproduces the paper
 SEA_WATER = 1025.0                         # rho_f (kg/m^3) that reproduces the paper
 LINE_DIAMETER = 0.035                      # d_0 (m), §10.1 and §10.2

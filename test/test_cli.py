@@ -29,6 +29,8 @@ from buoy_mooring_ros.offline import progress
 from buoy_mooring_ros.testing import offline_command
 from buoy_mooring_ros.testing import venv_executable
 
+pytestmark = [pytest.mark.simulation, pytest.mark.usefixtures('compiled_model')]
+
 REPO = Path(__file__).resolve().parents[1]
 CONFIG = REPO / 'config'
 SCRIPT = venv_executable('buoy-mooring-sim')

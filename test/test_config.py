@@ -15,6 +15,8 @@ import pytest
 from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.model import config
 
+pytestmark = pytest.mark.simulation
+
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
 FILES = sorted(CONFIG.glob('*.yaml'))
 

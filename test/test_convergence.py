@@ -37,6 +37,8 @@ from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import integrate
 from buoy_mooring_ros.model import outputs
 
+pytestmark = pytest.mark.model
+
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
 CASE = CONFIG / 'paper_10_3_sphere_in_waves.yaml'
 MASSES = (10, 20, 40)

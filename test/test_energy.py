@@ -39,6 +39,8 @@ from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import integrate
 
+pytestmark = pytest.mark.model
+
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
 RTOL = 1e-10
 ATOL = 1e-12

@@ -18,6 +18,8 @@ from buoy_mooring_ros.model.events import EventThresholds
 from buoy_mooring_ros.offline import series
 from buoy_mooring_ros.testing import offline_command
 
+pytestmark = [pytest.mark.simulation, pytest.mark.usefixtures('compiled_model')]
+
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
 PAPER_11 = CONFIG / 'paper_11_three_lines_in_waves.yaml'
 TICK = 0.02

@@ -8,6 +8,8 @@ from pathlib import Path
 from ament_flake8.main import main_with_errors
 import pytest
 
+pytestmark = pytest.mark.packaging
+
 REPO = Path(__file__).resolve().parents[1]
 CHECKED = ['buoy_mooring_ros', 'bench', 'test', 'setup.py']
 

@@ -29,6 +29,8 @@ from buoy_mooring_ros.model import integrate
 from buoy_mooring_ros.model import jacobian
 from buoy_mooring_ros.model import trajectory
 
+pytestmark = pytest.mark.model
+
 DENSITY, GRAVITY = 1025.0, 9.81
 DIAMETER, MASS_PER_LENGTH = 0.0288, 5.09          # m, kg/m: w = 43.4 N/m submerged
 AREA = math.pi / 4.0 * DIAMETER**2

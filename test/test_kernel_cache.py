@@ -6,7 +6,11 @@ with a callee inlined would survive a change in the callee's file (or an install
 keeps file times); :func:`buoy_mooring_ros.drop_stale_kernel_cache` drops the cache when
 the hash of the model's source changes.
 """
+import pytest
+
 from buoy_mooring_ros import drop_stale_kernel_cache
+
+pytestmark = pytest.mark.packaging
 
 
 def fake_model(tmp_path):

@@ -20,7 +20,11 @@ import pkgutil
 import subprocess
 import sys
 
+import pytest
+
 import buoy_mooring_ros.model
+
+pytestmark = pytest.mark.packaging
 
 PACKAGE = 'buoy_mooring_ros'
 ROOT = Path(__file__).resolve().parents[1] / PACKAGE

@@ -24,6 +24,8 @@ from buoy_mooring_ros.testing import clean_env
 from buoy_mooring_ros.testing import ros_context
 from buoy_mooring_ros.testing import wait_for_message
 
+pytestmark = pytest.mark.packaging
+
 OLDEST_PIP = '23.0.1'
 """pip of Debian 12's python3.11 venvs: the oldest one that the set-up supports."""
 RUN_TIMEOUT = 900.0     # s: dependencies from the index, a wheel, numba compiling the model

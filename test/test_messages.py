@@ -17,6 +17,8 @@ from buoy_mooring_ros.ros import messages
 from buoy_mooring_ros.ros import templates
 from buoy_mooring_ros.testing import ros_context
 
+pytestmark = pytest.mark.node
+
 WORLD, BUOY = 'world', 'buoy'
 RADIUS = 0.75           # m
 REFERENCE = 1500.0      # N, the colour scale's top

@@ -20,6 +20,8 @@ from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.model import config
 from buoy_mooring_ros.offline import cli
 
+pytestmark = pytest.mark.simulation
+
 REPO = Path(__file__).resolve().parents[1]
 SHIPPED = sorted((REPO / 'config').glob('*.yaml')) + sorted((REPO / 'bench' / 'cases').glob(
     '*.yaml'))

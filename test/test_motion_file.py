@@ -20,6 +20,7 @@ from pathlib import Path
 import subprocess
 
 import numpy as np
+import pytest
 from scipy.spatial.transform import Rotation
 
 from buoy_mooring_ros import motion_files
@@ -29,6 +30,8 @@ from buoy_mooring_ros.model import prescribed
 from buoy_mooring_ros.offline import series
 from buoy_mooring_ros.testing import offline_command
 from buoy_mooring_ros.testing import write_params
+
+pytestmark = [pytest.mark.node, pytest.mark.usefixtures('compiled_model')]
 
 REPO = Path(__file__).resolve().parents[1]
 PAPER_10_1 = REPO / 'config' / 'paper_10_1_catenary.yaml'

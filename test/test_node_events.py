@@ -28,6 +28,8 @@ from buoy_mooring_ros.testing import running_node
 from buoy_mooring_ros.testing import stamp_seconds
 from buoy_mooring_ros.testing import START_TIMEOUT
 
+pytestmark = [pytest.mark.node, pytest.mark.usefixtures('compiled_model')]
+
 PAPER_11 = Path(__file__).resolve().parents[1] / 'config' / 'paper_11_three_lines_in_waves.yaml'
 LINES = ('a1', 'a2', 'a3')
 SEGMENTS = 11

@@ -27,6 +27,8 @@ from buoy_mooring_ros.testing import set_parameters
 from buoy_mooring_ros.testing import START_TIMEOUT
 from buoy_mooring_ros.testing import wait_matched
 
+pytestmark = [pytest.mark.node, pytest.mark.usefixtures('compiled_model')]
+
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
 ROS_ARGS = ['-p', 'line.a1.masses:=4', '-p', 'initial_state:=equilibrium',
             '-p', 'buoy.prescribed.timeout:=0.5', '-p', 'publish_clock:=true']

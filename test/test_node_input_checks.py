@@ -18,6 +18,8 @@ from buoy_mooring_ros.ros.inputs import InputChecks
 from buoy_mooring_ros.ros.inputs import InputError
 from buoy_mooring_ros.ros.inputs import Rejections
 
+pytestmark = pytest.mark.node
+
 
 LIMITS = config.LoadLimits(force=2e4, torque=1e4)
 

@@ -15,6 +15,8 @@ import sys
 import pytest
 import yaml
 
+pytestmark = pytest.mark.node
+
 REPO = Path(__file__).resolve().parents[1]
 LAUNCH_FILE = REPO / 'launch' / 'buoy_mooring.launch.py'
 RVIZ_FILE = REPO / 'rviz' / 'buoy_mooring.rviz'

@@ -24,6 +24,8 @@ from buoy_mooring_ros.ros.settings import node_settings
 from buoy_mooring_ros.ros.settings import NodeSettings
 from buoy_mooring_ros.simulation import Simulation
 
+pytestmark = pytest.mark.node
+
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
 OVERRIDES = {'line.a1.masses': 4, 'real_time_factor': 0.0, 'waves.ramp_time': 0.0}
 RATE = 50.0     # Hz, publish_rate of the file

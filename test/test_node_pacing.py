@@ -4,6 +4,8 @@ import pytest
 from buoy_mooring_ros.ros.pacing import MAX_LAG
 from buoy_mooring_ros.ros.pacing import Pacer
 
+pytestmark = pytest.mark.node
+
 
 def test_real_time_ticks_are_due_one_period_apart_and_advance_rtf_times_the_period():
     pacer = Pacer(50.0, 2.0, wall=100.0, t=3.0)

@@ -29,6 +29,8 @@ from buoy_mooring_ros.testing import stamp_seconds
 from buoy_mooring_ros.testing import START_TIMEOUT
 from buoy_mooring_ros.testing import write_params
 
+pytestmark = [pytest.mark.node, pytest.mark.usefixtures('compiled_model')]
+
 REPO = Path(__file__).resolve().parents[1]
 CONFIG = REPO / 'config'
 BASE = 'paper_10_1_catenary.yaml'

@@ -16,6 +16,8 @@ from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.ros.publishing import Publishers
 from buoy_mooring_ros.ros.publishing import StatePublisher
 
+pytestmark = pytest.mark.node
+
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
 WALL_START = 1.7e9      # s since the epoch
 STATUS = '/buoy_mooring: simulation'

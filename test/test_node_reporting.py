@@ -17,6 +17,8 @@ from buoy_mooring_ros.ros.reporting import Reporter
 from buoy_mooring_ros.ros.reporting import RunState
 from buoy_mooring_ros.ros.reporting import Tick
 
+pytestmark = pytest.mark.node
+
 RUNNING = RunState(t=0.0, failure=None, paused=False, real_time_factor=1.0, overruns=0,
                    steps=0, rhs_evaluations=0, floor_steps=0, min_step=0.0, step_cost=1e-5)
 TICK = Tick(steps=3, floor_steps=0, floor_error=0.0, integration=0.002, publishing=0.001,

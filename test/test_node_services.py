@@ -23,6 +23,8 @@ from buoy_mooring_ros.testing import stamp_seconds
 from buoy_mooring_ros.testing import START_TIMEOUT
 from buoy_mooring_ros.testing import write_params
 
+pytestmark = [pytest.mark.node, pytest.mark.usefixtures('compiled_model')]
+
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
 BASE = 'paper_10_1_catenary.yaml'
 OVERRIDES = {'line.a1.masses': 4, 'real_time_factor': 0.0}

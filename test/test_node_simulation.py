@@ -13,6 +13,8 @@ from buoy_mooring_ros.model import waves
 from buoy_mooring_ros.simulation import FLOOR_LIMIT
 from buoy_mooring_ros.simulation import Simulation
 
+pytestmark = pytest.mark.simulation
+
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
 OVERRIDES = {'line.a1.masses': 4, 'water.depth': 30.0,
              'waves.ramp_time': 1.0}

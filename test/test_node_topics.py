@@ -17,6 +17,8 @@ from buoy_mooring_ros.testing import running_node
 from buoy_mooring_ros.testing import stamp_seconds
 from buoy_mooring_ros.testing import START_TIMEOUT
 
+pytestmark = [pytest.mark.node, pytest.mark.usefixtures('compiled_model')]
+
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
 BASE = 'paper_10_1_catenary.yaml'
 MASSES = 4

@@ -14,6 +14,8 @@ import subprocess
 import numpy as np
 import pytest
 
+pytestmark = [pytest.mark.simulation, pytest.mark.usefixtures('compiled_model')]
+
 rosbags = pytest.importorskip('rosbags', reason='the bag writer needs rosbags (requirements)')
 
 from buoy_mooring_ros.offline import series  # noqa: E402

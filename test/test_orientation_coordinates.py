@@ -20,6 +20,8 @@ from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import integrate
 from buoy_mooring_ros.model import outputs
 
+pytestmark = pytest.mark.model
+
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
 SPIN_UP = 1.0          # angular acceleration of the spin tests (rad/s^2)
 

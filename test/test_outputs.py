@@ -9,10 +9,14 @@ from pathlib import Path
 
 import numpy as np
 
+import pytest
+
 from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.model import rotation
 from buoy_mooring_ros.model.assembly import MooringModel
+
+pytestmark = pytest.mark.model
 
 PARAMS = Path(__file__).resolve().parents[1] / 'config' / 'paper_11_three_lines_in_waves.yaml'
 

@@ -21,6 +21,8 @@ from buoy_mooring_ros.testing import ros_context
 from buoy_mooring_ros.testing import running_node
 from buoy_mooring_ros.testing import wait_for_message
 
+pytestmark = pytest.mark.packaging
+
 PACKAGE = 'buoy_mooring_ros'
 REPO = Path(__file__).resolve().parents[1]
 EXECUTABLES = ('mooring_node', 'buoy-mooring-sim')

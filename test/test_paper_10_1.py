@@ -21,6 +21,8 @@ from buoy_mooring_ros.model import integrate
 from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.model.assembly import MooringModel
 
+pytestmark = pytest.mark.model
+
 PARAMS = Path(__file__).resolve().parents[1] / 'config' / 'paper_10_1_catenary.yaml'
 # The paper's table, segments 1 (at the buoy) to 11 (at the anchor), N.
 PAPER_LUMPED = np.array([9285.0, 8437.3, 7873.1, 7308.8, 6748.1, 6190.1, 5634.0, 5078.3,

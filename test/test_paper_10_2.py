@@ -20,6 +20,8 @@ from buoy_mooring_ros.model import integrate
 from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.model.assembly import MooringModel
 
+pytestmark = pytest.mark.model
+
 PARAMS = Path(__file__).resolve().parents[1] / 'config' / 'paper_10_2_three_lines.yaml'
 LINES = ('a1', 'a2', 'a3')
 PAPER_H = 685.15   # N

@@ -41,6 +41,8 @@ from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.model import waves
 from buoy_mooring_ros.model.assembly import MooringModel
 
+pytestmark = pytest.mark.model
+
 PARAMS = Path(__file__).resolve().parents[1] / 'config' / 'paper_10_3_sphere_in_waves.yaml'
 # Simulated time of the dynamic run, s: one beat period (24.1 s), so that the relative
 # phase of the two components goes once round and the first, largest beat is included.

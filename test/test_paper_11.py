@@ -32,6 +32,8 @@ from buoy_mooring_ros.model import integrate
 from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.model.assembly import MooringModel
 
+pytestmark = pytest.mark.model
+
 PARAMS = Path(__file__).resolve().parents[1] / 'config' / 'paper_11_three_lines_in_waves.yaml'
 LINES = ('a1', 'a2', 'a3')
 WAVE_PERIOD = 5.0   # s

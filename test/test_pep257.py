@@ -4,6 +4,8 @@ from pathlib import Path
 from ament_pep257.main import main
 import pytest
 
+pytestmark = pytest.mark.packaging
+
 REPO = Path(__file__).resolve().parents[1]
 CHECKED = ['buoy_mooring_ros', 'bench', 'test', 'setup.py']
 

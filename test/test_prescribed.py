@@ -27,6 +27,8 @@ from buoy_mooring_ros.model import trajectory
 from buoy_mooring_ros.model.assembly import MooringModel
 from buoy_mooring_ros.simulation import Simulation
 
+pytestmark = pytest.mark.model
+
 PAPER_10_1 = Path(__file__).resolve().parents[1] / 'config' / 'paper_10_1_catenary.yaml'
 START = {'initial_state': 'equilibrium'}
 PRESCRIBED = {'initial_state': 'equilibrium', 'buoy.motion': 'prescribed'}

@@ -10,11 +10,15 @@ from types import SimpleNamespace
 
 import numpy as np
 
+import pytest
+
 from buoy_mooring_ros.model.events import Event
 from buoy_mooring_ros.model.events import EventDetector
 from buoy_mooring_ros.model.events import EventThresholds
 from buoy_mooring_ros.ros import events
 from buoy_mooring_ros.ros.publishing import StatePublisher
+
+pytestmark = pytest.mark.node
 
 LINES = [SimpleNamespace(name='a1', masses=1), SimpleNamespace(name='a2', masses=0)]
 """Two lines: a1 with two segments, a2 with one."""

@@ -22,6 +22,8 @@ from buoy_mooring_ros.model.assembly import MooringModel
 from buoy_mooring_ros.model.jacobian import StiffJacobian
 from buoy_mooring_ros.model.rosenbrock import Rosenbrock
 
+pytestmark = pytest.mark.model
+
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
 
 

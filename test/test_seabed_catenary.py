@@ -42,6 +42,8 @@ from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.model import seabed_catenary
 from buoy_mooring_ros.model.assembly import MooringModel
 
+pytestmark = pytest.mark.model
+
 DEPTH, SPAN, LENGTH = 50.0, 400.0, 410.0      # m: the standard case
 # The seabed spring: a grounded mass of weight W sinks W / k_E.  At 1e8 N/m the 125 kN of a
 # 37 m mass (n = 10) sinks 1.2 mm; the fairlead forces then differ from those at 1e9 N/m

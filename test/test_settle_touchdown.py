@@ -18,6 +18,8 @@ from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.model.assembly import MooringModel
 from buoy_mooring_ros.simulation import Simulation
 
+pytestmark = pytest.mark.simulation
+
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
 VESSEL = CONFIG / 'chain_catenary_vessel.yaml'
 CLUMP = CONFIG / 'chain_polyester_chain_clump.yaml'

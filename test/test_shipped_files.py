@@ -26,6 +26,8 @@ from buoy_mooring_ros import motion_files
 from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.model import config
 
+pytestmark = pytest.mark.simulation
+
 ROOT = Path(__file__).resolve().parents[1]
 SHIPPED = sorted(path for folder in (ROOT / 'config', ROOT / 'bench' / 'cases')
                  for path in folder.rglob('*') if path.is_file())

@@ -18,6 +18,8 @@ import scipy.linalg
 from buoy_mooring_ros.model import small_linalg
 from buoy_mooring_ros.model import vector
 
+pytestmark = pytest.mark.model
+
 U = np.finfo(float).eps / 2.0
 """The unit roundoff of doubles."""
 

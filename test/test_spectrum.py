@@ -20,6 +20,8 @@ from buoy_mooring_ros.offline import series
 from buoy_mooring_ros.simulation import Simulation
 from buoy_mooring_ros.testing import offline_command
 
+pytestmark = [pytest.mark.simulation, pytest.mark.usefixtures('compiled_model')]
+
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
 SPECTRAL = CONFIG / 'spectral_sea.yaml'
 CORPUS = Path(__file__).resolve().parent / 'bad_parameter_files'

@@ -21,6 +21,8 @@ from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.model.assembly import MooringModel
 from buoy_mooring_ros.simulation import Simulation
 
+pytestmark = pytest.mark.simulation
+
 ROOT = Path(__file__).resolve().parents[1]
 STANDARD = sorted((ROOT / 'bench' / 'cases' / 'standard').glob('*.yaml'))
 SHIPPED = sorted((ROOT / 'bench' / 'cases').glob('*.yaml')) + sorted(

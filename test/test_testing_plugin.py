@@ -11,7 +11,11 @@ from pathlib import Path
 import subprocess
 import sys
 
+import pytest
+
 from buoy_mooring_ros import testing
+
+pytestmark = [pytest.mark.node, pytest.mark.usefixtures('compiled_model')]
 
 BEGIN, END = '<!-- plugin example: begin -->\n```python\n', '```\n<!-- plugin example: end -->'
 EXAMPLE_TIMEOUT = 240.0     # s: a pytest start, a node start, two static solves

@@ -4,6 +4,8 @@ import pytest
 
 from buoy_mooring_ros.model import trajectory
 
+pytestmark = pytest.mark.model
+
 MAX_SPEED = 2.0  # m/s
 
 

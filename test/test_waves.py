@@ -19,6 +19,8 @@ from buoy_mooring_ros.model.waves import RampedField
 from buoy_mooring_ros.model.waves import wave_number
 from buoy_mooring_ros.model.waves import WaveComponent
 
+pytestmark = pytest.mark.model
+
 G = 9.81
 EPS = np.finfo(float).eps
 

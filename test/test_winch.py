@@ -22,6 +22,8 @@ from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.model import winch
 from buoy_mooring_ros.model.assembly import MooringModel
 
+pytestmark = pytest.mark.model
+
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
 PAPER_10_1 = CONFIG / 'paper_10_1_catenary.yaml'
 DEFAULT = CONFIG / 'default.yaml'

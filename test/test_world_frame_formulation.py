@@ -44,6 +44,8 @@ from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import trajectory
 from buoy_mooring_ros.model import waves
 
+pytestmark = pytest.mark.model
+
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
 CASES = sorted(path.name for path in CONFIG.glob('*.yaml'))
 UP = np.array([0.0, 0.0, 1.0])

@@ -16,6 +16,8 @@ import pytest
 
 from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.model import config
+from buoy_mooring_ros.ros import host
+from buoy_mooring_ros.ros import winches
 from buoy_mooring_ros.ros.loop import COMMAND
 from buoy_mooring_ros.ros.loop import Inbox
 from buoy_mooring_ros.ros.loop import SimulationLoop
@@ -147,6 +149,40 @@ def test_a_flood_of_one_input_is_applied_once_per_tick_with_the_latest_value(mon
     loop.tick()
     assert len(calls) == 1            # nothing new: nothing applied
     assert publisher.kinds().count('state') == 2 and errors == []
+
+
+def test_a_stream_of_winch_targets_is_one_batched_input_a_tick(monkeypatch):
+    """Winch targets are latched: the latest of each line a tick, with one restart."""
+    loop, _, errors, _ = make_loop()
+    warnings = []
+    targets = winches.WinchTargets(loop.sim, loop.latch, warnings.append)
+    loop.on_input(winches.KIND, targets.apply)
+    loop.begin()
+    applied = count_calls(monkeypatch, loop.sim, 'set_length_target')
+    restarts = count_calls(monkeypatch, loop.sim.stepper, 'reset')
+    length = float(loop.sim.line_lengths()[0])
+    for k in range(50):
+        targets.accept(0, length - 0.001 * k)
+    loop.latch_wrench((np.array([10.0, 0.0, 0.0]), np.zeros(3), 'world'))
+    loop.tick()
+    assert [args for args, _ in applied] == [(0, length - 0.049)]
+    assert len(restarts) == 1 and errors == [] and warnings == []
+    loop.tick()
+    assert len(applied) == 1            # nothing new: nothing applied
+
+
+def test_the_latest_host_sample_is_applied_once_a_tick(monkeypatch):
+    """Host samples are latched like the other inputs; a free buoy ignores them, warning."""
+    loop, _, errors, _ = make_loop()
+    warnings = []
+    samples = host.HostSamples(loop.sim, loop.latch, loop.submit, warnings.append, 1.0)
+    loop.on_input(host.KIND, samples.apply)
+    loop.begin()
+    for k in range(20):
+        samples.accept((None, float(k)))
+    loop.tick()
+    assert len(warnings) == 1 and 'buoy.motion is free' in warnings[0]
+    assert errors == []
 
 
 def test_waves_and_current_of_one_tick_make_one_change_of_the_sea(monkeypatch):

@@ -13,10 +13,13 @@ The executor's threads reach it only through its :class:`~buoy_mooring_ros.ros.i
 
 * *commands* (services, parameter changes): queued in order and run between two ticks;
   a service waits for its command's result (:meth:`SimulationLoop.call`);
-* *latched inputs* (sea state, current, wrench, one end-point sample per line): a new
-  message replaces the one not yet taken.  They do not wake the loop; it takes them once
-  per tick, just before it integrates (and along with any command, in arrival order), so
-  an input stream costs at most one restart of the integrator per tick whatever its rate.
+* *latched inputs* (sea state, current, wrench, one end-point sample and one winch target
+  per line, the host's buoy sample): a new message replaces the one not yet taken.  They
+  do not wake the loop; it takes them once per tick, just before it integrates (and along
+  with any command, in arrival order), and applies them together
+  (:meth:`Simulation.batch`), so that input streams cost at most one restart of the
+  integrator per tick whatever their rates.  Inputs of kinds that the loop does not know
+  are applied by the function registered for them (:meth:`SimulationLoop.on_input`).
 
 Each item carries the number of its arrival, so that the loop applies commands and
 inputs in the order in which they came.
@@ -36,6 +39,7 @@ and the pacer counts the overruns.
 """
 
 from concurrent.futures import Future
+import functools
 import threading
 import time
 from typing import Any, Callable, Dict, Hashable, Optional, Sequence, Tuple
@@ -110,6 +114,7 @@ class SimulationLoop:
         self._events = EventLog(sim.system.lines, sim.system.events, publish_events)
         self._paused = False
         self._moved: Tuple[str, ...] = ()
+        self._appliers: Dict[str, Callable[[Dict[Hashable, Any]], None]] = {}
         self._logged_failure: Optional[str] = None
         self._failure_logged_at = -FAILURE_LOG_THROTTLE
         self._steps, self._integration = 0, 0.0
@@ -176,6 +181,20 @@ class SimulationLoop:
                         sample: Tuple[np.ndarray, Optional[float]]) -> None:
         """Take the end-point sample (position (3,) m, stamp s or None) of line ``index``."""
         self.inbox.latch(('end_point', index), sample)
+
+    def on_input(self, kind: str, apply: Callable[[Dict[Hashable, Any]], None]) -> None:
+        """
+        Register ``apply`` for the latched inputs ``(kind, part)`` (see :meth:`latch`).
+
+        On the simulation thread, in the batch of a tick's inputs, ``apply({part:
+        value})`` gets the latest value of each part that arrived since the last tick.
+        Call it before :meth:`start`.
+        """
+        self._appliers[kind] = apply
+
+    def latch(self, kind: str, part: Hashable, value: Any) -> None:
+        """Take ``value`` as input ``part`` of a registered ``kind`` at the next tick."""
+        self.inbox.latch((kind, part), value)
 
     def set_parameters(self, system: config.SystemConfig, names: Sequence[str]) -> None:
         """Apply the run-time parameters ``names`` of ``system`` (validated) between ticks."""
@@ -311,7 +330,7 @@ class SimulationLoop:
 
     def _apply_inputs(self, inputs: Dict[Hashable, Any]) -> None:
         """
-        Apply latched inputs: one sea-state change, one wrench, the end-point samples.
+        Apply latched inputs: sea state, wrench, end-point samples, the registered kinds.
 
         Any of them also ends a failure (the simulation goes on from its last good state:
         the input may have removed the cause).
@@ -326,10 +345,15 @@ class SimulationLoop:
             changes.append(lambda: sim.set_sea(**sea))
         if 'wrench' in inputs:
             changes.append(lambda: sim.set_external(*inputs['wrench']))
-        samples = {key[1]: value for key, value in inputs.items()
-                   if isinstance(key, tuple) and key[0] == 'end_point'}
+        parts: Dict[str, Dict[Hashable, Any]] = {}
+        for key, value in inputs.items():
+            if isinstance(key, tuple):
+                parts.setdefault(key[0], {})[key[1]] = value
+        samples = parts.pop('end_point', None)
         if samples:
             changes.append(lambda: sim.end_point_samples(samples))
+        changes += [functools.partial(self._appliers[kind], values)
+                    for kind, values in parts.items()]
         with sim.batch():   # one restart of the integrator for all of them
             for change in changes:
                 try:

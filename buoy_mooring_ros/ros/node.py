@@ -225,13 +225,15 @@ class MooringNode(Node):
         for index, line in enumerate(system.lines):
             subscription(PointStamped, f'lines/{line.name}/end_point', checks.end_point,
                          functools.partial(loop.latch_end_point, index))
-        self.host = host.HostSamples(loop.sim, loop.submit, self.get_logger().warning,
-                                     system.prescribed.timeout)
+        self.host = host.HostSamples(loop.sim, loop.latch, loop.submit,
+                                     self.get_logger().warning, system.prescribed.timeout)
+        loop.on_input(host.KIND, self.host.apply)
         subscription(Odometry, host.TOPIC, functools.partial(
             host.odometry, world_frame=checks.world_frame, buoy_frame=checks.buoy_frame),
             self.host.accept)
         self.create_timer(host.WATCH_PERIOD, self.host.watch)
-        targets = winches.TargetCommands(loop.sim, loop.submit, self.get_logger().warning)
+        targets = winches.WinchTargets(loop.sim, loop.latch, self.get_logger().warning)
+        loop.on_input(winches.KIND, targets.apply)
         for index, line in enumerate(system.lines):
             subscription(Float64, f'lines/{line.name}/length_target', winches.length_target,
                          functools.partial(targets.accept, index))

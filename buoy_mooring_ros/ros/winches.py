@@ -4,7 +4,8 @@ The node's winch topics: ``lines/<line>/length_target`` in, ``lines/<line>/lengt
 docs/interface.md, "Winches".  A target (std_msgs/Float64, m) is checked in the executor
 thread (finite, else rejected and counted like any bad message,
 :class:`~buoy_mooring_ros.ros.inputs.Rejections`) and handed to the simulation thread
-as a command, in arrival order with the other inputs; there
+as a latched input (:data:`KIND`): the latest target of each line is applied once per
+tick, with the tick's other inputs.  There
 :meth:`~buoy_mooring_ros.simulation.Simulation.set_length_target` replans the winch from
 the present length, clamping a target beyond the winch limits with a warning (at most
 one per :data:`~buoy_mooring_ros.ros.inputs.WARNING_THROTTLE` per line).
@@ -62,26 +63,33 @@ class LengthPublisher:
             publisher.publish(Float64(data=float(length)))
 
 
-class TargetCommands:
-    """
-    Subscription callbacks' side of the targets: commands for the simulation thread.
+KIND = 'length_target'
+"""Kind of the latched winch targets (ros/loop.py, ``SimulationLoop.on_input``)."""
 
-    ``submit(command)`` runs a command between two ticks; ``warn(text)`` logs a warning;
-    ``clock`` is the steady clock (s) of the warnings' throttle.
+
+class WinchTargets:
+    """
+    The winch targets: latched by the subscription callbacks, applied on the simulation thread.
+
+    ``latch(kind, part, value)`` is the loop's :meth:`SimulationLoop.latch`;
+    ``warn(text)`` logs a warning; ``clock`` is the steady clock (s) of the warnings'
+    throttle.
     """
 
-    def __init__(self, sim: Simulation, submit: Callable, warn: Callable[[str], None],
+    def __init__(self, sim: Simulation, latch: Callable, warn: Callable[[str], None],
                  clock: Callable[[], float] = time.monotonic) -> None:
-        self._sim, self._submit, self._warn, self._clock = sim, submit, warn, clock
+        self._sim, self._latch, self._warn, self._clock = sim, latch, warn, clock
         self._warned: Dict[int, float] = {}
 
     def accept(self, index: int, target: float) -> None:
         """Send line ``index``'s winch to ``target`` (m) from the next tick on."""
-        self._submit(lambda: self._apply(index, target))
+        self._latch(KIND, index, target)
 
-    def _apply(self, index: int, target: float) -> None:
-        warning = self._sim.set_length_target(index, target)
-        now = self._clock()
-        if warning and now - self._warned.get(index, -math.inf) >= WARNING_THROTTLE:
-            self._warned[index] = now
-            self._warn(f'lines/{self._sim.line_names[index]}/length_target: {warning}')
+    def apply(self, targets: Dict[int, float]) -> None:
+        """On the simulation thread: the latest target (m) of each line that got one."""
+        for index, target in targets.items():
+            warning = self._sim.set_length_target(index, target)
+            now = self._clock()
+            if warning and now - self._warned.get(index, -math.inf) >= WARNING_THROTTLE:
+                self._warned[index] = now
+                self._warn(f'lines/{self._sim.line_names[index]}/length_target: {warning}')

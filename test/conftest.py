@@ -50,7 +50,7 @@ def compiled_model() -> float:
     For the tests that start processes (the node, the offline command): their modules
     ask for it (``pytest.mark.usefixtures('compiled_model')``).  numba caches the kernels
     next to the modules imported, so that those processes load them instead of each
-    compiling them again, and no test waits for a process that compiles.  ``make test`` has compiled them when it installed the package
+    compiling them again.  ``make test`` has compiled them when it installed the package
     (:mod:`buoy_mooring_ros.warm_up`); a run of pytest after an install made otherwise
     compiles them here, before any test waits for a process to answer.
     """

@@ -90,6 +90,37 @@ def test_unparsable_file_exits_nonzero_with_one_message(tmp_path):
     assert len(output.splitlines()) == 1 and 'Traceback' not in output, output
 
 
+def test_rclpy_gives_a_node_its_overrides_where_the_node_reads_them(tmp_path):
+    """
+    Pin the one private rclpy attribute that the node reads, ``Node._parameter_overrides``.
+
+    rclpy has no public accessor for the values given to a node (parameter files and
+    ``-p``) before they are declared, and the node must read them first to know which
+    lines, sections and bodies to declare (ros/node.py, ``parameters.given``).  Checked on
+    the installed rclpy: the overrides' names and values, from a file and from ``-p``,
+    reach the attribute.
+    """
+    import rclpy
+    from rclpy.context import Context
+
+    from buoy_mooring_ros.ros import parameters
+
+    path = tmp_path / 'params.yaml'
+    path.write_text('buoy_mooring:\n  ros__parameters:\n    buoy.mass: 20.5\n')
+    context = Context()
+    rclpy.init(context=context, domain_id=0, args=[
+        '--ros-args', '--params-file', str(path), '-p', 'water.depth:=35.0'])
+    try:
+        node = rclpy.create_node('buoy_mooring', context=context)
+        overrides = node._parameter_overrides
+        assert overrides['buoy.mass'].value == 20.5
+        assert overrides['water.depth'].value == 35.0
+        assert parameters.given(overrides) == {'buoy.mass': 20.5, 'water.depth': 35.0}
+        node.destroy_node()
+    finally:
+        context.try_shutdown()
+
+
 def test_the_interface_parameter_table_is_the_schema():
     """docs/interface.md's table is what ``markdown_table()`` makes of the schema, row by row."""
     from buoy_mooring_ros.ros.parameters import markdown_table

@@ -188,7 +188,7 @@ class MooringNode(Node):
         kind = frames.message_type() if wanted else None
         if kind is None:
             if wanted:
-                self.get_logger().warning(
+                self.get_logger().info(
                     f'{" and ".join(wanted)}: tf2_msgs is not installed (ROS 2 from apt has '
                     f'it, the venv has no wheel of it): /tf and /tf_static are not published')
             return {}

@@ -163,7 +163,7 @@ class Simulation:
         self.winches = self._start_winches(system)
         self.failure: Optional[str] = None
         self._trackers: Dict[int, trajectory.EndPointTracker] = {}
-        self._sea = (system.waves.components, system.current, system.waves.theory)
+        self._sea = system.sea
         self.real_time_factor = 0.0
         self.step_cost = STEP_EVALUATIONS * self._rhs_cost()
         """Running mean of the wall time of one integrator step (s); at first an estimate."""
@@ -269,7 +269,7 @@ class Simulation:
             self._measure_cost()
             if not is_finite(snap):
                 raise RuntimeError(f'state is not finite at t = {reached:.6g} s')
-            bound = bounds.out_of_bounds(snap, self.system, self._sea[0], self._limits)
+            bound = bounds.out_of_bounds(snap, self.system, self._sea.components, self._limits)
             if bound:
                 raise RuntimeError(f'state out of bounds at t = {reached:.6g} s: {bound}')
             self._check_progress(reached >= t)
@@ -338,13 +338,9 @@ class Simulation:
         The ramp starts from the present field (:func:`_ramp_start`).
         """
         self._recover()
-        old_components, old_current, old_theory = self._sea
-        self._sea = (old_components if components is None else np.asarray(components),
-                     old_current if current is None else np.asarray(current, dtype=float),
-                     old_theory if theory is None else theory)
-        water = self.system.water
-        rows = np.concatenate([np.reshape(self._sea[0], (-1, 4)), self.system.waves.spectral])
-        new = waves.FluidField(rows, self._sea[2], water.depth, water.gravity, self._sea[1])
+        self._sea = self._sea.changed(components, current, theory,
+                                      spectral=self.system.waves.spectral)
+        new = self._sea.field(self.system.water)
         duration = self.system.waves.ramp_time if ramp_time is None else ramp_time
         if duration > 0.0:
             new = waves.RampedField(_ramp_start(self.model.fluid, self.t), new, self.t,
@@ -446,11 +442,8 @@ class Simulation:
         """
         system = system or self.system
         self.system = system
-        self._sea = (system.waves.components, system.current, system.waves.theory)
-        water = system.water
-        self.model.set_fluid(waves.FluidField(system.waves.sea_components,
-                                              system.waves.theory, water.depth,
-                                              water.gravity, system.current))
+        self._sea = system.sea
+        self.model.set_fluid(self._sea.field(system.water))
         self.model.set_external_load(system.external.force, system.external.torque,
                                      system.external.frame)
         for index, line in enumerate(system.lines):

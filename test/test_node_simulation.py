@@ -226,7 +226,7 @@ def test_a_state_out_of_bounds_fails_and_removing_the_cause_recovers():
     np.testing.assert_array_equal(sim.stepper.y, good_y)
     for _ in range(50):
         snap = sim.advance(sim.t + 0.02)
-    assert bounds.out_of_bounds(snap, sim.system, sim._sea[0]) is None
+    assert bounds.out_of_bounds(snap, sim.system, sim._sea.components) is None
 
 
 def test_a_winch_target_after_a_failure_goes_on_from_the_last_good_state():
@@ -244,7 +244,7 @@ def test_tensions_above_the_breaking_load_are_out_of_bounds():
                                           'initial_state': 'equilibrium'})
     sim = Simulation(system)
     snap = sim.snapshot()
-    reason = bounds.out_of_bounds(snap, system, sim._sea[0])
+    reason = bounds.out_of_bounds(snap, system, sim._sea.components)
     assert reason and 'line.a1.breaking_load' in reason
     default = Simulation(parameter_files.load_system(CONFIG / 'paper_10_1_catenary.yaml',
                                                      OVERRIDES))

@@ -37,8 +37,7 @@ SIGMAS = 3.0
 def sea(**overrides):
     """Return (system, fluid field) of config/spectral_sea.yaml with ``overrides``."""
     system = parameter_files.load_system(SPECTRAL, overrides)
-    field = waves.FluidField(system.waves.sea_components, system.waves.theory,
-                             system.water.depth, system.water.gravity)
+    field = system.sea.changed(current=np.zeros(3)).field(system.water)
     return system, field
 
 

@@ -352,8 +352,7 @@ def _model(cfg: config.SystemConfig, state: dict, t: float) -> assembly.MooringM
 
 
 def _fluid(cfg: config.SystemConfig) -> waves.FluidField:
-    return waves.FluidField(cfg.waves.sea_components, cfg.waves.theory, cfg.water.depth,
-                            cfg.water.gravity, cfg.current)
+    return cfg.sea.field(cfg.water)
 
 
 def _model_world_accelerations(model: assembly.MooringModel, y: np.ndarray,

@@ -472,8 +472,7 @@ class MooringModel:
         self.work = workspace(layout, self.mass_blocks)
         self._inputs: Optional[Inputs] = None
         self.fluid = None
-        self.set_fluid(waves.FluidField(config.waves.sea_components, config.waves.theory,
-                                        water.depth, water.gravity, config.current))
+        self.set_fluid(config.sea.field(water))
         self.set_external_load(config.external.force, config.external.torque,
                                config.external.frame)
         self._end_positions = np.array([line.end_point for line in config.lines], float)

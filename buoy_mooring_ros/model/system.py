@@ -12,12 +12,14 @@ S_1..S_{n+1}, index 0 at the buoy.
 
 from dataclasses import dataclass
 from dataclasses import field
+from dataclasses import replace
 import math
 from typing import Optional
 
 import numpy as np
 
 from buoy_mooring_ros.model import spectrum as spectra
+from buoy_mooring_ros.model import waves
 from buoy_mooring_ros.model.events import EventThresholds
 
 
@@ -167,7 +169,7 @@ class WavesConfig:
     Sea state: ``components`` has shape (k, 4), rows of [H m, T s, direction rad, phase rad].
 
     ``spectral`` holds the linear components of ``spectrum`` (same layout, added to
-    ``components``); :attr:`sea_components` is the whole table.
+    ``components``); :attr:`SystemConfig.sea` is the whole sea state.
     """
 
     theory: str
@@ -176,10 +178,50 @@ class WavesConfig:
     spectrum: spectra.Spectrum = spectra.Spectrum()
     spectral: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)))
 
+
+@dataclass(frozen=True)
+class SeaState:
+    """
+    The sea that the model is in: waves and a uniform current.
+
+    ``components`` (k, 4) rows [H m, T s, direction rad, phase rad] (parameter
+    ``waves.components`` or the ``waves`` topic), ``spectral`` (N, 4) the linear
+    components of ``waves.spectrum``, added to them; ``current`` (3,) m/s; ``theory``
+    'stokes2' or 'airy' (docs/interface.md, "Waves").
+    """
+
+    components: np.ndarray
+    current: np.ndarray
+    theory: str
+    spectral: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)))
+
+    @classmethod
+    def of(cls, system: 'SystemConfig') -> 'SeaState':
+        """Return the sea state of the parameters of ``system``."""
+        waves_config = system.waves
+        return cls(np.reshape(waves_config.components, (-1, 4)),
+                   np.asarray(system.current, dtype=float), waves_config.theory,
+                   waves_config.spectral)
+
+    def changed(self, components: Optional[np.ndarray] = None,
+                current: Optional[np.ndarray] = None, theory: Optional[str] = None,
+                spectral: Optional[np.ndarray] = None) -> 'SeaState':
+        """Return this sea state with what is given replaced (the rest stays)."""
+        given = {name: value for name, value in (
+            ('components', None if components is None else np.reshape(components, (-1, 4))),
+            ('current', None if current is None else np.asarray(current, dtype=float)),
+            ('theory', theory), ('spectral', spectral)) if value is not None}
+        return replace(self, **given)
+
     @property
-    def sea_components(self) -> np.ndarray:
-        """Return the explicit components followed by the spectral ones, (k + N, 4)."""
-        return np.concatenate([np.reshape(self.components, (-1, 4)), self.spectral])
+    def rows(self) -> np.ndarray:
+        """Return every component, the explicit ones then the spectral ones, (k + N, 4)."""
+        return np.concatenate([self.components, self.spectral])
+
+    def field(self, water: WaterConfig) -> waves.FluidField:
+        """Return the fluid field of this sea in ``water`` (its depth and gravity)."""
+        return waves.FluidField(self.rows, self.theory, water.depth, water.gravity,
+                                self.current)
 
 
 @dataclass(frozen=True)
@@ -222,3 +264,8 @@ class SystemConfig:
     seabed_friction: SeabedFrictionConfig = SeabedFrictionConfig()
     seabed_damping: float = 0.0      # c_E, N s/m per lumped mass in contact
     prescribed: PrescribedConfig = field(default_factory=PrescribedConfig)
+
+    @property
+    def sea(self) -> SeaState:
+        """Return the sea state of the parameters (waves, spectrum, current)."""
+        return SeaState.of(self)

@@ -57,7 +57,7 @@ def _vector(values) -> str:
 def export_notes(system: config.SystemConfig) -> List[str]:
     """Return one line on each part of ``system`` that a MoorDyn file does not carry."""
     notes = []
-    if system.waves.sea_components.size:
+    if system.sea.rows.size:
         notes.append('waves not written (MoorDyn reads them from its own wave files)')
     if np.any(np.asarray(system.current) != 0.0):
         notes.append('current not written (MoorDyn reads it from its own current file)')

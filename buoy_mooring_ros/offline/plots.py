@@ -59,7 +59,7 @@ MIN_SPAN = {'displacement': 0.01, 'angles': 0.1}
 
 def choose(series: Series, config: SystemConfig) -> str:
     """Return the figure kind that ``auto`` stands for, from the run's data."""
-    waves = config.waves.sea_components
+    waves = config.sea.rows
     has_waves = bool(len(waves)) and bool(np.any(waves[:, 0] > 0.0))
     if has_waves:
         return 'normalised-tension' if len(config.lines) == 1 else 'tension'

@@ -164,7 +164,9 @@ class Stepper:
     Attributes: ``t`` (s) and ``y``, the last time requested and its state; ``status``
     (``'running'`` or ``'failed'``) and ``message``; counters ``n_steps``, ``nfev`` and
     ``njev`` since construction, ``floor_steps`` (steps accepted at ``min_step`` above
-    the tolerance), ``last_floor_error`` (their largest error estimate in the last
+    the tolerance), ``sub_floor_steps`` (steps shorter than ``min_step``: the floor
+    yielded to an error estimate above rosenbrock.FLOOR_ERROR_LIMIT x the tolerance),
+    ``last_floor_error`` (the largest error estimate at the floor in the last
     :meth:`advance_to`, in units of the tolerance), ``last_steps`` (its steps),
     ``last_wall_time`` (s) and ``step_wall_time`` (s, the wall time of one step in
     the last call of the compiled loop, 0 before one).  ``min_step`` (s, default
@@ -185,7 +187,7 @@ class Stepper:
                                  atol or settings.atol,
                                  settings.max_step if max_step is None else max_step,
                                  self.min_step)
-        self.n_steps = self.nfev = self.njev = self.floor_steps = 0
+        self.n_steps = self.nfev = self.njev = self.floor_steps = self.sub_floor_steps = 0
         self.last_floor_error = 0.0
         self.last_steps = 0
         self.last_wall_time = 0.0
@@ -225,7 +227,7 @@ class Stepper:
                 float(options.get('max_step', np.inf)), self.min_step)
             self._state = rosenbrock.solver_state(self.model, self._tableau, self.t, self.y,
                                                   self._controls, self._structure)
-            self._counted = (0, 0, 0)
+            self._counted = (0, 0, 0, 0)
             self._compile()
         else:
             self._solver = SOLVERS[self.method](self.model.rhs, self.t, self.y, np.inf,
@@ -325,10 +327,11 @@ class Stepper:
                            float(sc[rosenbrock.T]))
         self.y = y
         counts = (int(sc[rosenbrock.NFEV]), int(sc[rosenbrock.NJEV]),
-                  int(sc[rosenbrock.FLOOR_STEPS]))
+                  int(sc[rosenbrock.FLOOR_STEPS]), int(sc[rosenbrock.SUB_FLOOR_STEPS]))
         self.nfev += counts[0] - self._counted[0]
         self.njev += counts[1] - self._counted[1]
         self.floor_steps += counts[2] - self._counted[2]
+        self.sub_floor_steps += counts[3] - self._counted[3]
         self.last_floor_error = float(sc[rosenbrock.FLOOR_ERROR])
         self._counted = counts
         return int(sc[rosenbrock.STEPS] - steps_before), reached

@@ -30,14 +30,24 @@ k the order of the error estimate; a rejected step shrinks by ``err^(-1/k)``.
 gives a cubic Hermite dense output.
 
 Bounded cost (``min_step`` > 0, what the node uses when it paces against the wall
-clock): no step is shorter than ``min_step``; a step at that floor is accepted whatever
-its error estimate (after a renewed Jacobian), so a simulated second never costs more
-than 1 / min_step steps (and twice as many Jacobians and factorizations at most).  The
-methods are L-stable and the Jacobian then treats slack segments as taut, so that what
-the floor cannot resolve (the axial ringing right after a snap, periods of a few ms) is
-damped, not amplified, also in segments that snap taut within a step.  Such steps are counted
-(``floor_steps``) with their largest error estimate, so that what the floor costs in
-accuracy is reported (docs/model.md, "Real time").
+clock): no step is shorter than ``min_step`` unless its error says so.  A step at that
+floor is accepted with an error estimate of up to FLOOR_ERROR_LIMIT (100) times the
+tolerance (after a renewed Jacobian), so while that holds a simulated second costs at
+most 1 / min_step steps (and twice as many Jacobians and factorizations).  The methods
+are L-stable and the Jacobian then treats slack segments as taut, so that what the
+floor cannot resolve (the axial ringing right after a snap, periods of a few ms) is
+damped, not amplified, also in segments that snap taut within a step.  But L-stability
+holds for the exact Jacobian only, and this one leaves out drag and fluid inertia and
+is wrong by construction where segments go slack and taut within the step: on a line
+held straight at zero tension (a taut-slack mooring) the floor's steps can be unstable,
+and their error estimates grow by 2-3x a step to a blow-up.  Beyond the limit the floor
+therefore yields: the step is retried shorter, as the adaptive control would, and the
+steps after it are chosen by the controller aiming at the limit (not the tolerance),
+until they have grown back to the floor.  Steps at the
+floor above the tolerance are counted (``floor_steps``) with their largest error
+estimate, and steps below the floor (``sub_floor_steps``), so that what the floor costs
+in accuracy, and what the limit costs in steps, is reported (docs/model.md, "Real
+time").
 
 The whole step loop is one numba kernel, :func:`advance`, over the arrays of
 :class:`Tableau`, :class:`Controls` and :class:`SolverState`; Python enters it once per
@@ -78,6 +88,14 @@ MAX_FACTOR = 5.0        # largest step increase after an accepted step
 MIN_STEP = 1e-10        # s: a step rejected below this fails (a blown-up state crawls)
 JACOBIAN_AGE = 4        # steps a Jacobian is kept (a W-method allows an old one)
 KEEP_STEP = 1.3         # the step is kept while the controller asks for 1x to 1.3x it
+FLOOR_ERROR_LIMIT = 100.0
+"""Largest error estimate (x the tolerance) of a step accepted at the floor.
+
+Beyond it the floor yields: the step is retried shorter (see the module docstring).  On
+the shipped files, runs that stay bounded at floors of 10 and 50 ms accept errors of at
+most 75-210 and mostly below 80 (99th percentile); the runs that blew up at 50 ms
+accepted errors of 300-900 for several steps before they grew by 2-3x a step to the
+divergence (docs/benchmarks.md, "A floor that yields")."""
 
 DIVERGED = 1e9
 """A state entry beyond this (m, m/s, rad/s) means the integration has blown up."""
@@ -91,8 +109,8 @@ MESSAGES = {STEP_LIMIT: 'step limit of the call reached',
 
 # Entries of SolverState.scalars.
 (T, H, T_OLD, ERROR_PREVIOUS, AGE, LU_H, NFEV, NJEV, NLU, STEPS, REJECTED, FLOOR_STEPS,
- FLOOR_ERROR, HAVE_JACOBIAN) = range(14)
-N_SCALARS = 14
+ FLOOR_ERROR, HAVE_JACOBIAN, SUB_FLOOR_STEPS, YIELDED) = range(16)
+N_SCALARS = 16
 
 
 class Tableau(NamedTuple):
@@ -114,6 +132,7 @@ class Controls(NamedTuple):
     atol: float
     max_step: float         # s
     min_step: float         # s; > 0: bounded cost (see the module docstring)
+    floor_error_limit: float = FLOOR_ERROR_LIMIT    # x the tolerance, at the floor
 
 
 class SolverState(NamedTuple):
@@ -210,7 +229,10 @@ def step(t_bound: float, tab: Tableau, ctl: Controls, layout: LineLayout,
     t, y, f = sc[T], s.y, s.f
     n = y.size
     h = min(sc[H], ctl.max_step, t_bound - t)
-    if ctl.min_step > 0.0 and h < ctl.min_step and t_bound - t > ctl.min_step:
+    # below the floor only while the steps since it yielded grow back to it
+    below_floor = sc[YIELDED] == 1 and h < ctl.min_step
+    if ctl.min_step > 0.0 and h < ctl.min_step and t_bound - t > ctl.min_step \
+            and not below_floor:
         h = ctl.min_step
     renew = sc[AGE] >= JACOBIAN_AGE or sc[HAVE_JACOBIAN] == 0     # the Jacobian
     exponent = -1.0 / tab.order
@@ -265,20 +287,25 @@ def step(t_bound: float, tab: Tableau, ctl: Controls, layout: LineLayout,
             total += (error_vector[i] / scale) ** 2
         error = math.sqrt(total / n) if finite else math.inf
         at_floor = ctl.min_step > 0.0 and h <= ctl.min_step
+        limit = ctl.floor_error_limit if at_floor else 1.0
         if finite and error > 1.0 and at_floor and sc[AGE] > 0:
             renew = True
             continue
-        if finite and (error <= 1.0 or at_floor):
+        if finite and error <= limit:
             if error > 1.0:
                 sc[FLOOR_STEPS] += 1
                 sc[FLOOR_ERROR] = max(sc[FLOOR_ERROR], error)
-            error = max(error, 1e-10)
+            if below_floor:
+                sc[SUB_FLOOR_STEPS] += 1
+            # below the floor the controller aims at the limit, to grow back to the floor
+            error = max(error / limit if below_floor else error, 1e-10)
             factor_next = min(MAX_FACTOR, SAFETY * error ** (PI_GAIN[0] * exponent)
                               * sc[ERROR_PREVIOUS] ** (-PI_GAIN[1] * exponent))
             # As in DOPRI5 (Hairer et al.): the previous error is floored, so that a
             # tiny one does not shrink the next step; no growth right after a rejection.
             factor_next = max(MIN_FACTOR, min(1.0, factor_next) if rejected else factor_next)
             sc[ERROR_PREVIOUS] = max(error, PREVIOUS_ERROR_FLOOR)
+            sc[YIELDED] = 1.0 if below_floor else 0.0
             break
         sc[REJECTED] += 1
         if sc[AGE] > 0:
@@ -287,9 +314,10 @@ def step(t_bound: float, tab: Tableau, ctl: Controls, layout: LineLayout,
             continue
         if h <= max(MIN_STEP, 10.0 * abs(np.nextafter(t, np.inf) - t)):
             return TOO_SMALL_STEP if finite else NOT_FINITE
-        h *= max(MIN_FACTOR, SAFETY * error ** exponent) if finite else MIN_FACTOR
-        if finite and ctl.min_step > 0.0:
-            h = max(h, ctl.min_step)
+        h *= max(MIN_FACTOR, SAFETY * (error / limit) ** exponent) if finite else MIN_FACTOR
+        if finite and not at_floor:
+            h = max(h, ctl.min_step)    # down to the floor first (0 without one)
+        below_floor = at_floor
         rejected = True
     _copy(y, s.y_old)
     _copy(f, s.f_old)

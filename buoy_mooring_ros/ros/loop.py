@@ -259,7 +259,8 @@ class SimulationLoop:
         self._reporter.tick(snap, Tick(
             steps=steps, floor_steps=stepper.floor_steps,
             floor_error=stepper.last_floor_error, integration=integration,
-            publishing=now - integrated, overrun=pacer.finished(now)))
+            publishing=now - integrated, overrun=pacer.finished(now),
+            sub_floor_steps=stepper.sub_floor_steps))
 
     def _idle(self) -> None:
         """Paused or failed: take the inbox, report, wait a little."""
@@ -283,7 +284,8 @@ class SimulationLoop:
                         overruns=self._pacer.overruns, steps=stepper.n_steps,
                         rhs_evaluations=stepper.nfev, floor_steps=stepper.floor_steps,
                         min_step=sim.min_step, step_cost=sim.step_cost,
-                        events=self._events.counts())
+                        events=self._events.counts(),
+                        sub_floor_steps=stepper.sub_floor_steps)
 
     def take_inbox(self) -> None:
         """Apply what the inbox holds, in arrival order: inputs batched, commands one by one."""

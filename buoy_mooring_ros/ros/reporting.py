@@ -18,6 +18,7 @@ from dataclasses import replace
 from typing import Callable, Dict, Optional, Tuple
 
 from buoy_mooring_ros.model import outputs
+from buoy_mooring_ros.model import rosenbrock
 
 DIAGNOSTICS_PERIOD = 1.0
 """Wall-clock seconds between /diagnostics messages."""
@@ -36,6 +37,7 @@ class Counters:
     ticks: int = 0
     steps: int = 0
     floor_steps: int = 0
+    sub_floor_steps: int = 0
     overruns: int = 0
     rejected: int = 0
     integration: float = 0.0
@@ -63,6 +65,8 @@ class Tick:
     """Wall time (s) of the publishing."""
     overrun: bool
     """The tick ended after the next one was due."""
+    sub_floor_steps: int = 0
+    """Steps below the floor since start-up (the stepper's total: the floor yielded)."""
 
 
 @dataclass(frozen=True)
@@ -90,6 +94,8 @@ class RunState:
     events: Dict[str, int] = field(default_factory=dict)
     """Slack and snap events published since start-up, per line and kind
     ({``events <line> <kind>``: count}, :meth:`buoy_mooring_ros.ros.events.EventLog.counts`)."""
+    sub_floor_steps: int = 0
+    """Integrator steps below the floor since start-up (where the floor yielded)."""
 
 
 class Reporter:
@@ -142,6 +148,7 @@ class Reporter:
         counters.ticks += 1
         counters.steps += tick.steps
         counters.floor_steps = tick.floor_steps
+        counters.sub_floor_steps = tick.sub_floor_steps
         counters.integration += tick.integration
         counters.publishing += tick.publishing
         counters.overruns += tick.overrun
@@ -198,6 +205,9 @@ class Reporter:
             text = (f'accuracy bounded to keep real time: {window.floor_steps} steps at the '
                     f'{1e3 * state.min_step:.3g} ms floor, error estimate up to '
                     f'{self._floor_error:.3g} x the tolerance')
+            if window.sub_floor_steps:
+                text += (f', {window.sub_floor_steps} steps below the floor (it yields to '
+                         f'errors above {rosenbrock.FLOOR_ERROR_LIMIT:g} x)')
         else:
             level, text = OK, 'running'
         values = {
@@ -215,6 +225,8 @@ class Reporter:
             'steps at the floor': str(state.floor_steps),
             'steps at the floor in window': str(window.floor_steps),
             'largest error at the floor in window (x tolerance)': f'{self._floor_error:.3g}',
+            'steps below the floor': str(state.sub_floor_steps),
+            'steps below the floor in window': str(window.sub_floor_steps),
             'rhs evaluations': str(state.rhs_evaluations),
             'slack segments': str(snap.slack_segments if snap else 0),
             **{key: str(count) for key, count in state.events.items()},

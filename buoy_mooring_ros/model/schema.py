@@ -306,9 +306,11 @@ GLOBAL_PARAMETERS: tuple = (
     _spec('integrator.max_step', 'double', 0.0, 's',
           'largest integrator step; 0 means unlimited', minimum=0.0),
     _spec('integrator.min_step', 'double', 0.0, 's',
-          'bounded cost (ROS2, ROS34PW2): no step is shorter, and a step at this floor is '
-          'accepted whatever its error estimate; 0 means none (the node then sets the floor '
-          'from integrator.realtime_budget while it paces against the wall clock)',
+          'bounded cost (ROS2, ROS34PW2): a step at this floor is accepted with an error '
+          'estimate up to 100 x the tolerance, and no step is shorter unless that limit '
+          'makes the floor yield (steps counted on /diagnostics); 0 means none (the node '
+          'then sets the floor from integrator.realtime_budget while it paces against the '
+          'wall clock)',
           minimum=0.0),
     _spec('integrator.realtime_budget', 'double', 0.5, '',
           'share of the wall-clock time that the integrator may take while the node paces '

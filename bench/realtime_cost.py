@@ -2,8 +2,9 @@
 What the bounded-cost mode of the integrator costs in accuracy on snap loads.
 
 The node, while it paces against the wall clock, puts a floor under the integrator's
-step (docs/model.md, "Real time"): a step at the floor is accepted whatever its error
-estimate.  This benchmark measures, offline and on the node's own simulation layer
+step (docs/model.md, "Real time"): a step at the floor is accepted with an error estimate
+of up to 100 x the tolerance (the floor yields beyond it; before 2026-12-24 whatever the
+estimate).  This benchmark measures, offline and on the node's own simulation layer
 (:class:`buoy_mooring_ros.simulation.Simulation`, end-point samples included), what
 each floor costs against the adaptive reference:
 

@@ -23,8 +23,10 @@ with a real-time factor r > 0), the integrator runs in its bounded-cost mode
 (:mod:`buoy_mooring_ros.model.rosenbrock`): its step floor is set after every tick from
 the measured wall time of a step c, as ``r c / integrator.realtime_budget`` (at least
 ``integrator.min_step``, at most :data:`FLOOR_LIMIT`), so that integration takes that share
-of the wall clock however stiff the moment is; steps above the floor are the adaptive
-ones, with their accuracy.
+of the wall clock however stiff the moment is, while the floor's steps keep their error
+estimate within rosenbrock.FLOOR_ERROR_LIMIT x the tolerance (beyond it the floor
+yields, and the run slows down rather than blowing up); steps above the floor are the
+adaptive ones, with their accuracy.
 
 Bounded work and holding (docs/interface.md, "Bad input and failures"): the node gives
 every :meth:`Simulation.advance` a wall-clock deadline; the integrator stops at the first
@@ -78,8 +80,9 @@ STALL_TIME = 2.0
 
 STALL_RATE = 0.01
 """Simulated seconds per wall second below which such a run is a stall.  The node's
-bounded-cost mode keeps any sane model far above it (a step at the floor of at most
-FLOOR_LIMIT is always accepted): the 1e9 N m torque of issue 11 advanced 0.18 s in 56 s."""
+bounded-cost mode keeps a sane model far above it; where its floor yields to the error
+(docs/model.md, "Real time") a run slows down, and one that slows down to this rate
+is judged stalled."""
 
 
 MOTION_SAMPLE_PERIOD = 0.02

@@ -91,6 +91,23 @@ def test_the_level_and_message_say_what_went_on_in_the_window(
         assert (level, text) == (reporting.OK, 'running')
 
 
+def test_steps_below_the_floor_are_counted_and_said_when_the_floor_yields():
+    """The floor yielded to errors above the limit: the window's count is in the message."""
+    reporter, _, _ = make()
+    state = replace(RUNNING, min_step=0.05, sub_floor_steps=7)
+    reporter.tick(snapshot(0.02), replace(TICK, floor_steps=9, floor_error=80.0,
+                                          sub_floor_steps=7))
+    level, text, values = reporter.diagnostics(101.0, state)
+    assert level == reporting.WARN
+    assert text.endswith(', 7 steps below the floor (it yields to errors above 100 x)'), text
+    assert values['steps below the floor'] == '7'
+    assert values['steps below the floor in window'] == '7'
+    reporter.tick(snapshot(0.04), replace(TICK, floor_steps=9, sub_floor_steps=7))
+    _, text, values = reporter.diagnostics(102.0, state)
+    assert values['steps below the floor in window'] == '0'
+    assert 'below the floor' not in text
+
+
 def test_reports_are_due_once_a_second_and_status_lines_every_ten():
     reporter, published, logged = make()
     reporter.published(snapshot(0.0))

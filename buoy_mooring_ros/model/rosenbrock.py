@@ -93,9 +93,9 @@ FLOOR_ERROR_LIMIT = 100.0
 
 Beyond it the floor yields: the step is retried shorter (see the module docstring).  On
 the shipped files, runs that stay bounded at floors of 10 and 50 ms accept errors of at
-most 75-210 and mostly below 80 (99th percentile); the runs that blew up at 50 ms
-accepted errors of 300-900 for several steps before they grew by 2-3x a step to the
-divergence (docs/benchmarks.md, "A floor that yields")."""
+most 61-213, 99 % of them below 80 (spectral_sea at 10 ms: 145); the runs that blew up
+at 50 ms accepted errors of 300-900 for several steps before they grew by 2-3x a step
+to the divergence (docs/benchmarks.md, "A floor that yields")."""
 
 DIVERGED = 1e9
 """A state entry beyond this (m, m/s, rad/s) means the integration has blown up."""

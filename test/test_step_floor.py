@@ -17,6 +17,8 @@ from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.model import rosenbrock
 from buoy_mooring_ros.simulation import Simulation
 
+pytestmark = pytest.mark.simulation
+
 CONFIG = Path(__file__).resolve().parents[1] / 'config'
 CASE = CONFIG / 'chain_polyester_chain_clump.yaml'
 DURATION = 10.0

@@ -255,8 +255,8 @@ def test_tensions_above_the_breaking_load_are_out_of_bounds():
 
 def test_calls_cut_by_their_deadline_without_progress_are_a_stall(sim, monkeypatch):
     """With STALL_RATE above any progress, a run of cut calls longer than STALL_TIME fails."""
-    monkeypatch.setattr(simulation, 'STALL_TIME', 0.05)
-    monkeypatch.setattr(simulation, 'STALL_RATE', 1e9)
+    monkeypatch.setattr(simulation.run, 'STALL_TIME', 0.05)
+    monkeypatch.setattr(simulation.run, 'STALL_RATE', 1e9)
     start = time.monotonic()
     with pytest.raises(RuntimeError, match='integrator stalled'):
         while time.monotonic() - start < 30.0:

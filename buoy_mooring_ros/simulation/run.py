@@ -1,9 +1,5 @@
 """
-The simulation of one run: model, stepper and inputs, without any ROS.
-
-The layer between the physics (:mod:`buoy_mooring_ros.model`) and the front ends
-(:mod:`buoy_mooring_ros.ros`, :mod:`buoy_mooring_ros.offline`): it imports the model only,
-and neither front end is imported by it (test/test_library_imports.py).
+:class:`Simulation`: model, stepper and inputs of one run, without any ROS.
 
 :class:`Simulation` owns the :class:`~buoy_mooring_ros.model.assembly.MooringModel` and
 its :class:`~buoy_mooring_ros.model.integrate.Stepper` and applies the node's inputs to
@@ -11,22 +7,18 @@ them between publish ticks: sea state and current (ramped in over ``waves.ramp_t
 with :class:`~buoy_mooring_ros.model.waves.RampedField`), external wrench, end-point
 samples (:class:`~buoy_mooring_ros.model.trajectory.EndPointTracker`), winch targets
 (:class:`~buoy_mooring_ros.model.winch.Winch`), the host-driven buoy
-(:class:`~buoy_mooring_ros.model.prescribed.BuoyTracker`, ``buoy.motion``), reset and
-settle.
-Every input change restarts the stepper, so that no integrator step straddles it.  It is
-used from one thread only (the node's simulation thread, :mod:`buoy_mooring_ros.ros.loop`).
-Units SI, world frame.  (About 600 lines: one run's inputs, restarts and failure rules,
-which share its state; the host-driven buoy's part is in its own section.)
+(:class:`~buoy_mooring_ros.simulation.host_buoy.HostBuoy`, ``buoy.motion``), reset and
+settle.  Every input change restarts the stepper, so that no integrator step straddles
+it.  It is used from one thread only (the node's simulation thread,
+:mod:`buoy_mooring_ros.ros.loop`).  Units SI, world frame.
+
+Inputs: every change of an input goes through :meth:`Simulation.batch`, which goes on
+from the last good state after a failure and restarts the integrator once at its end,
+for all the changes made inside it (the node's loop applies each tick's inputs in one).
 
 Real time: while the node paces against the wall clock (:meth:`Simulation.set_pacing`
-with a real-time factor r > 0), the integrator runs in its bounded-cost mode
-(:mod:`buoy_mooring_ros.model.rosenbrock`): its step floor is set after every tick from
-the measured wall time of a step c, as ``r c / integrator.realtime_budget`` (at least
-``integrator.min_step``, at most :data:`FLOOR_LIMIT`), so that integration takes that share
-of the wall clock however stiff the moment is, while the floor's steps keep their error
-estimate within rosenbrock.FLOOR_ERROR_LIMIT x the tolerance (beyond it the floor
-yields, and the run slows down rather than blowing up); steps above the floor are the
-adaptive ones, with their accuracy.
+with a real-time factor r > 0), the integrator runs in its bounded-cost mode, with the
+step floor of :class:`~buoy_mooring_ros.simulation.step_floor.StepFloor`.
 
 Bounded work and holding (docs/interface.md, "Bad input and failures"): the node gives
 every :meth:`Simulation.advance` a wall-clock deadline; the integrator stops at the first
@@ -37,15 +29,15 @@ is outside the physical bounds of :func:`~buoy_mooring_ros.model.bounds.out_of_b
 (speeds, tensions against ``line.<name>.breaking_load``, points outside the water
 column), or when the integrator is stalled: every call cut by its deadline for
 :data:`STALL_TIME` while simulated time advanced by less than :data:`STALL_RATE` of the
-wall time.  It recovers by
-:meth:`Simulation.reset`, :meth:`Simulation.settle`, or any new input (the cause may be
-gone: the wrench set back to 0, say), which restarts from the last good state.
+wall time.  It recovers by :meth:`Simulation.reset`, :meth:`Simulation.settle`, or any
+new input (the cause may be gone: the wrench set back to 0, say), which restarts from
+the last good state.
 """
 
 import contextlib
+import functools
 import time
 from typing import Dict, Optional, Sequence, Tuple
-import warnings
 
 import numpy as np
 
@@ -59,21 +51,13 @@ from buoy_mooring_ros.model import prescribed
 from buoy_mooring_ros.model import trajectory
 from buoy_mooring_ros.model import waves
 from buoy_mooring_ros.model import winch
-
-
-FLOOR_LIMIT = 0.05
-"""s: the step floor of the bounded-cost mode is never set above this."""
-
-STEP_EVALUATIONS = 8
-"""A first estimate of a step's cost, in right-hand sides: four stages, the end point,
-and the Jacobian and factorization, before the first tick has measured it (the start of
-a run may be its stiffest moment: the paper's release from straight lines)."""
+from buoy_mooring_ros.simulation.host_buoy import HostBuoy
+from buoy_mooring_ros.simulation.host_buoy import MOTION_SAMPLE_PERIOD
+from buoy_mooring_ros.simulation.start import start_state
+from buoy_mooring_ros.simulation.step_floor import StepFloor
 
 RHS_SAMPLES = 20
-"""Right-hand sides timed for that estimate."""
-
-COST_SMOOTHING = 0.2
-"""Weight of the newest tick in the running mean of the wall time per step."""
+"""Right-hand sides timed for the first estimate of a step's cost (step_floor.py)."""
 
 STALL_TIME = 2.0
 """s (wall): a stall is judged over this long a run of calls cut by their deadline."""
@@ -85,59 +69,13 @@ bounded-cost mode keeps a sane model far above it; where its floor yields to the
 is judged stalled."""
 
 
-MOTION_SAMPLE_PERIOD = 0.02
-"""s: a motion from the parameters (the harmonic one of ``buoy.prescribed.amplitude``, the
-file of ``buoy.prescribed.file``) is sampled this often (50 Hz, the rate of a host's
-odometry), through the same planner as the host's samples."""
-
-
-class StartupError(config.ConfigError):
-    """The initial state cannot be built (the static solve failed)."""
-
-
-STATIC_SOLVE_FAILURES = (RuntimeError, ValueError, ArithmeticError)
-"""What the static solve raises besides EquilibriumError: the catenary start guess
-(RuntimeError "elastic catenary not solved", ValueError for a non-finite span), a sparse
-factorization, an overflow."""
-
-
-def static_state(model: assembly.MooringModel) -> np.ndarray:
-    """
-    Return the static equilibrium state of ``model`` (no waves).
-
-    A prescribed buoy (``buoy.motion``) is held at its configured pose and only the lines
-    are solved.  Raises :class:`~buoy_mooring_ros.model.equilibrium.EquilibriumError`
-    with a one-line message for any failure of the solve, its catenary start guess
-    included; numpy's floating-point warnings are not printed (a failure is reported by
-    the exception).
-    """
-    held = model.config.prescribed.motion == 'prescribed'
-    try:
-        with np.errstate(all='ignore'), warnings.catch_warnings():
-            warnings.simplefilter('ignore', RuntimeWarning)
-            return equilibrium.solve(model, hold_buoy=held).state
-    except equilibrium.EquilibriumError:
-        raise
-    except STATIC_SOLVE_FAILURES as error:
-        text = ' '.join(str(error).split()) or type(error).__name__
-        raise equilibrium.EquilibriumError(f'static solve failed: {text}') from None
-
-
-def start_state(model: assembly.MooringModel) -> np.ndarray:
-    """
-    Return the state that the parameters ask to start from (``initial_state``).
-
-    ``as_given``: the lines straight and unstretched from the given buoy pose;
-    ``equilibrium``: :func:`static_state`.  A static solve that fails is a bad start-up
-    parameter, for the node and the offline command alike: raises :class:`StartupError`
-    naming ``initial_state``, in one line.
-    """
-    if model.config.initial_state != 'equilibrium':
-        return model.initial_state()
-    try:
-        return static_state(model)
-    except equilibrium.EquilibriumError as error:
-        raise StartupError('initial_state', str(error)) from None
+def _input(method):
+    """Make ``method`` an input change: inside :meth:`Simulation.batch`, however it is called."""
+    @functools.wraps(method)
+    def changing(self, *args, **kwargs):
+        with self.batch():
+            return method(self, *args, **kwargs)
+    return changing
 
 
 class Simulation:
@@ -167,18 +105,11 @@ class Simulation:
         self.failure: Optional[str] = None
         self._trackers: Dict[int, trajectory.EndPointTracker] = {}
         self._sea = system.sea
-        self.real_time_factor = 0.0
-        self.step_cost = STEP_EVALUATIONS * self._rhs_cost()
-        """Running mean of the wall time of one integrator step (s); at first an estimate."""
+        self.floor = StepFloor(system.integrator, self._rhs_cost())
         self._good = (self.stepper.t, self.y0)
         self._stall: Optional[Tuple[float, float]] = None
         self._deferred: Optional[bool] = None   # in batch(): whether a restart is due
-        self._buoy_tracker: Optional[prescribed.BuoyTracker] = None
-        table = system.prescribed.table
-        self._recorded = (None if table is None else
-                          prescribed.SampledMotion(table.times, table.positions, table.angles))
-        self._source: Optional[Tuple[float, prescribed.MotionSource]] = None
-        """The motion from the parameters being followed, with the time (s) it started."""
+        self.host = HostBuoy(system.prescribed.table)
         self.set_buoy_motion(system.prescribed.motion)
 
     def _rhs_cost(self) -> float:
@@ -201,25 +132,37 @@ class Simulation:
     # ------------------------------------------------------------- stepping
     def set_pacing(self, real_time_factor: float) -> None:
         """Pace at ``real_time_factor`` (> 0: against the wall clock, bounded cost; 0: not)."""
-        self.real_time_factor = float(real_time_factor)
-        self._set_floor()
+        self.stepper.set_min_step(self.floor.set_pacing(real_time_factor))
+
+    @property
+    def real_time_factor(self) -> float:
+        """Return the real-time factor paced at (0: not paced)."""
+        return self.floor.real_time_factor
+
+    @property
+    def step_cost(self) -> float:
+        """Return the running mean of the wall time of one integrator step (s)."""
+        return self.floor.step_cost
 
     @property
     def min_step(self) -> float:
         """Return the integrator's present step floor (s, 0 for none)."""
         return self.stepper.min_step
 
-    def _set_floor(self) -> None:
-        settings = self.system.integrator
-        floor = settings.min_step
-        if self.real_time_factor > 0.0:
-            floor = max(floor, self.real_time_factor * self.step_cost
-                        / settings.realtime_budget)
-        self.stepper.set_min_step(min(floor, FLOOR_LIMIT))
-
     @contextlib.contextmanager
     def batch(self):
-        """Apply the input changes made inside the ``with`` block with one restart."""
+        """
+        Make the input changes inside the ``with`` block one change, with one restart.
+
+        After a failure it first goes back to the last good state (the new input may have
+        removed the cause).  Restarts at the present state asked for inside it are made
+        once, at its end; a restart at another state (a jump) is made at once.  A batch
+        inside a batch is part of the outer one.
+        """
+        if self._deferred is not None:
+            yield
+            return
+        self._recover()
         self._deferred = False
         try:
             yield
@@ -262,7 +205,7 @@ class Simulation:
         """
         if self.failure:
             raise RuntimeError(self.failure)
-        if self._source is not None:
+        if self.host.source is not None:
             return self._advance_source(t, deadline)
         try:
             with np.errstate(all='ignore'):
@@ -310,15 +253,10 @@ class Simulation:
             self.stepper.reset(self._good[1], self.stepper.t)
 
     def _measure_cost(self) -> None:
-        """Update the running mean of the wall time per step and the step floor."""
-        steps = self.stepper.last_steps
-        if steps == 0:
-            return
-        cost = self.stepper.last_wall_time / steps
-        self.step_cost = (cost if self.step_cost == 0.0
-                          else (1.0 - COST_SMOOTHING) * self.step_cost + COST_SMOOTHING * cost)
-        if self.real_time_factor > 0.0:
-            self._set_floor()
+        """Take the wall time of the last steps into the step floor's cost model."""
+        floor = self.floor.measured(self.stepper.last_steps, self.stepper.last_wall_time)
+        if self.floor.real_time_factor > 0.0:
+            self.stepper.set_min_step(floor)
 
     def snapshot(self) -> outputs.Snapshot:
         """Return the snapshot of the present state (raises RuntimeError if not finite)."""
@@ -329,6 +267,7 @@ class Simulation:
         return snap
 
     # --------------------------------------------------------------- inputs
+    @_input
     def set_sea(self, components: Optional[np.ndarray] = None,
                 current: Optional[Sequence[float]] = None, theory: Optional[str] = None,
                 ramp_time: Optional[float] = None) -> None:
@@ -340,7 +279,6 @@ class Simulation:
         to ``components``.
         The ramp starts from the present field (:func:`_ramp_start`).
         """
-        self._recover()
         self._sea = self._sea.changed(components, current, theory,
                                       spectral=self.system.waves.spectral)
         new = self._sea.field(self.system.water)
@@ -351,13 +289,14 @@ class Simulation:
         self.model.set_fluid(new)
         self._restart()
 
+    @_input
     def set_external(self, force: Sequence[float], torque: Sequence[float],
                      frame: str) -> None:
         """Set the external force (N) and torque (N m) at G, in ``frame`` world or buoy."""
-        self._recover()
         self.model.set_external_load(force, torque, frame)
         self._restart()
 
+    @_input
     def end_point_samples(self, samples: Dict[int, Tuple[np.ndarray, Optional[float]]]
                           ) -> int:
         """
@@ -365,7 +304,6 @@ class Simulation:
 
         Returns how many were used (late or repeated ones are not).
         """
-        self._recover()
         used = 0
         for index, (position, stamp) in samples.items():
             tracker = self._trackers.get(index)
@@ -381,10 +319,11 @@ class Simulation:
             self._restart()
         return used
 
+    @_input
     def apply_runtime(self, system: config.SystemConfig, names: Sequence[str]) -> None:
         """Apply the run-time parameters ``names`` that changed, from ``system``."""
-        self._recover()
         self.system = system
+        self.floor.settings = system.integrator
         sea = {}
         if 'waves.components' in names or 'waves.theory' in names:
             sea.update(components=system.waves.components, theory=system.waves.theory)
@@ -420,9 +359,9 @@ class Simulation:
         """
         unit = self.winches[index]
         _, warning = unit.set_target(self.t, target)
-        self._recover()
-        self.model.set_winch(index, unit.ramp)
-        self._restart()
+        with self.batch():
+            self.model.set_winch(index, unit.ramp)
+            self._restart()
         return warning
 
     def line_lengths(self) -> np.ndarray:
@@ -445,6 +384,7 @@ class Simulation:
         """
         system = system or self.system
         self.system = system
+        self.floor.settings = system.integrator
         self._sea = system.sea
         self.model.set_fluid(self._sea.field(system.water))
         self.model.set_external_load(system.external.force, system.external.torque,
@@ -469,7 +409,7 @@ class Simulation:
         at rest (:func:`equilibrium.mooring_wrench`: without the waves' drag, and
         without the damping of lines at rest against a moving vessel).
         """
-        held = self._buoy_tracker is not None
+        held = self.host.tracker is not None
         y = self._on_motion() if held else self.stepper.y
         guess = y if np.all(np.isfinite(y)) else self.y0
         try:
@@ -498,17 +438,14 @@ class Simulation:
     @property
     def buoy_motion(self) -> str:
         """Return ``free`` or ``prescribed`` (parameter ``buoy.motion``)."""
-        return 'free' if self._buoy_tracker is None else 'prescribed'
+        return self.host.mode
 
     def _on_motion(self, y: Optional[np.ndarray] = None, t: Optional[float] = None
                    ) -> np.ndarray:
         """Return the state (default: the present one) with a prescribed buoy on its motion."""
-        y = self.stepper.y if y is None else y
-        if self._buoy_tracker is None:
-            return y
-        return prescribed.on_motion(self.model.inputs.buoy_motion,
-                                    self.t if t is None else float(t), y,
-                                    self.model.angles).copy()
+        return self.host.on_motion(self.model.inputs.buoy_motion, self.model.angles,
+                                   self.t if t is None else t,
+                                   self.stepper.y if y is None else y)
 
     def buoy_pose(self) -> prescribed.Pose:
         """Return the buoy's present pose and twist (world frame) from the state."""
@@ -523,36 +460,22 @@ class Simulation:
 
         free -> prescribed: the motion starts at the present pose and twist and comes to
         rest until samples arrive (:meth:`prescribed_sample`), or follows the motion of
-        the parameters (:meth:`_motion_source`) from then on; prescribed -> free: the
+        the parameters (``buoy.prescribed.*``) from then on; prescribed -> free: the
         state stays, the buoy's own equations take over.  Neither jumps the state, so the
         mooring wrench is continuous.  The same mode again changes nothing.
         """
         if mode == self.buoy_motion:
             return
-        self._recover()
-        settings = self.system.prescribed
-        if mode == 'free':
-            y = self._on_motion()
-            self._buoy_tracker, self._source = None, None
-            self.model.set_buoy_motion(None)
-            self._restart(y, self.t)
-            return
-        else:
-            self._buoy_tracker = prescribed.BuoyTracker(settings.max_speed, settings.max_rate)
-            present = self.buoy_pose()
-            self.model.set_buoy_motion(self._buoy_tracker.start(self.t, present))
-            source = self._motion_source(present)
-            self._source = None if source is None else (self.t, source)
-        self._restart()
-
-    def _motion_source(self, present: prescribed.Pose) -> Optional[prescribed.MotionSource]:
-        """Return the motion of the parameters (a harmonic one starts at ``present``), or None."""
-        settings = self.system.prescribed
-        if self._recorded is not None:
-            return self._recorded
-        if settings.harmonic:
-            return prescribed.HarmonicMotion(present, settings.amplitude, settings.period)
-        return None
+        with self.batch():
+            if mode == 'free':
+                y = self._on_motion()
+                self.host.stop()
+                self.model.set_buoy_motion(None)
+                self._restart(y, self.t)
+                return
+            self.model.set_buoy_motion(self.host.start(self.t, self.buoy_pose(),
+                                                       self.system.prescribed))
+            self._restart()
 
     def prescribed_sample(self, sample: prescribed.Pose, stamp: Optional[float] = None
                           ) -> bool:
@@ -562,33 +485,34 @@ class Simulation:
         Returns False when it is not used: the buoy is free, or the sample is not newer
         than the last one.  The first sample stops the motion of the parameters.
         """
-        if self._buoy_tracker is None:
+        if self.host.tracker is None:
             return False
-        self._recover()
-        self._source = None
-        if not self._buoy_tracker.update(self.t, sample, stamp):
-            return False
-        self.model.set_buoy_motion(self._buoy_tracker.motion)
-        self._restart(self._on_motion(), self.t)
-        return True
+        with self.batch():
+            motion = self.host.sample(self.t, sample, stamp)
+            if motion is None:
+                return False
+            self.model.set_buoy_motion(motion)
+            self._restart(self._on_motion(), self.t)
+            return True
 
     def _advance_source(self, t: float, deadline: Optional[float]
                         ) -> Optional[outputs.Snapshot]:
         """:meth:`advance` on the motion of the parameters: a sample every MOTION_SAMPLE_PERIOD."""
-        followed, self._source = self._source, None
+        host = self.host
+        followed, host.source = host.source, None
         t0, source = followed
         try:
             while True:
-                if self._buoy_tracker.update(self.t, source.sample(self.t - t0)):
-                    self.model.set_buoy_motion(self._buoy_tracker.motion)
+                if host.tracker.update(self.t, source.sample(self.t - t0)):
+                    self.model.set_buoy_motion(host.tracker.motion)
                     self._restart(self._on_motion(), self.t)
                 end = min(t, self.t + MOTION_SAMPLE_PERIOD)
                 snap = self.advance(end, deadline)
                 if snap is None or end >= t:
                     return snap
         finally:
-            if self._buoy_tracker is not None:
-                self._source = followed
+            if host.tracker is not None:
+                host.source = followed
 
 
 def is_finite(snap: outputs.Snapshot) -> bool:

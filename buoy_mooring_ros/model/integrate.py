@@ -103,12 +103,14 @@ def _options(model: MooringModel, method: str, rtol: float, atol: float,
 def simulate(model: MooringModel, t_end: float, y0: np.ndarray, t0: float = 0.0,
              t_eval: Optional[Sequence[float]] = None, method: Optional[str] = None,
              rtol: Optional[float] = None, atol: Optional[float] = None,
-             max_step: Optional[float] = None):
+             max_step: Optional[float] = None, dense_output: bool = False):
     """
     Integrate from ``t0`` to ``t_end`` (s) with :func:`scipy.integrate.solve_ivp`.
 
     Method and tolerances default to the model's ``integrator.*`` parameters.  Returns
-    solve_ivp's result (``t``, ``y`` of shape (size, len(t)), ``nfev``, ``status``).
+    solve_ivp's result (``t``, ``y`` of shape (size, len(t)), ``nfev``, ``status``; with
+    ``dense_output``, ``sol``: the state at any time of the run).  Without ``t_eval`` the
+    result holds the state at every step's end.
     """
     settings = model.config.integrator
     method = resolve_method(model, method)
@@ -116,7 +118,7 @@ def simulate(model: MooringModel, t_end: float, y0: np.ndarray, t0: float = 0.0,
                        settings.max_step if max_step is None else max_step,
                        settings.min_step)
     return integrate.solve_ivp(model.rhs, (t0, t_end), y0, method=SOLVERS[method],
-                               t_eval=t_eval, **options)
+                               t_eval=t_eval, dense_output=dense_output, **options)
 
 
 DIVERGED = rosenbrock.DIVERGED

@@ -6,6 +6,8 @@ The import graph of the package: model -> simulation -> (ros | offline), no arro
 - the simulation layer, ROS-free: ``buoy_mooring_ros.simulation`` (the run above the
   model), ``buoy_mooring_ros.parameter_files`` (the parameter files of both front ends)
   and ``buoy_mooring_ros.warm_up`` (which compiles the model by running it);
+- ``buoy_mooring_ros.interface``: the published topics declared once, ROS-free, above the
+  model only (both front ends render it);
 - the front ends, side by side and blind to each other: ``buoy_mooring_ros.ros`` (the
   node) and the offline command (``buoy_mooring_ros.offline``, entry point
   ``buoy_mooring_ros.offline.cli``, which imports no ROS);
@@ -32,9 +34,10 @@ ROOT = Path(__file__).resolve().parents[1] / PACKAGE
 ALLOWED = {
     'model': {'model'},
     'simulation': {'simulation', 'model'},
-    'ros': {'ros', 'simulation', 'model'},
-    'offline': {'offline', 'simulation', 'model'},
-    'testing': {'ros', 'offline', 'simulation', 'model'},
+    'interface': {'interface', 'model'},
+    'ros': {'ros', 'interface', 'simulation', 'model'},
+    'offline': {'offline', 'interface', 'simulation', 'model'},
+    'testing': {'ros', 'offline', 'interface', 'simulation', 'model'},
     'package': set(),
 }
 """Layer -> the layers that its modules may import."""
@@ -85,7 +88,8 @@ def imports_of(module: str, path: Path):
 
 def test_every_import_goes_down_the_layers_and_never_across_the_front_ends():
     modules = package_modules()
-    assert {'model', 'simulation', 'ros', 'offline', 'testing'} <= {layer(m) for m in modules}
+    assert {'model', 'simulation', 'interface', 'ros', 'offline', 'testing'} <= {
+        layer(m) for m in modules}
     wrong = []
     for module, path in modules.items():
         for target in imports_of(module, path):
@@ -142,9 +146,9 @@ def test_model_modules_import_no_ros_and_no_plotting():
     assert loaded_after_import(names) == '[]'
 
 
-def test_the_simulation_and_the_offline_command_import_no_ros():
-    """The simulation layer and the offline command load no rclpy (nor matplotlib)."""
+def test_the_simulation_the_interface_and_the_offline_command_import_no_ros():
+    """The simulation, the interface and the offline command load no rclpy (nor matplotlib)."""
     names = ['buoy_mooring_ros.simulation', 'buoy_mooring_ros.parameter_files'] + [
-        name for name in package_modules() if layer(name) == 'offline']
+        name for name in package_modules() if layer(name) in ('offline', 'interface')]
     assert loaded_after_import(set(names) - {'buoy_mooring_ros.offline.plots'}) == '[]'
     assert loaded_after_import({'buoy_mooring_ros.offline.plots'}) in ('[]', "['matplotlib']")

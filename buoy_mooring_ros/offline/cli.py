@@ -129,7 +129,7 @@ def output_times(duration: float, step: float) -> np.ndarray:
 def _check_run_options(args) -> None:
     """Raise ConfigError for a bad duration, output step or output file of ``run``."""
     for name, value in (('--duration', args.duration), ('--output-step', args.output_step)):
-        if not (math.isfinite(value) and value > 0.0):
+        if value is not None and not (math.isfinite(value) and value > 0.0):
             raise config.ConfigError(name, f'must be a positive number of seconds (got '
                                            f'{value:g})')
     for option in ('csv', 'json', 'plot', 'events'):
@@ -203,28 +203,31 @@ def cmd_run(args) -> int:
     _check_run_options(args)
     with np.errstate(all='ignore'):   # a failure is an exception, not a warning line
         run = simulation.Simulation(_system(args))
-    times = output_times(args.duration, args.output_step)
+    times = output_times(args.duration, args.output_step or DEFAULT_OUTPUT_STEP)
     snapshots: List[outputs.Snapshot] = []
     status, message = 0, ''
     writer = series.CsvWriter(args.csv) if args.csv else None
-    params = run.system.params
-    bag = bags.BagWriter(args.bag, [line.name for line in run.system.lines],
-                         config.parameter(params, 'world_frame'),
-                         config.parameter(params, 'buoy_frame'),
-                         args.bag_storage, series.event_detector(run.model)) if args.bag else None
+    bag, bag_times = None, np.empty(0)
+    if args.bag:
+        bag_times = output_times(args.duration, args.output_step or 1.0 / config.parameter(
+            run.system.params, 'publish_rate'))
+        bag = bags.BagWriter(args.bag, run.system, run.model.line_lengths, args.bag_storage,
+                             series.event_detector(run.model))
     events = series.EventWriter(args.events, run.model) if args.events else None
     progress = Progress(args.duration, enabled=not args.quiet)
     interrupt = HeldInterrupt()
     try:
         with interrupt.installed(), np.errstate(all='ignore'):
-            for t in times:
+            for t in np.union1d(times, bag_times):
                 snapshot = run.advance(t)
                 with interrupt.held():
+                    if t in bag_times:
+                        bag.write(snapshot)
+                    if t not in times:
+                        continue
                     snapshots.append(snapshot)
                     if writer is not None:
                         writer.write(series.csv_row(snapshot, run.model))
-                    if bag is not None:
-                        bag.write(snapshot)
                     if events is not None:
                         events.write(snapshot)
                     progress.update(t)
@@ -349,8 +352,9 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument('params', metavar='PARAMS.yaml', help='parameter file of the node')
     run.add_argument('--duration', type=float, required=True, metavar='S',
                      help='simulated time (s)')
-    run.add_argument('--output-step', type=float, default=DEFAULT_OUTPUT_STEP, metavar='S',
-                     help=f'time between outputs (s, default {DEFAULT_OUTPUT_STEP:g})')
+    run.add_argument('--output-step', type=float, metavar='S',
+                     help=f'time between outputs (s, default {DEFAULT_OUTPUT_STEP:g}; '
+                          f"for --bag the node's tick, 1 / publish_rate)")
     run.add_argument('--csv', metavar='FILE', help='write one row per output time')
     run.add_argument('--json', metavar='FILE', help='write the list of snapshots')
     run.add_argument('--events', metavar='FILE.csv',
@@ -363,8 +367,7 @@ def build_parser() -> argparse.ArgumentParser:
                      help='times (s) of the line profiles (default: the last output)')
     run.add_argument('--bag', metavar='NAME',
                      help='write the rosbag2 directory NAME, as `ros2 bag record -o NAME` '
-                          "would, with the node's state topics and mooring_events "
-                          '(needs rosbags)')
+                          "would, with the node's topics (needs rosbags)")
     run.add_argument('--bag-storage', choices=bags.STORAGES, default='mcap',
                      help='storage of --bag (default: mcap)')
     run.add_argument('--set', **overrides)

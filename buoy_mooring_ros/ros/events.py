@@ -14,8 +14,8 @@ state, so that a segment slack there starts an episode at once.  A change of the
 
 :class:`EventPublisher` makes the messages: diagnostic_msgs/msg/DiagnosticArray, one per
 event time among the events found in one tick (the header stamped with that time), one
-DiagnosticStatus per event; their content comes from
-:func:`~buoy_mooring_ros.model.events.message_contents`, which the offline bag wraps too.
+DiagnosticStatus per event; their fields are the declared topic's
+(:func:`buoy_mooring_ros.interface.fields.events`), which the offline bag renders too.
 Both are used on the simulation thread only
 (:class:`~buoy_mooring_ros.ros.loop.SimulationLoop`).
 """
@@ -25,34 +25,23 @@ import math
 from typing import Any, Callable, Dict, Iterable, List, Sequence
 
 from diagnostic_msgs.msg import DiagnosticArray
-from diagnostic_msgs.msg import DiagnosticStatus
-from diagnostic_msgs.msg import KeyValue
-from rclpy.qos import DurabilityPolicy
-from rclpy.qos import HistoryPolicy
-from rclpy.qos import QoSProfile
-from rclpy.qos import ReliabilityPolicy
 from std_msgs.msg import Header
 
+from buoy_mooring_ros.interface import topics
 from buoy_mooring_ros.model.events import Event
 from buoy_mooring_ros.model.events import EventDetector
 from buoy_mooring_ros.model.events import EventThresholds
-from buoy_mooring_ros.model.events import HISTORY_DEPTH
 from buoy_mooring_ros.model.events import KINDS
-from buoy_mooring_ros.model.events import message_contents
+from buoy_mooring_ros.ros.render import plain_header
+from buoy_mooring_ros.ros.render import to_message
 
-TOPIC = 'mooring_events'
-"""The events' topic (relative: in the node's namespace)."""
+EVENTS = topics.BY_KEY['mooring_events']
+"""The declared topic (its name, relative: in the node's namespace, and its QoS)."""
 
-EVENTS_DEPTH = HISTORY_DEPTH
+EVENTS_DEPTH = EVENTS.qos.depth
 """Messages kept by the publisher (:data:`~buoy_mooring_ros.model.events.HISTORY_DEPTH`,
-with its reasons)."""
-
-EVENTS_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=EVENTS_DEPTH,
-                        reliability=ReliabilityPolicy.RELIABLE,
-                        durability=DurabilityPolicy.TRANSIENT_LOCAL)
-"""Reliable, keep last :data:`EVENTS_DEPTH`, transient local: a subscriber that asks for
-transient-local durability gets the last :data:`EVENTS_DEPTH` messages when it joins; a
-volatile one (the default of ``ros2 topic echo``) matches too and gets the new ones."""
+with its reasons): a subscriber that asks for transient-local durability gets the last
+ones when it joins; a volatile one matches too and gets the new ones."""
 
 
 def count_key(line: str, kind: str) -> str:
@@ -122,24 +111,16 @@ class EventLog:
         return events
 
 
-def status(fields: Dict[str, Any]) -> DiagnosticStatus:
-    """Return the DiagnosticStatus of :meth:`~buoy_mooring_ros.model.events.Event.status`."""
-    values = [KeyValue(key=key, value=value) for key, value in fields['values']]
-    return DiagnosticStatus(level=DiagnosticStatus.OK, name=fields['name'],
-                            message=fields['message'], hardware_id=fields['hardware_id'],
-                            values=values)
-
-
 def messages(events: Sequence[Event], header: Callable[[float], Header]) -> List[DiagnosticArray]:
     """
     Return the messages of ``events``: one DiagnosticArray per event time, in order found.
 
-    The content is :func:`~buoy_mooring_ros.model.events.message_contents`'s; ``header(t)``
+    The fields are :func:`buoy_mooring_ros.interface.fields.events`'; ``header(t)``
     gives the header of simulated time ``t`` (s): the stamp and frame of the state topics
     (:meth:`~buoy_mooring_ros.ros.publishing.StatePublisher.header`).
     """
-    return [DiagnosticArray(header=header(t), status=[status(fields) for fields in group])
-            for t, group in message_contents(events)]
+    return [to_message(EVENTS.type, message)
+            for message in EVENTS.fields(events, lambda t: plain_header(header(t)))]
 
 
 class EventPublisher:

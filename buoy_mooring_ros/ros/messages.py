@@ -1,13 +1,13 @@
 """
-Outgoing messages of the node's contract (docs/interface.md, "Published topics").
+Outgoing messages of the node's contract as rclpy objects, and the state topics serialized.
 
-One :class:`~buoy_mooring_ros.model.outputs.Snapshot` becomes the state topics (all with
-one header), the RViz markers and the diagnostics; the serialized_* functions return
-the state topics of a tick already serialized, the cheap form for the node's tick (see
-"outgoing, serialized" below, and :mod:`buoy_mooring_ros.ros.templates`).  The incoming
-messages are checked in :mod:`buoy_mooring_ros.ros.inputs`.  (About 420 lines: every
-outgoing message of the contract in one place.)  Units SI; world frame
-unless said.
+The fields of every message are declared once, ROS-free, in
+:mod:`buoy_mooring_ros.interface` (docs/interface.md, "Published topics"); the builders
+here render them with :func:`buoy_mooring_ros.ros.render.to_message` for the arguments
+the node has (rclpy headers).  The serialized_* functions return the state topics of a
+tick already serialized, the cheap form for the node's tick (see "outgoing, serialized"
+below, and :mod:`buoy_mooring_ros.ros.templates`).  The incoming messages are checked in
+:mod:`buoy_mooring_ros.ros.inputs`.  Units SI; world frame unless said.
 """
 
 import array
@@ -18,120 +18,66 @@ import warnings
 
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray
-from diagnostic_msgs.msg import DiagnosticStatus
-from diagnostic_msgs.msg import KeyValue
-from geometry_msgs.msg import Point
-from geometry_msgs.msg import Pose
 from geometry_msgs.msg import PoseArray
 from geometry_msgs.msg import PoseStamped
-from geometry_msgs.msg import Quaternion
-from geometry_msgs.msg import Vector3
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 import numpy as np
 from std_msgs.msg import ColorRGBA
 from std_msgs.msg import Float64MultiArray
 from std_msgs.msg import Header
-from std_msgs.msg import MultiArrayDimension
-from visualization_msgs.msg import Marker
 from visualization_msgs.msg import MarkerArray
 
+from buoy_mooring_ros.interface import fields
+from buoy_mooring_ros.interface import markers
+from buoy_mooring_ros.interface.markers import SEABED_SIZE  # noqa: F401 (the contract's)
+from buoy_mooring_ros.interface.markers import SLACK_COLOR  # noqa: F401
+from buoy_mooring_ros.interface.markers import tension_rgba
+from buoy_mooring_ros.interface.markers import vertex_rgba
+from buoy_mooring_ros.interface.markers import vertex_tensions  # noqa: F401
 from buoy_mooring_ros.model.outputs import Snapshot
+from buoy_mooring_ros.ros.render import plain_header
+from buoy_mooring_ros.ros.render import to_message
 from buoy_mooring_ros.ros.templates import BlockSpec
 from buoy_mooring_ros.ros.templates import LayoutError
 from buoy_mooring_ros.ros.templates import locate
 from buoy_mooring_ros.ros.templates import rows
 from buoy_mooring_ros.ros.templates import Template
 
-LINE_WIDTH = 0.05
-"""Width (m) of the line strips in RViz (the real diameters are a few mm)."""
-
-SEABED_SIZE = 1.5
-"""The seabed and surface patches extend this factor beyond the anchors."""
-
-BUOY_COLOR = (1.0, 0.55, 0.0, 1.0)
-ANCHOR_COLOR = (0.3, 0.3, 0.3, 1.0)
-TOWING_COLOR = (0.9, 0.1, 0.9, 1.0)
-SEABED_COLOR = (0.55, 0.45, 0.3, 0.6)
-SURFACE_COLOR = (0.2, 0.5, 0.9, 0.15)
-SLACK_COLOR = (0.6, 0.6, 0.6, 1.0)
-
 
 # ------------------------------------------------------------------ outgoing
 def stamp(seconds: float) -> Time:
     """Return a builtin_interfaces/Time of ``seconds`` (s, >= 0)."""
-    nanoseconds = int(round(seconds * 1e9))
-    return Time(sec=nanoseconds // 1_000_000_000, nanosec=nanoseconds % 1_000_000_000)
-
-
-def _point(p: Sequence[float]) -> Point:
-    return Point(x=float(p[0]), y=float(p[1]), z=float(p[2]))
-
-
-def _vector(v: Sequence[float]) -> Vector3:
-    return Vector3(x=float(v[0]), y=float(v[1]), z=float(v[2]))
-
-
-def _quaternion(q: Sequence[float]) -> Quaternion:
-    return Quaternion(x=float(q[0]), y=float(q[1]), z=float(q[2]), w=float(q[3]))
-
-
-def _color(rgba: Sequence[float]) -> ColorRGBA:
-    return ColorRGBA(r=float(rgba[0]), g=float(rgba[1]), b=float(rgba[2]), a=float(rgba[3]))
-
-
-def buoy_pose(snap: Snapshot) -> Pose:
-    """Return the pose of G and B in the world frame."""
-    return Pose(position=_point(snap.position), orientation=_quaternion(snap.orientation))
+    return Time(**fields.stamp(seconds))
 
 
 def pose_stamped(snap: Snapshot, header: Header) -> PoseStamped:
     """Return ``buoy/pose``."""
-    return PoseStamped(header=header, pose=buoy_pose(snap))
+    return to_message('geometry_msgs/msg/PoseStamped',
+                      fields.pose_stamped(snap, plain_header(header)))
 
 
 def odometry(snap: Snapshot, header: Header, buoy_frame: str) -> Odometry:
     """Return ``buoy/odom``: pose in the world frame, twist in the buoy frame."""
-    message = Odometry(header=header, child_frame_id=buoy_frame)
-    message.pose.pose = buoy_pose(snap)
-    message.twist.twist.linear = _vector(snap.velocity_body)
-    message.twist.twist.angular = _vector(snap.angular_velocity_body)
-    return message
+    return to_message('nav_msgs/msg/Odometry',
+                      fields.odometry(snap, plain_header(header), buoy_frame))
 
 
 def wrench(force: Sequence[float], moment: Sequence[float], header: Header) -> WrenchStamped:
     """Return a WrenchStamped of ``force`` (N) and ``moment`` (N m)."""
-    message = WrenchStamped(header=header)
-    message.wrench.force = _vector(force)
-    message.wrench.torque = _vector(moment)
-    return message
+    return to_message('geometry_msgs/msg/WrenchStamped',
+                      fields.wrench_stamped(force, moment, plain_header(header)))
 
 
 def node_poses(nodes: np.ndarray, header: Header) -> PoseArray:
     """Return ``lines/<line>/nodes``: P_0..P_{n+1} (n + 2, 3), identity orientations."""
-    return PoseArray(header=header, poses=[Pose(position=Point(x=x, y=y, z=z))
-                                           for x, y, z in nodes.tolist()])
+    return to_message('geometry_msgs/msg/PoseArray',
+                      fields.node_poses(nodes, plain_header(header)))
 
 
 def tensions(values: np.ndarray) -> Float64MultiArray:
     """Return ``lines/<line>/tensions``: S_1..S_{n+1} (N), index 0 at the buoy."""
-    message = Float64MultiArray(data=array.array('d', values))
-    message.layout.dim = [MultiArrayDimension(label='segment', size=len(values),
-                                              stride=len(values))]
-    return message
-
-
-def tension_rgba(tensions: np.ndarray, reference: float) -> np.ndarray:
-    """Return RGBA (k, 4) of ``tensions`` (k,) N: grey if slack, blue to red to ``reference``."""
-    tensions = np.asarray(tensions, dtype=float)
-    share = np.minimum(np.maximum(tensions / reference, 0.0), 1.0)
-    rgba = np.empty((share.size, 4))
-    rgba[:, 0] = share
-    rgba[:, 1] = 0.2
-    rgba[:, 2] = 1.0 - share
-    rgba[:, 3] = 1.0
-    rgba[tensions <= 0.0] = SLACK_COLOR
-    return rgba
+    return to_message('std_msgs/msg/Float64MultiArray', fields.tensions(values))
 
 
 def tension_colors(tensions: np.ndarray, reference: float) -> list:
@@ -140,124 +86,31 @@ def tension_colors(tensions: np.ndarray, reference: float) -> list:
             for r, g, b, a in tension_rgba(tensions, reference).tolist()]
 
 
-def vertex_tensions(tensions: np.ndarray) -> np.ndarray:
-    """
-    Return the tensions (N) at a line's n + 2 vertices from those of its n + 1 segments.
-
-    Inner vertices average the two segments meeting there; the ends take their segment's.
-    """
-    t = np.asarray(tensions, dtype=float)
-    before, after, _ = _vertex_segments((t.size,))
-    return 0.5 * (t[before] + t[after])
-
-
-def vertex_rgba(tensions: Sequence[np.ndarray], reference: float) -> List[np.ndarray]:
-    """
-    Return :func:`tension_rgba` of :func:`vertex_tensions` of each line, (n_i + 2, 4) each.
-
-    ``tensions``: the segment tensions (n_i + 1,) N of every line; computed for all lines
-    together, a few array operations per tick whatever the number of lines.
-    """
-    before, after, splits = _vertex_segments(tuple(len(t) for t in tensions))
-    segments = np.concatenate(tensions)
-    return np.split(tension_rgba(0.5 * (segments[before] + segments[after]), reference),
-                    splits)
-
-
-@functools.lru_cache(maxsize=64)
-def _vertex_segments(segments: Tuple[int, ...]) -> Tuple[np.ndarray, np.ndarray, List[int]]:
-    """
-    Return the two segments meeting at each vertex of lines of ``segments`` segments each.
-
-    Indices into the lines' segments concatenated: vertex j of a line lies between its
-    segments j - 1 and j, the end vertices on their own segment twice; and the indices
-    at which the vertices of the next line start (for ``np.split``).
-    """
-    before, after, splits, start = [], [], [], 0
-    for n in segments:
-        inner = np.arange(start, start + n)
-        before.append(np.concatenate(([start], inner)))
-        after.append(np.concatenate((inner, [start + n - 1])))
-        start += n
-        splits.append(start + len(splits) + 1)
-    return np.concatenate(before), np.concatenate(after), splits[:-1]
-
-
-def _marker(header: Header, namespace: str, index: int, kind: int) -> Marker:
-    marker = Marker(header=header, ns=namespace, id=index, type=kind, action=Marker.ADD)
-    marker.pose.orientation.w = 1.0
-    return marker
-
-
 def state_markers(snap: Snapshot, header: Header, buoy_radius: float,
                   tension_reference: float, moved: Iterable[str]) -> MarkerArray:
-    """
-    Return the moving markers: buoy sphere, lines coloured by tension, moved end points.
-
-    Vertex colours average the tensions of the segments meeting there. ``moved`` names
-    the lines whose end point follows ``lines/<line>/end_point``.
-    """
-    buoy = _marker(header, 'buoy', 0, Marker.SPHERE)
-    buoy.pose = buoy_pose(snap)
-    buoy.scale = _vector([2.0 * buoy_radius] * 3)
-    buoy.color = _color(BUOY_COLOR)
-    markers = [buoy]
-    moved = set(moved)
-    for index, (name, line) in enumerate(snap.lines.items()):
-        strip = _marker(header, f'lines/{name}', 0, Marker.LINE_STRIP)
-        strip.scale.x = LINE_WIDTH
-        strip.points = [Point(x=x, y=y, z=z) for x, y, z in line.nodes.tolist()]
-        strip.colors = tension_colors(vertex_tensions(line.tensions), tension_reference)
-        strip.color = _color((1.0, 1.0, 1.0, 1.0))
-        markers.append(strip)
-        if name in moved:
-            point = _marker(header, 'end_points', index, Marker.SPHERE)
-            point.pose.position = _point(line.nodes[-1])
-            point.scale = _vector([0.3, 0.3, 0.3])
-            point.color = _color(TOWING_COLOR)
-            markers.append(point)
-    return MarkerArray(markers=markers)
+    """Return ``markers`` (:func:`buoy_mooring_ros.interface.markers.state_markers`)."""
+    return to_message('visualization_msgs/msg/MarkerArray', markers.state_markers(
+        snap, plain_header(header), buoy_radius, tension_reference, moved))
 
 
 def fixed_markers(header: Header, anchors: Dict[str, np.ndarray], depth: float,
                   extent: float, delete_first: bool) -> MarkerArray:
-    """
-    Return the fixed markers: seabed and still-water patches and the anchors.
-
-    ``anchors`` maps line names to end points (3,) m that do not move; ``extent`` (m) is
-    the half-width of the patches; ``delete_first`` starts with DELETEALL (after a reset).
-    """
-    markers = []
-    if delete_first:
-        markers.append(Marker(header=header, action=Marker.DELETEALL))
-    for namespace, z, thickness, color in (('seabed', 0.0, 0.05, SEABED_COLOR),
-                                           ('surface', depth, 0.01, SURFACE_COLOR)):
-        patch = _marker(header, namespace, 0, Marker.CUBE)
-        patch.pose.position.z = z - 0.5 * thickness if namespace == 'seabed' else z
-        patch.scale = _vector([2.0 * extent, 2.0 * extent, thickness])
-        patch.color = _color(color)
-        markers.append(patch)
-    for index, (name, position) in enumerate(anchors.items()):
-        anchor = _marker(header, 'anchors', index, Marker.CUBE)
-        anchor.text = name
-        anchor.pose.position = _point(position)
-        anchor.scale = _vector([0.4, 0.4, 0.4])
-        anchor.color = _color(ANCHOR_COLOR)
-        markers.append(anchor)
-    return MarkerArray(markers=markers)
+    """Return ``markers/fixed`` (:func:`buoy_mooring_ros.interface.markers.fixed_markers`)."""
+    return to_message('visualization_msgs/msg/MarkerArray', markers.fixed_markers(
+        plain_header(header), anchors, depth, extent, delete_first))
 
 
 def delete_all(header: Header) -> MarkerArray:
     """Return a MarkerArray that clears every marker of the display (DELETEALL)."""
-    return MarkerArray(markers=[Marker(header=header, action=Marker.DELETEALL)])
+    return to_message('visualization_msgs/msg/MarkerArray',
+                      markers.delete_all(plain_header(header)))
 
 
 def diagnostics(header: Header, name: str, level: int, message: str,
                 values: Dict[str, str]) -> DiagnosticArray:
-    """Return a DiagnosticArray with one status ``name`` (OK/WARN/ERROR ``level``)."""
-    status = DiagnosticStatus(level=level, name=name, message=message, hardware_id=name,
-                              values=[KeyValue(key=k, value=v) for k, v in values.items()])
-    return DiagnosticArray(header=header, status=[status])
+    """Return a DiagnosticArray with one status ``name`` (OK/WARN/ERROR ``level``, 0-2)."""
+    return to_message('diagnostic_msgs/msg/DiagnosticArray', fields.diagnostics(
+        plain_header(header), name, level, message, values))
 
 
 # ------------------------------------------------------- outgoing, serialized
@@ -275,8 +128,7 @@ TWIST_FIELDS = ('linear.x', 'linear.y', 'linear.z', 'angular.x', 'angular.y', 'a
 WRENCH_FIELDS = ('force.x', 'force.y', 'force.z', 'torque.x', 'torque.y', 'torque.z')
 POINT_FIELDS = ('x', 'y', 'z')
 COLOR_FIELDS = ('r', 'g', 'b', 'a')
-IDENTITY = (0.0, 0.0, 0.0, 1.0)
-"""Quaternion [x, y, z, w] of the poses in ``lines/<line>/nodes``."""
+IDENTITY = fields.IDENTITY
 
 _F8 = np.dtype(np.float64)
 _F4 = np.dtype(np.float32)

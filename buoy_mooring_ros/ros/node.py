@@ -30,12 +30,9 @@ import gc
 import sys
 import threading
 import time
-from typing import List, Sequence
+from typing import Dict, List, Sequence
 
-from diagnostic_msgs.msg import DiagnosticArray
 from geometry_msgs.msg import PointStamped
-from geometry_msgs.msg import PoseArray
-from geometry_msgs.msg import PoseStamped
 from geometry_msgs.msg import Vector3Stamped
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
@@ -49,21 +46,20 @@ from rclpy.qos import HistoryPolicy
 from rclpy.qos import QoSProfile
 from rclpy.qos import ReliabilityPolicy
 from rclpy.qos_overriding_options import QoSOverridingOptions
-from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Float64
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import SetBool
 from std_srvs.srv import Trigger
-from visualization_msgs.msg import MarkerArray
 
 from buoy_mooring_ros import motion_files
 from buoy_mooring_ros import parameter_files
+from buoy_mooring_ros.interface import topics
 from buoy_mooring_ros.model import assembly
 from buoy_mooring_ros.model import config
 from buoy_mooring_ros.ros import events
-from buoy_mooring_ros.ros import frames
 from buoy_mooring_ros.ros import host
 from buoy_mooring_ros.ros import parameters
+from buoy_mooring_ros.ros import render
 from buoy_mooring_ros.ros import winches
 from buoy_mooring_ros.ros.inputs import checked
 from buoy_mooring_ros.ros.inputs import InputChecks
@@ -79,24 +75,6 @@ from buoy_mooring_ros.simulation import Simulation
 NODE_NAME = 'buoy_mooring'
 EXIT_BAD_PARAMETERS = 2
 """Exit status for a bad parameter file (the offline command's too)."""
-
-STATE_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
-                       reliability=ReliabilityPolicy.RELIABLE,
-                       durability=DurabilityPolicy.VOLATILE)
-"""State topics, /clock and /diagnostics: what ``ros2 topic echo`` takes by default."""
-
-FIXED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
-                       reliability=ReliabilityPolicy.RELIABLE,
-                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
-"""Markers of fixed things (seabed, surface, anchors): latched for late subscribers."""
-
-FIXED_MARKERS_TOPIC = 'markers/fixed'
-"""The fixed markers' topic, of its own so that each marker topic has one durability."""
-
-TF_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
-                    reliability=ReliabilityPolicy.RELIABLE,
-                    durability=DurabilityPolicy.VOLATILE)
-"""``/tf``: tf2_ros' TransformBroadcaster's QoS (``/tf_static`` has FIXED_QOS, as its own)."""
 
 SPIN_TIMEOUT = 1.0
 """s: longest wait of the executor for work; SIGINT and shutdown wake it at once."""
@@ -143,17 +121,22 @@ class MooringNode(Node):
         self.checks = InputChecks(settings.world_frame, settings.buoy_frame, system.water.depth,
                                   system.water.gravity, system.waves.theory,
                                   config.load_limits(system.water, system.buoy, system.lines))
+        created = self._create_publishers(system, settings)
         self.state_publisher = StatePublisher(
-            self._create_publishers(system, settings), settings.world_frame,
+            self._publishers(created), settings.world_frame,
             settings.buoy_frame, system.buoy.radius, settings.publish_clock, time.time(),
             f'{self.get_fully_qualified_name()}: simulation')
         self.reporter = Reporter(self.state_publisher.diagnostics, self.get_logger().info,
                                  lambda: self.rejections.count, time.monotonic(), sim.t)
         self._log_startup(system, settings, sim)
-        self.loop = SimulationLoop(sim, settings.publish_rate, self._with_lengths(system, sim),
+        self.loop = SimulationLoop(sim, settings.publish_rate,
+                                   winches.LengthPublisher(self.state_publisher, sim,
+                                                           created['length']),
                                    self.reporter, self.get_logger().error,
                                    alive=self.context.ok,
-                                   publish_events=self._create_events_publisher())
+                                   publish_events=events.EventPublisher(
+                                       created['mooring_events'][0],
+                                       self.state_publisher.header))
         self._create_inputs(system)
         self.add_on_set_parameters_callback(self._check_parameters)
         self.add_post_set_parameters_callback(self._apply_parameters)
@@ -161,55 +144,48 @@ class MooringNode(Node):
 
     # ---------------------------------------------------------------- set-up
     def _create_publishers(self, system: config.SystemConfig,
-                           settings: NodeSettings) -> Publishers:
-        def publisher(kind, topic, qos=STATE_QOS):
-            return self.create_publisher(
-                kind, topic, qos,
-                qos_overriding_options=QoSOverridingOptions.with_default_policies())
+                           settings: NodeSettings) -> Dict[str, list]:
+        """
+        Return {key: [publisher per name]} of the declared topics (interface/topics.py).
 
-        return Publishers(
-            pose=publisher(PoseStamped, 'buoy/pose'),
-            odom=publisher(Odometry, 'buoy/odom'),
-            mooring_wrench=publisher(WrenchStamped, 'buoy/mooring_wrench'),
-            lines=[(publisher(PoseArray, f'lines/{line.name}/nodes'),
-                    publisher(Float64MultiArray, f'lines/{line.name}/tensions'),
-                    publisher(WrenchStamped, f'lines/{line.name}/fairlead_force'))
-                   for line in system.lines],
-            markers=publisher(MarkerArray, 'markers'),
-            fixed_markers=publisher(MarkerArray, FIXED_MARKERS_TOPIC, FIXED_QOS),
-            diagnostics=publisher(DiagnosticArray, '/diagnostics'),
-            clock=publisher(Clock, '/clock') if settings.publish_clock else None,
-            **self._create_tf_publishers(settings))
+        Those switched off by ``settings`` are left out, and so are ``/tf`` and
+        ``/tf_static`` where tf2_msgs is not installed (said once at INFO).
+        """
+        created, missing = {}, []
+        lines = [line.name for line in system.lines]
+        for topic in topics.TOPICS:
+            if not topics.switched_on(topic, settings):
+                continue
+            kind = render.message_class(topic.type)
+            if kind is None:
+                missing.append(topic)
+                continue
+            options = ({'qos_overriding_options': QoSOverridingOptions.with_default_policies()}
+                       if topic.overridable else {})
+            created[topic.key] = [self.create_publisher(kind, name,
+                                                        render.qos_profile(topic.qos),
+                                                        **options)
+                                  for name in topic.names(lines)]
+        if missing:
+            self.get_logger().info(
+                f'{" and ".join(topic.setting for topic in missing)}: tf2_msgs is not '
+                f'installed (ROS 2 from apt has it, the venv has no wheel of it): '
+                f'{" and ".join(topic.name for topic in missing)} are not published')
+        return created
 
-    def _create_tf_publishers(self, settings: NodeSettings) -> dict:
-        """``/tf`` and ``/tf_static`` as tf2_ros' broadcasters make them, where possible."""
-        wanted = [name for name in ('publish_tf', 'publish_tf_static')
-                  if getattr(settings, name)]
-        kind = frames.message_type() if wanted else None
-        if kind is None:
-            if wanted:
-                self.get_logger().info(
-                    f'{" and ".join(wanted)}: tf2_msgs is not installed (ROS 2 from apt has '
-                    f'it, the venv has no wheel of it): /tf and /tf_static are not published')
-            return {}
-        return {'tf_type': kind,
-                'tf': (self.create_publisher(kind, '/tf', TF_QOS)
-                       if 'publish_tf' in wanted else None),
-                'tf_static': (self.create_publisher(kind, '/tf_static', FIXED_QOS)
-                              if 'publish_tf_static' in wanted else None)}
+    @staticmethod
+    def _publishers(created: Dict[str, list]) -> Publishers:
+        """Return the state topics' :class:`Publishers` among the ``created`` ones."""
+        def one(key):
+            return created[key][0] if key in created else None
 
-    def _create_events_publisher(self) -> events.EventPublisher:
-        """``mooring_events`` (ros/events.py), stamped as the state topics."""
-        return events.EventPublisher(self.create_publisher(
-            DiagnosticArray, events.TOPIC, events.EVENTS_QOS,
-            qos_overriding_options=QoSOverridingOptions.with_default_policies()),
-            self.state_publisher.header)
-
-    def _with_lengths(self, system: config.SystemConfig, sim: Simulation):
-        """Return the state publisher with ``lines/<line>/length`` added (winches.py)."""
-        return winches.LengthPublisher(self.state_publisher, sim, [
-            self.create_publisher(Float64, f'lines/{line.name}/length', STATE_QOS)
-            for line in system.lines])
+        return Publishers(pose=one('pose'), odom=one('odom'),
+                          mooring_wrench=one('mooring_wrench'),
+                          lines=list(zip(created['nodes'], created['tensions'],
+                                         created['fairlead_force'])),
+                          markers=one('markers'), fixed_markers=one('fixed_markers'),
+                          diagnostics=one('diagnostics'), clock=one('clock'), tf=one('tf'),
+                          tf_static=one('tf_static'))
 
     def _create_inputs(self, system: config.SystemConfig) -> None:
         """Subscriptions (checked, then latched in the loop's inbox) and services."""

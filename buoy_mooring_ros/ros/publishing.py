@@ -7,8 +7,11 @@ serialized_* functions of :mod:`buoy_mooring_ros.ros.messages`), all with one he
 keeps the markers' bookkeeping (the tension colour scale, fixed markers published again
 with ``DELETEALL`` when an end point starts to move or on a reset); stamps (the simulated
 time on ``/clock``, else the wall time at the start plus the simulated time); the TF
-frames where tf2_msgs is installed (:mod:`buoy_mooring_ros.ros.frames`); and sends the
-diagnostic status that :class:`~buoy_mooring_ros.ros.reporting.Reporter` makes.
+frames where tf2_msgs is installed; and sends the diagnostic status that
+:class:`~buoy_mooring_ros.ros.reporting.Reporter` makes.  The messages are those of the
+declared topics (:mod:`buoy_mooring_ros.interface.topics`): the state topics through
+the serialization templates of :mod:`buoy_mooring_ros.ros.messages`, the others rendered
+with :func:`buoy_mooring_ros.ros.render.to_message`.
 
 It only calls ``publish(message)`` on the objects of :class:`Publishers` (rclpy
 publishers in the node, recording fakes in the unit tests), from the simulation thread
@@ -16,16 +19,18 @@ only.  Units SI, world frame.
 """
 
 from dataclasses import dataclass
-from typing import Any, Dict, Iterable, Optional, Sequence, Tuple
+from typing import Any, Dict, Iterable, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
-from rosgraph_msgs.msg import Clock
 from std_msgs.msg import Header
 
+from buoy_mooring_ros.interface import markers
+from buoy_mooring_ros.interface import topics
 from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import outputs
-from buoy_mooring_ros.ros import frames
 from buoy_mooring_ros.ros import messages
+from buoy_mooring_ros.ros.render import plain_header
+from buoy_mooring_ros.ros.render import to_message
 
 
 @dataclass(frozen=True)
@@ -48,8 +53,6 @@ class Publishers:
     """``/tf`` (world -> buoy), with ``publish_tf`` where tf2_msgs is installed."""
     tf_static: Optional[Any] = None
     """``/tf_static`` (the end points at rest), with ``publish_tf_static`` likewise."""
-    tf_type: Optional[Any] = None
-    """tf2_msgs/msg/TFMessage, when ``tf`` or ``tf_static`` is given."""
 
 
 class StatePublisher:
@@ -95,8 +98,7 @@ class StatePublisher:
 
     def start(self, snap: outputs.Snapshot, system: config.SystemConfig) -> None:
         """Set the colour scale from the first state ``snap``; publish the fixed markers and it."""
-        self.tension_reference = max(
-            1.0, 2.0 * max(float(np.max(line.tensions)) for line in snap.lines.values()))
+        self.tension_reference = markers.tension_reference(snap)
         self.fixed_markers(system, (), snap.t, delete_first=False)
         self.state(snap, ())
 
@@ -115,11 +117,17 @@ class StatePublisher:
                                                         header))
         publishers.markers.publish(messages.serialized_state_markers(
             snap, header, self.buoy_radius, self.tension_reference, moved))
-        if publishers.clock is not None:
-            publishers.clock.publish(Clock(clock=header.stamp))
-        if publishers.tf is not None:
-            publishers.tf.publish(frames.buoy(publishers.tf_type, header, self.buoy_frame,
-                                              snap.position, snap.orientation))
+        if publishers.clock is not None or publishers.tf is not None:
+            tick = self.tick(snap, moved, header)
+            for key in ('clock', 'tf'):
+                if getattr(publishers, key) is not None:
+                    getattr(publishers, key).publish(render(topics.BY_KEY[key], tick, None))
+
+    def tick(self, snap: outputs.Snapshot, moved: Iterable[str], header: Header,
+             lengths: Optional[Mapping[str, float]] = None) -> topics.Tick:
+        """Return the :class:`~buoy_mooring_ros.interface.topics.Tick` of ``snap`` (lengths m)."""
+        return topics.Tick(snap, plain_header(header), self.buoy_frame, self.buoy_radius,
+                           self.tension_reference, tuple(moved), dict(lengths or {}))
 
     def fixed_markers(self, system: config.SystemConfig, moved: Iterable[str], t: float,
                       delete_first: bool) -> None:
@@ -130,16 +138,11 @@ class StatePublisher:
 
         ``delete_first`` starts with ``DELETEALL`` (an end point started to move, a reset).
         """
-        moved = set(moved)
-        anchors = {line.name: line.end_point for line in system.lines if line.name not in moved}
-        reach = [np.hypot(*point[:2]) for point in
-                 [line.end_point for line in system.lines] + [system.buoy.position]]
-        extent = max(5.0, messages.SEABED_SIZE * max(reach))
-        self.publishers.fixed_markers.publish(messages.fixed_markers(
-            self.header(t), anchors, system.water.depth, extent, delete_first))
+        fixed = topics.Fixed(plain_header(self.header(t)), markers.anchors(system, moved),
+                             system.water.depth, markers.extent(system), delete_first)
+        self.publishers.fixed_markers.publish(render(topics.BY_KEY['fixed_markers'], fixed))
         if self.publishers.tf_static is not None:   # the whole set again, as tf2 wants
-            self.publishers.tf_static.publish(frames.end_points(
-                self.publishers.tf_type, self.header(t), anchors))
+            self.publishers.tf_static.publish(render(topics.BY_KEY['tf_static'], fixed))
 
     def clear_markers(self, system: config.SystemConfig, t: float) -> None:
         """Clear every marker (a reset): ``DELETEALL`` on both, then the fixed ones again."""
@@ -149,4 +152,9 @@ class StatePublisher:
     def diagnostics(self, t: float, level: int, text: str, values: Dict[str, str]) -> None:
         """Publish the diagnostic status: ``level`` 0 OK, 1 WARN, 2 ERROR, at simulated ``t``."""
         self.publishers.diagnostics.publish(messages.diagnostics(
-            self.header(t), self.status_name, bytes([level]), text, values))
+            self.header(t), self.status_name, level, text, values))
+
+
+def render(topic: topics.Topic, *context: Any) -> Any:
+    """Return the rclpy message of ``topic`` for ``context`` (its fields' arguments)."""
+    return to_message(topic.type, topic.fields(*context))

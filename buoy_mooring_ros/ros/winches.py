@@ -19,10 +19,16 @@ from typing import Any, Callable, Dict, Sequence
 
 from std_msgs.msg import Float64
 
+from buoy_mooring_ros.interface import topics
 from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.ros.inputs import InputError
 from buoy_mooring_ros.ros.inputs import WARNING_THROTTLE
+from buoy_mooring_ros.ros.publishing import render
 from buoy_mooring_ros.simulation import Simulation
+
+
+LENGTH = topics.BY_KEY['length']
+"""The declared ``lines/<line>/length``."""
 
 
 def length_target(message: Float64) -> float:
@@ -51,16 +57,19 @@ class LengthPublisher:
     def start(self, snap: outputs.Snapshot, system) -> None:
         """Publish the first state (as the wrapped publisher does) and the lengths."""
         self._inner.start(snap, system)
-        self._publish(snap.t)
+        self._publish(snap, ())
 
     def state(self, snap: outputs.Snapshot, moved) -> None:
         """Publish one tick's state and the lengths at its time."""
         self._inner.state(snap, moved)
-        self._publish(snap.t)
+        self._publish(snap, moved)
 
-    def _publish(self, t: float) -> None:
-        for publisher, length in zip(self._lengths, self._sim.model.line_lengths(t)):
-            publisher.publish(Float64(data=float(length)))
+    def _publish(self, snap: outputs.Snapshot, moved) -> None:
+        names = list(snap.lines)
+        tick = self._inner.tick(snap, moved, self._inner.header(snap.t),
+                                dict(zip(names, self._sim.model.line_lengths(snap.t))))
+        for publisher, name in zip(self._lengths, names):
+            publisher.publish(render(LENGTH, tick, name))
 
 
 KIND = 'length_target'

@@ -3,7 +3,9 @@ rosbag2 of an offline run (``buoy-mooring-sim run --bag``), read back with ``ros
 
 One short run of §10.3 (a sphere on one line in waves, four masses) per storage writes
 the CSV and the bag of the same run; the bag is read back with the ``rosbags`` reader
-and must hold the CSV's numbers, on the node's topics, types, QoS and stamps.  A short
+and must hold the CSV's numbers, on the node's topics, types, QoS and stamps (every
+topic the node publishes but ``/diagnostics``).  Without ``--output-step`` the bag has
+the node's publish rate and the CSV its own step.  A short
 run of §11 (three lines that start slack) writes the events CSV and the bag: its
 ``/mooring_events`` must hold the CSV's events, as the node's messages.
 """
@@ -18,6 +20,7 @@ pytestmark = [pytest.mark.simulation, pytest.mark.usefixtures('compiled_model')]
 
 rosbags = pytest.importorskip('rosbags', reason='the bag writer needs rosbags (requirements)')
 
+from buoy_mooring_ros import parameter_files  # noqa: E402
 from buoy_mooring_ros.offline import series  # noqa: E402
 from buoy_mooring_ros.offline.bag import BagError  # noqa: E402
 from buoy_mooring_ros.offline.bag import BagWriter  # noqa: E402
@@ -78,8 +81,9 @@ def test_the_bag_is_a_rosbag2_directory_of_the_storage_asked_for(written):
     assert metadata['storage_identifier'] == storage
     suffix = {'mcap': '.mcap', 'sqlite3': '.db3'}[storage]
     assert [Path(name).suffix for name in metadata['relative_file_paths']] == [suffix]
-    # 3 buoy + 3 line topics + /clock; the line stays taut, so no events (checked below).
-    assert metadata['message_count'] == len(TIMES) * 7
+    # Every output: 3 buoy + 4 line topics, /markers, /clock and /tf; once: /markers/fixed
+    # and /tf_static. The line stays taut, so no events (checked below).
+    assert metadata['message_count'] == len(TIMES) * 10 + 2
 
 
 def test_topics_types_and_qos_are_the_node_s(written):
@@ -96,15 +100,25 @@ def test_topics_types_and_qos_are_the_node_s(written):
         '/lines/a1/nodes': 'geometry_msgs/msg/PoseArray',
         '/lines/a1/tensions': 'std_msgs/msg/Float64MultiArray',
         '/lines/a1/fairlead_force': 'geometry_msgs/msg/WrenchStamped',
+        '/lines/a1/length': 'std_msgs/msg/Float64',
+        '/markers': 'visualization_msgs/msg/MarkerArray',
+        '/markers/fixed': 'visualization_msgs/msg/MarkerArray',
+        '/tf': 'tf2_msgs/msg/TFMessage',
+        '/tf_static': 'tf2_msgs/msg/TFMessage',
         '/clock': 'rosgraph_msgs/msg/Clock',
         '/mooring_events': 'diagnostic_msgs/msg/DiagnosticArray'}
     assert messages['/mooring_events'] == []
+    # The node's (docs/interface.md): latched depth 1 for the fixed things, tf2_ros' 100.
+    own = {'/markers/fixed': (1, QosDurability.TRANSIENT_LOCAL),
+           '/tf_static': (1, QosDurability.TRANSIENT_LOCAL),
+           '/tf': (100, QosDurability.VOLATILE)}
     for topic, connection in connections.items():
         if topic == '/mooring_events':
             continue   # its own QoS: test_the_events_are_those_of_the_events_csv
         (qos,) = connection.ext.offered_qos_profiles
+        depth, durability = own.get(topic, (10, QosDurability.VOLATILE))
         assert (qos.history, qos.depth, qos.reliability, qos.durability) == (
-            QosHistory.KEEP_LAST, 10, QosReliability.RELIABLE, QosDurability.VOLATILE), topic
+            QosHistory.KEEP_LAST, depth, QosReliability.RELIABLE, durability), topic
 
 
 def test_stamps_are_the_simulated_times_on_every_topic(written):
@@ -114,13 +128,17 @@ def test_stamps_are_the_simulated_times_on_every_topic(written):
     for topic, received in messages.items():
         if topic == '/mooring_events':
             continue   # one message per event time, none here
-        assert [ns for ns, _ in received] == expected, topic
+        once = topic in ('/markers/fixed', '/tf_static')   # at start-up, as the node
+        assert [ns for ns, _ in received] == (expected[:1] if once else expected), topic
         for ns, message in received:
-            stamp = message.clock if topic == '/clock' else getattr(message, 'header', None)
-            if stamp is None:
-                continue   # tensions: a Float64MultiArray has no header, like the node's
-            stamp = getattr(stamp, 'stamp', stamp)
-            assert stamp.sec * 1_000_000_000 + stamp.nanosec == ns, topic
+            inner = getattr(message, 'markers', None) or getattr(message, 'transforms', [])
+            stamps = [item.header.stamp for item in inner]   # markers, transforms
+            stamps.append(message.clock if topic == '/clock' else getattr(
+                getattr(message, 'header', None), 'stamp', None))
+            for stamp in stamps:
+                if stamp is None:
+                    continue   # tensions, lengths, arrays: no header, like the node's
+                assert stamp.sec * 1_000_000_000 + stamp.nanosec == ns, topic
         if topic != '/clock' and hasattr(received[0][1], 'header'):
             assert {m.header.frame_id for _, m in received} == {'world'}, topic
 
@@ -152,6 +170,43 @@ def test_the_bag_holds_the_numbers_of_the_csv(written):
     world = np.column_stack([columns[f'buoy.velocity.{k}'] for k in range(3)])
     np.testing.assert_allclose(np.linalg.norm(body, axis=1), np.linalg.norm(world, axis=1),
                                rtol=1e-12, atol=1e-15)
+
+
+def test_the_markers_lengths_and_tf_hold_the_state(written):
+    storage, path, columns = written
+    messages, connections = read_bag(path)
+    # Exact: the same float64 values; the vertex colours are float32 on the wire.
+    for (_, markers), (_, nodes) in zip(messages['/markers'], messages['/lines/a1/nodes']):
+        (strip,) = [m for m in markers.markers if m.ns == 'lines/a1']
+        assert [(p.x, p.y, p.z) for p in strip.points] == [
+            (p.position.x, p.position.y, p.position.z) for p in nodes.poses]
+        assert len(strip.colors) == MASSES + 2
+    for (_, tf), (_, pose) in zip(messages['/tf'], messages['/buoy/pose']):
+        (transform,) = tf.transforms
+        assert (transform.header.frame_id, transform.child_frame_id) == ('world', 'buoy')
+        assert transform.transform.translation.z == pose.pose.position.z
+    (fixed,) = [m for _, m in messages['/markers/fixed']]
+    assert [m.text for m in fixed.markers if m.ns == 'anchors'] == ['a1']
+    (_, static), = messages['/tf_static']
+    assert [t.child_frame_id for t in static.transforms] == ['a1_end_point']
+    # No winch moves: the length out is the sum of the unstretched segments (to rounding).
+    system = parameter_files.load_system(CONFIG / CASE, {'line.a1.masses': MASSES})
+    length = float(system.lines[0].segment_length.sum())
+    lengths = [m.data for _, m in messages['/lines/a1/length']]
+    assert lengths == pytest.approx([length] * len(TIMES), rel=1e-12)
+
+
+def test_without_output_step_the_bag_has_the_publish_rate_and_the_csv_its_step(tmp_path):
+    csv_path, bag_path = tmp_path / 'run.csv', tmp_path / 'bag'
+    result = offline('run', str(CONFIG / CASE), '--duration', '0.2', '--set',
+                     f'line.a1.masses={MASSES}', '--set', 'publish_rate=25.0', '--quiet',
+                     '--csv', str(csv_path), '--bag', str(bag_path))
+    assert result.returncode == 0, result.stderr
+    names, table = series.read_csv(csv_path)
+    assert table[:, names.index('t')].tolist() == [0.0, 0.1, 0.2]   # the default step
+    messages, connections = read_bag(bag_path)
+    assert [ns for ns, _ in messages['/clock']] == [0, 40_000_000, 80_000_000, 120_000_000,
+                                                    160_000_000, 200_000_000]   # 25 Hz
 
 
 EVENTS_CASE = 'paper_11_three_lines_in_waves.yaml'
@@ -211,7 +266,8 @@ def test_an_existing_bag_directory_is_refused_with_one_line(tmp_path):
 
 
 def test_the_writer_refuses_an_existing_directory_and_an_unknown_storage(tmp_path):
+    system = parameter_files.load_system(CONFIG / CASE)
     with pytest.raises(BagError, match='exists already'):
-        BagWriter(tmp_path, ['a1'], 'world', 'buoy')
+        BagWriter(tmp_path, system, lambda t: [20.0])
     with pytest.raises(BagError, match='unknown bag storage'):
-        BagWriter(tmp_path / 'new', ['a1'], 'world', 'buoy', 'rosbag1')
+        BagWriter(tmp_path / 'new', system, lambda t: [20.0], 'rosbag1')

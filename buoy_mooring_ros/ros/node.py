@@ -123,7 +123,7 @@ class MooringNode(Node):
                                   config.load_limits(system.water, system.buoy, system.lines))
         created = self._create_publishers(system, settings)
         self.state_publisher = StatePublisher(
-            self._publishers(created), settings.world_frame,
+            self._state_publishers(created), settings.world_frame,
             settings.buoy_frame, system.buoy.radius, settings.publish_clock, time.time(),
             f'{self.get_fully_qualified_name()}: simulation')
         self.reporter = Reporter(self.state_publisher.diagnostics, self.get_logger().info,
@@ -174,7 +174,7 @@ class MooringNode(Node):
         return created
 
     @staticmethod
-    def _publishers(created: Dict[str, list]) -> Publishers:
+    def _state_publishers(created: Dict[str, list]) -> Publishers:
         """Return the state topics' :class:`Publishers` among the ``created`` ones."""
         def one(key):
             return created[key][0] if key in created else None

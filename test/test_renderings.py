@@ -179,8 +179,8 @@ def test_the_templates_are_the_declared_messages(key, seed):
         assert templates.same_message(sent, expected), (key, line)
 
 
-def test_the_colour_scale_and_fixed_extent_are_the_node_s():
-    """The context the bag makes for the markers: scale from the first state, patches."""
+def test_the_colour_scale_is_twice_the_largest_tension_and_at_least_1_n():
+    """The scale that the node and the bag take from their first state (markers.py)."""
     snap = snapshot(5, 0.0)
     largest = max(float(np.max(line.tensions)) for line in snap.lines.values())
     assert markers.tension_reference(snap) == 2.0 * largest

@@ -16,6 +16,13 @@ the first start after a ``pip install`` that skipped the Makefile's warm-up
 (:mod:`buoy_mooring_ros.warm_up`); that start writes the cache again, and the later starts
 load it.  Its first run waits up to ``--cold-timeout`` seconds.
 
+Another installation than the venv's: ``--colcon-prefix PREFIX`` starts a colcon install's
+node (``PREFIX`` is ``install/buoy_mooring_ros``; its site-packages go on the node's
+``PYTHONPATH``, as sourcing ``install/setup.bash`` does), ``--venv DIR`` another venv's
+(``DIR/bin/mooring_node``).  ``--fresh`` says in the table that the first start is the first
+since that install, which then compiled (or shipped) the kernels itself: run it right after
+``colcon build`` or ``pip install .``.
+
 Run from the repository root after ``make test`` (which installs the node in .venv):
 ``.venv/bin/python bench/startup.py [--cold] [--markdown PATH]``.
 """
@@ -39,12 +46,38 @@ READY = re.compile(r'model ready in ([0-9.]+) s')
 """The node's log line once its model is built and the kernels are loaded."""
 
 
-def installed_package() -> Path:
+PACKAGE = 'buoy_mooring_ros'
+
+
+def colcon_site_packages(prefix: Path) -> Path:
+    """Return the directory of a colcon install ``prefix`` that holds the package."""
+    return next(prefix.glob(f'lib/python*/site-packages/{PACKAGE}/__init__.py')).parent.parent
+
+
+def installed_package(args: argparse.Namespace) -> Path:
     """Return the directory of the buoy_mooring_ros package that the node imports."""
+    if args.colcon_prefix:
+        return colcon_site_packages(args.colcon_prefix) / PACKAGE
+    python = args.venv / 'bin' / 'python' if args.venv else Path(sys.executable)
     code = 'import buoy_mooring_ros, os; print(os.path.dirname(buoy_mooring_ros.__file__))'
-    done = subprocess.run([sys.executable, '-P', '-c', code], capture_output=True, text=True,
+    done = subprocess.run([str(python), '-P', '-c', code], capture_output=True, text=True,
                           check=True, cwd=tempfile.gettempdir())
     return Path(done.stdout.strip())
+
+
+def node_command(args: argparse.Namespace) -> tuple:
+    """Return the node's executable and its environment (``--colcon-prefix``, ``--venv``)."""
+    env = node_speed.node_env(args.domain)
+    if args.colcon_prefix:
+        env['PYTHONPATH'] = os.pathsep.join(
+            filter(None, [str(colcon_site_packages(args.colcon_prefix)),
+                          env.get('PYTHONPATH')]))
+        env['AMENT_PREFIX_PATH'] = os.pathsep.join(
+            filter(None, [str(args.colcon_prefix), env.get('AMENT_PREFIX_PATH')]))
+        return args.colcon_prefix / 'lib' / PACKAGE / 'mooring_node', env
+    if args.venv:
+        return args.venv / 'bin' / 'mooring_node', env
+    return node_speed.node_executable(), env
 
 
 def clear_cache(package: Path) -> int:
@@ -71,13 +104,14 @@ def first_pose(path: Path, probe, args, timeout: float) -> dict:
                                              10)
     executor = SingleThreadedExecutor(context=probe.context)
     executor.add_node(probe)
-    command = [str(node_speed.node_executable()), '--ros-args', '--params-file', str(path)]
+    executable, env = node_command(args)
+    command = [str(executable), '--ros-args', '--params-file', str(path)]
     result = {'pose': None, 'ready': None, 'exit': None, 'note': ''}
     with tempfile.TemporaryDirectory(prefix='startup_') as tmp:
         log_path = Path(tmp) / 'output.log'
         with open(log_path, 'w') as log:
             start = time.monotonic()
-            process = subprocess.Popen(command, env=node_speed.node_env(args.domain),
+            process = subprocess.Popen(command, env=env,
                                        stdin=subprocess.DEVNULL, stdout=log,
                                        stderr=subprocess.STDOUT)
         try:
@@ -114,6 +148,13 @@ def parse_args(argv=None) -> argparse.Namespace:
     parser.add_argument('--runs', type=int, default=5, help='starts per file')
     parser.add_argument('--cold', action='store_true',
                         help="delete the installed package's numba cache first")
+    parser.add_argument('--fresh', action='store_true',
+                        help='the first start is the first since the install (no --cold)')
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument('--colcon-prefix', type=Path, default=None,
+                       help="a colcon install's install/buoy_mooring_ros to start the node of")
+    where.add_argument('--venv', type=Path, default=None,
+                       help='another venv to start the node of (DIR/bin/mooring_node)')
     parser.add_argument('--timeout', type=float, default=60.0,
                         help='wall seconds to wait for the first buoy/pose of a warm start')
     parser.add_argument('--cold-timeout', type=float, default=600.0,
@@ -133,7 +174,7 @@ def main(argv=None) -> int:
     head = report.header('Start-up of the node (bench/startup.py)', [sys.argv[0], *argv])
     print(head, flush=True)
     if args.cold:
-        package = installed_package()
+        package = installed_package(args)
         print(f'# deleted {clear_cache(package)} numba cache files under {package}', flush=True)
 
     import rclpy
@@ -145,14 +186,15 @@ def main(argv=None) -> int:
     rclpy.init(context=context, domain_id=args.domain,
                signal_handler_options=SignalHandlerOptions.NO)
     probe = rclpy.create_node('startup_probe', context=context)
-    rows, failed, cold = [], False, args.cold
+    rows, failed, cold, fresh = [], False, args.cold, args.fresh
     try:
         for path in args.files:
             for run in range(1, args.runs + 1):
-                kind = 'first after install (compiles)' if cold else 'cached'
+                kind = ('first after install (compiles)' if cold
+                        else 'first after install' if fresh else 'cached')
                 result = first_pose(path, probe, args,
-                                    args.cold_timeout if cold else args.timeout)
-                cold = False
+                                    args.cold_timeout if cold or fresh else args.timeout)
+                cold = fresh = False
                 failed = failed or result['pose'] is None or result['exit'] != 0
                 rows.append([path.name, run, kind, fmt(result['pose']), fmt(result['ready']),
                              result['exit'], result['note']])

@@ -14,6 +14,14 @@ STAMP = MODEL / '__pycache__' / 'kernels.sha256'
 """Hash of the model's source that the cached kernels in model/__pycache__ were built from."""
 
 
+def source_digest(model: Path = MODEL) -> str:
+    """Return the SHA-256 (hex) of every module of ``model``, names and contents."""
+    digest = hashlib.sha256()
+    for path in sorted(model.glob('*.py')):
+        digest.update(path.name.encode() + b'\0' + path.read_bytes())
+    return digest.hexdigest()
+
+
 def drop_stale_kernel_cache(model: Path = MODEL, stamp: Path = STAMP) -> bool:
     """
     Delete numba's cache files of the model when its source differs from ``stamp``.
@@ -29,10 +37,7 @@ def drop_stale_kernel_cache(model: Path = MODEL, stamp: Path = STAMP) -> bool:
     """
     if os.environ.get('NUMBA_DISABLE_JIT', '0') not in ('', '0'):
         return False
-    digest = hashlib.sha256()
-    for path in sorted(model.glob('*.py')):
-        digest.update(path.name.encode() + b'\0' + path.read_bytes())
-    current = digest.hexdigest()
+    current = source_digest(model)
     try:
         if stamp.read_text() == current:
             return False

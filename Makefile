@@ -35,12 +35,14 @@ SETUPTOOLS_LEFTOVERS := build/lib build/bdist.* buoy_mooring_ros.egg-info
 # Always through a wheel (--use-pep517): without it a pip older than 23.1 (Debian 12's
 # python3.11 venvs have 23.0.1) falls back to `setup.py install`, which follows setup.cfg's
 # colcon setting and puts the console scripts in lib/buoy_mooring_ros/ only, not in bin/.
-# Then the model's kernels are compiled into numba's cache next to the installed modules
-# (-P: the installed package, not the source tree in the working directory), so that the
-# first start of the node is as quick as the later ones.
+# The wheel is built without the model's kernels (BUOY_MOORING_ROS_COMPILE=0; setup.py
+# compiles them into every other build): they are compiled after the install into numba's
+# cache next to the installed modules (-P: the installed package, not the source tree in
+# the working directory), where a reinstall keeps them while the model is unchanged, so
+# that the first start of the node is as quick as the later ones.
 INSTALL_PACKAGE := rm -rf $(SETUPTOOLS_LEFTOVERS) \
-	&& $(BIN)/python -m pip install --quiet --use-pep517 --no-warn-script-location \
-		--no-deps --force-reinstall . \
+	&& BUOY_MOORING_ROS_COMPILE=0 $(BIN)/python -m pip install --quiet --use-pep517 \
+		--no-warn-script-location --no-deps --force-reinstall . \
 	&& rm -rf $(SETUPTOOLS_LEFTOVERS) \
 	&& $(BIN)/python -P -m buoy_mooring_ros.warm_up $(CURDIR)/config/default.yaml
 

@@ -2,19 +2,24 @@
 Compile the model's kernels ahead of the first start: ``python -m buoy_mooring_ros.warm_up``.
 
 numba compiles each kernel the first time it runs and caches the machine code next to
-the installed modules (``__pycache__/*.nbi``, ``*.nbc``), so only the first run after an
-install pays for it (docs/benchmarks.md, "Start-up").  ``make run`` and ``make test``
-call this module right after installing the package, so that the node, the offline
-command and the processes a test starts load the cache instead of compiling; the test
-suite's session fixture calls :func:`compile_kernels` too (a no-op once cached).  One
-tick of one parameter file is enough: the kernels are typed by the arrays they take,
-which have the same types for every file.
+the installed modules (``__pycache__/*.nbi``, ``*.nbc``), so only the first run pays for
+it (docs/benchmarks.md, "Start-up").  The package's build runs this module on the built
+tree (setup.py's ``build_py``), so that ``colcon build`` and ``pip install .`` install the
+cache with the modules; ``make run`` and ``make test`` build without it and call this
+module right after installing instead, which keeps the installed cache while the model is
+unchanged.  The node, the offline command and the processes a test starts then load the
+cache instead of compiling; the test suite's session fixture calls
+:func:`compile_kernels` too (a no-op once cached).  One tick of one parameter file is
+enough: the kernels are typed by the arrays they take, which have the same types for
+every file.
 
-An installation made otherwise (``colcon build``, ``pip install``) compiles on its first
-start instead; the node logs "preparing the compiled model" while it does.
+A build that could not compile (numba not importable by the building Python, e.g. a
+``pip install .`` into a venv without the requirements yet) leaves it to the node's first
+start; the node says which of the two it is doing (:func:`start_message`).
 """
 
 import argparse
+import os
 from pathlib import Path
 import sys
 import time
@@ -26,6 +31,35 @@ from buoy_mooring_ros.simulation import Simulation
 
 TICK = 0.02
 """Simulated seconds of the warm-up run (s): one publish tick, every kernel once."""
+
+COMPILE_TIME = '1-2 minutes'
+"""Wall time of a compilation of every kernel on one core (docs/benchmarks.md, "First start
+where the package is built": 52-80 s idle to loaded, 131 s with another job on the core)."""
+
+
+MODEL_CACHE = Path(config.__file__).parent / '__pycache__'
+"""numba's cache of the model's kernels when next to the modules (with the source hash)."""
+
+
+def start_message(cache: Path = MODEL_CACHE) -> str:
+    """
+    Return what the first simulation of a process does with the kernels, and how long.
+
+    The compiled kernels are loaded from ``cache`` when it holds them and numba may use it
+    (writable, no ``NUMBA_CACHE_DIR``), else compiled; numba compiles a cached kernel
+    again when it was built for another CPU, numba or model source.
+    """
+    if os.environ.get('NUMBA_CACHE_DIR'):
+        return (f'loading the compiled model from NUMBA_CACHE_DIR, or compiling it if not '
+                f'there ({COMPILE_TIME}, once)')
+    if not any(cache.glob('*.nbi')):
+        return (f'compiling the model: {cache} holds no compiled kernels (this install was '
+                f'built without them); {COMPILE_TIME}, once, then numba caches them there')
+    if not os.access(cache, os.W_OK):
+        return (f'compiling the model: numba does not use {cache} (not writable) and caches '
+                f'in its user directory instead; {COMPILE_TIME}, once')
+    return (f'loading the compiled model from {cache} (it compiles again, {COMPILE_TIME}, '
+            'if the cache was built for another CPU or numba version)')
 
 
 def compile_kernels(params_file) -> float:

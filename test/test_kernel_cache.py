@@ -1,14 +1,16 @@
 """
 numba's cache of the model is kept only for the source it was built from.
 
-numba keys a cached kernel by its own file's time stamp and size, so a caller compiled
-with a callee inlined would survive a change in the callee's file (or an install that
-keeps file times); :func:`buoy_mooring_ros.drop_stale_kernel_cache` drops the cache when
-the hash of the model's source changes.
+numba keys a cached kernel by its own file only (its SHA-256 in numba 0.68, its time stamp
+and size before), so a caller compiled with a callee inlined would survive a change in the
+callee's file; :func:`buoy_mooring_ros.drop_stale_kernel_cache` drops the cache when the
+hash of the model's source changes.  The node says whether it loads or compiles
+(:func:`buoy_mooring_ros.warm_up.start_message`).
 """
 import pytest
 
 from buoy_mooring_ros import drop_stale_kernel_cache
+from buoy_mooring_ros.warm_up import start_message
 
 pytestmark = pytest.mark.packaging
 
@@ -47,3 +49,24 @@ def test_a_change_in_any_model_file_drops_every_cached_kernel(tmp_path, monkeypa
     assert drop_stale_kernel_cache(model, stamp)
     assert list((model / '__pycache__').glob('*.nb?')) == []
     assert not drop_stale_kernel_cache(model, stamp)
+
+
+def test_the_start_says_it_compiles_without_cached_kernels(tmp_path, monkeypatch):
+    monkeypatch.delenv('NUMBA_CACHE_DIR', raising=False)
+    model = fake_model(tmp_path)
+    message = start_message(model / '__pycache__')
+    assert message.startswith('compiling the model'), message
+    assert 'minutes' in message
+
+
+def test_the_start_says_it_loads_the_cached_kernels_it_has(tmp_path, monkeypatch):
+    monkeypatch.delenv('NUMBA_CACHE_DIR', raising=False)
+    model = fake_model(tmp_path)
+    cache_files(model)
+    assert start_message(model / '__pycache__').startswith('loading the compiled model')
+
+
+def test_the_start_names_numba_cache_dir_when_set(tmp_path, monkeypatch):
+    monkeypatch.setenv('NUMBA_CACHE_DIR', str(tmp_path))
+    model = fake_model(tmp_path)
+    assert 'NUMBA_CACHE_DIR' in start_message(model / '__pycache__')

@@ -2,12 +2,15 @@
 Packaging: the colcon install space, the venv as a ROS prefix, the Python version check.
 
 The colcon build runs once per module in a temporary workspace (``--base-paths`` pointing
-at this repository), so nothing is written into the source tree.
+at this repository), so nothing is written into the source tree.  The build compiles the
+model's kernels into the install (setup.py's ``build_py``), and the installed package
+loads them from there instead of compiling.
 """
 import importlib.metadata
 import math
 import os
 from pathlib import Path
+import re
 import shutil
 import subprocess
 import sys
@@ -16,6 +19,7 @@ import xml.etree.ElementTree as ElementTree
 
 import pytest
 
+from buoy_mooring_ros import source_digest
 from buoy_mooring_ros.testing import clean_env
 from buoy_mooring_ros.testing import ros_context
 from buoy_mooring_ros.testing import running_node
@@ -30,9 +34,16 @@ INDEX_MARKER = Path('share/ament_index/resource_index/packages') / PACKAGE
 SUPPORTED_PYTHONS = ((3, 11), (3, 12))
 IN_VENV = sys.prefix != sys.base_prefix
 VENV_BIN = Path(sys.executable).parent
-COLCON_TIMEOUT = 240.0  # s, below pytest-timeout's 300 s (setup.cfg)
-POSE_TIMEOUT = 300.0  # s, process start to the first buoy/pose: a fresh install compiles
-# the model (measured 163 s for the colcon install on the shared 2-core machine, load 3.9)
+COLCON_TIMEOUT = 600.0  # s: the build compiles the model (68 s at load 4.7 on the shared
+# 2-core machine; the warm-up took up to 372 s at load 10, docs/benchmarks.md)
+COLCON_TEST_TIMEOUT = COLCON_TIMEOUT + 60.0  # s, pytest-timeout of the first test, which builds
+POSE_TIMEOUT = 300.0  # s, process start to the first buoy/pose: an install without the
+# cached kernels compiles the model (measured 163 s for a colcon install that did not
+# compile, on the shared 2-core machine at load 3.9)
+LOAD_TIMEOUT = POSE_TIMEOUT  # s, the warm-up on the installed cache: long enough that a
+# cache miss shows as compiled kernels, not as a timeout
+CACHE_LOG = re.compile(r"\[cache\] data (loaded from|saved to) '([^']+)'")
+"""numba's log of a cached kernel read or written (NUMBA_DEBUG_CACHE=1, numba/core/caching.py)."""
 
 needs_venv = pytest.mark.skipif(not IN_VENV, reason='the venv route only (make test)')
 
@@ -62,6 +73,7 @@ def colcon_install(tmp_path_factory):
         repo_after=sorted(path.name for path in REPO.iterdir()))
 
 
+@pytest.mark.timeout(COLCON_TEST_TIMEOUT)
 def test_colcon_install_space_has_package_files(colcon_install):
     prefix = colcon_install.prefix
     share = prefix / 'share' / PACKAGE
@@ -73,6 +85,7 @@ def test_colcon_install_space_has_package_files(colcon_install):
     assert installed == config_files
 
 
+@pytest.mark.timeout(COLCON_TEST_TIMEOUT)
 def test_colcon_installs_console_scripts_where_ros2_run_looks(colcon_install):
     for name in EXECUTABLES:
         executable = colcon_install.prefix / 'lib' / PACKAGE / name
@@ -82,11 +95,37 @@ def test_colcon_installs_console_scripts_where_ros2_run_looks(colcon_install):
         assert executable.read_text() != (REPO / 'scripts' / name).read_text()
 
 
+@pytest.mark.timeout(COLCON_TEST_TIMEOUT)
 def test_colcon_build_leaves_source_tree_clean(colcon_install):
     assert colcon_install.repo_after == colcon_install.repo_before
 
 
-@pytest.mark.timeout(POSE_TIMEOUT + 120.0)
+@pytest.mark.timeout(COLCON_TEST_TIMEOUT)
+def test_colcon_install_loads_the_kernels_it_was_built_with(colcon_install, tmp_path):
+    package = colcon_install.site_packages / PACKAGE
+    cache = package / 'model' / '__pycache__'
+    shipped = sorted(path.name for path in cache.glob('*.nbc'))
+    assert shipped, f'the build left no compiled kernels in {cache}'
+    assert (cache / 'kernels.sha256').read_text() == source_digest(package / 'model')
+    env = clean_env(NUMBA_DEBUG_CACHE='1')
+    env['PYTHONPATH'] = os.pathsep.join(
+        filter(None, [str(colcon_install.site_packages), env.get('PYTHONPATH')]))
+    params = colcon_install.prefix / 'share' / PACKAGE / 'config' / 'default.yaml'
+    result = subprocess.run([sys.executable, '-P', '-m', f'{PACKAGE}.warm_up', str(params)],
+                            cwd=tmp_path, env=env, stdin=subprocess.DEVNULL,
+                            capture_output=True, text=True, timeout=LOAD_TIMEOUT)
+    assert result.returncode == 0, result.stdout + result.stderr
+    log = CACHE_LOG.findall(result.stdout)
+    saved = [path for kind, path in log if kind == 'saved to']
+    loaded = {Path(path) for kind, path in log if kind == 'loaded from'}
+    # A kernel loaded from the cache holds its callees: those are not loaded on their own.
+    assert saved == [], 'compiled instead of loading the shipped cache'
+    assert {path.parent for path in loaded} == {cache}
+    assert {path.name for path in loaded} <= set(shipped)
+    assert any(path.name.startswith('rosenbrock.advance-') for path in loaded), loaded
+
+
+@pytest.mark.timeout(max(COLCON_TEST_TIMEOUT, POSE_TIMEOUT + 120.0))
 def test_colcon_installed_node_publishes_pose_and_stops_on_sigint(colcon_install):
     from geometry_msgs.msg import PoseStamped
 

@@ -58,6 +58,7 @@ from visualization_msgs.msg import MarkerArray
 
 from buoy_mooring_ros import motion_files
 from buoy_mooring_ros import parameter_files
+from buoy_mooring_ros import warm_up
 from buoy_mooring_ros.model import assembly
 from buoy_mooring_ros.model import config
 from buoy_mooring_ros.ros import events
@@ -124,8 +125,7 @@ class MooringNode(Node):
                                      parameter_files)
             system = motion_files.system_from_params(flat)
             parameters.declare(self, flat, [line.name for line in system.lines])
-            self.get_logger().info('preparing the compiled model (numba compiles it on the '
-                                   'first start after an install and caches it)')
+            self.get_logger().info(warm_up.start_message())
             ready = time.monotonic()
             sim = Simulation(system)
             self.get_logger().info(f'model ready in {time.monotonic() - ready:.1f} s')

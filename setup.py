@@ -9,6 +9,7 @@ import tempfile
 from setuptools import find_packages
 from setuptools import setup
 from setuptools.command.build_py import build_py
+from setuptools.command.develop import develop
 
 PACKAGE = 'buoy_mooring_ros'
 SHARE = f'share/{PACKAGE}'
@@ -39,9 +40,13 @@ if WHEEL_COMMANDS.intersection(sys.argv):
 # start"): build_py runs `python -m buoy_mooring_ros.warm_up` on the built tree, so numba's
 # cache (model/__pycache__/*.nbi, *.nbc, and the source hash kernels.sha256) is in build/lib
 # and the install copies it with the modules: colcon's `setup.py install`, and the wheel of
-# `pip install .`. numba keys each cached kernel by its source file's SHA-256 (numba 0.68;
-# older releases: its mtime and size, which `setup.py install` keeps and a wheel does not),
-# the Python version and the CPU, so a cache from another source or machine is not used.
+# `pip install .`. `colcon build --symlink-install` runs `setup.py develop` instead, in a
+# directory whose package is a link to the source: develop compiles there (the source
+# tree's model/__pycache__, which the source's test runs use too). numba keys each cached
+# kernel by its source file's SHA-256 (numba 0.68; older releases: its mtime and size,
+# which `setup.py install` keeps and a wheel does not), the Python version and the CPU, so
+# a cache from another source or machine is not used; buoy_mooring_ros/__init__.py drops
+# the whole cache when any model file differs from the one it was built from.
 COMPILE_SWITCH = 'BUOY_MOORING_ROS_COMPILE'
 """0 builds without the kernels (the Makefile does: it compiles after installing)."""
 WARM_UP_FILE = Path(__file__).resolve().parent / 'config' / 'default.yaml'
@@ -103,6 +108,17 @@ class BuildPyWithKernels(build_py):
         return super().get_outputs(include_bytecode) + sorted(str(path) for path in kernels)
 
 
+class DevelopWithKernels(develop):
+    """develop, then the model's kernels compiled where the package is linked from."""
+
+    def run(self) -> None:
+        """Link the package, then compile (not when uninstalling, nor when switched off)."""
+        super().run()
+        if self.dry_run or self.uninstall or os.environ.get(COMPILE_SWITCH, '1') == '0':
+            return
+        compile_kernels(Path(__file__).absolute().parent)
+
+
 setup(
     name=PACKAGE,
     version='0.1.0',
@@ -116,7 +132,7 @@ setup(
     maintainer_email='maintainers@users.noreply.buoymooringros.example',
     description='Submerged buoy on lumped-mass mooring lines in waves, as a ROS 2 node.',
     license='Apache-2.0',
-    cmdclass={'build_py': BuildPyWithKernels},
+    cmdclass={'build_py': BuildPyWithKernels, 'develop': DevelopWithKernels},
     entry_points={
         'console_scripts': [
             'mooring_node = buoy_mooring_ros.ros.node:main',

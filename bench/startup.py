@@ -12,9 +12,9 @@ and the compiled kernels loaded, or compiled) is reported beside it.
 
 ``--cold`` first deletes the numba cache of the installed package (the ``*.nbi`` and
 ``*.nbc`` files under its directory), so that the first start compiles every kernel, as
-the first start after a ``pip install`` that skipped the Makefile's warm-up
-(:mod:`buoy_mooring_ros.warm_up`); that start writes the cache again, and the later starts
-load it.  Its first run waits up to ``--cold-timeout`` seconds.
+the first start after an install built without them (``BUOY_MOORING_ROS_COMPILE=0``, or a
+build whose Python could not import numba; setup.py); that start writes the cache again,
+and the later starts load it.  Its first run waits up to ``--cold-timeout`` seconds.
 
 Another installation than the venv's: ``--colcon-prefix PREFIX`` starts a colcon install's
 node (``PREFIX`` is ``install/buoy_mooring_ros``; its site-packages go on the node's

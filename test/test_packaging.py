@@ -43,7 +43,7 @@ POSE_TIMEOUT = 300.0  # s, process start to the first buoy/pose: an install with
 LOAD_TIMEOUT = POSE_TIMEOUT  # s, the warm-up on the installed cache: long enough that a
 # cache miss shows as compiled kernels, not as a timeout
 CACHE_LOG = re.compile(r"\[cache\] data (loaded from|saved to) '([^']+)'")
-"""numba's log of a cached kernel read or written (NUMBA_DEBUG_CACHE=1, numba/core/caching.py)."""
+"""numba's log of a cached kernel read or written (NUMBA_DEBUG_CACHE=1, numba.core.caching)."""
 
 needs_venv = pytest.mark.skipif(not IN_VENV, reason='the venv route only (make test)')
 

@@ -14,6 +14,7 @@ import re
 import shutil
 import subprocess
 import sys
+import tarfile
 from types import SimpleNamespace
 import xml.etree.ElementTree as ElementTree
 
@@ -145,6 +146,23 @@ def test_colcon_installed_node_publishes_pose_and_stops_on_sigint(colcon_install
     assert pose.header.frame_id == 'world'
     q = pose.pose.orientation
     assert math.isclose(math.hypot(q.x, q.y, q.z, q.w), 1.0, rel_tol=1e-6)
+
+
+def test_sdist_has_what_its_wheel_build_needs(tmp_path):
+    # A wheel built from the sdist (pip install buoy_mooring_ros-0.1.0.tar.gz) installs the
+    # ros2-run copies of scripts/ and compiles the model on config/default.yaml (setup.py).
+    source = tmp_path / 'source'
+    shutil.copytree(REPO, source, ignore=shutil.ignore_patterns(
+        '.git', '.venv', 'build', 'install', 'log', '*.egg-info', '__pycache__', '.pytest_cache'))
+    result = subprocess.run([sys.executable, 'setup.py', '-q', 'sdist', '-d', str(tmp_path)],
+                            cwd=source, stdin=subprocess.DEVNULL, capture_output=True,
+                            text=True, timeout=120)
+    assert result.returncode == 0, result.stdout + result.stderr
+    (sdist,) = tmp_path.glob(f'{PACKAGE}-*.tar.gz')
+    with tarfile.open(sdist) as archive:
+        names = {name.split('/', 1)[-1] for name in archive.getnames()}
+    needed = {'setup.py', 'config/default.yaml', *(f'scripts/{name}' for name in EXECUTABLES)}
+    assert needed - names == set()
 
 
 @needs_venv

@@ -76,13 +76,15 @@ def compile_kernels(build_lib: Path) -> None:
     run = {'env': env, 'cwd': tempfile.gettempdir(), 'stdin': subprocess.DEVNULL}
     found = subprocess.run([sys.executable, '-P', '-c', RUN_TIME_MODULES],
                            capture_output=True, **run)
-    if found.returncode or not WARM_UP_FILE.is_file():
-        print(f'{PACKAGE}: the model is not compiled at build time ({sys.executable} cannot'
-              ' import numba, numpy, scipy and PyYAML); the node compiles it on its first'
-              ' start', flush=True)
+    reason = (f'{sys.executable} cannot import numba, numpy, scipy and PyYAML'
+              if found.returncode else None if WARM_UP_FILE.is_file() else
+              f'no {WARM_UP_FILE} to run')
+    if reason:
+        print(f'{PACKAGE}: the model is not compiled at build time ({reason}); the node'
+              ' compiles it on its first start', flush=True)
         return
     print(f'{PACKAGE}: compiling the model into {build_lib / PACKAGE / "model"}/__pycache__'
-          ' (1-3 minutes, once)', flush=True)
+          ' (1-2 minutes of one core, once)', flush=True)
     done = subprocess.run([sys.executable, '-P', '-m', f'{PACKAGE}.warm_up', str(WARM_UP_FILE)],
                           **run)
     if done.returncode:

@@ -34,8 +34,7 @@ TICK = 0.02
 
 COMPILE_TIME = '1-2 minutes'
 """Wall time of a compilation of every kernel on one core (docs/benchmarks.md, "First start
-where the package is built": 52-80 s idle to loaded, 131 s with another job on the core)."""
-
+where the package is built": 51-75 s at load 2-4, 131 s with another job on the core)."""
 
 MODEL_CACHE = Path(config.__file__).parent / '__pycache__'
 """numba's cache of the model's kernels when next to the modules (with the source hash)."""

@@ -53,6 +53,7 @@ from std_srvs.srv import Trigger
 
 from buoy_mooring_ros import motion_files
 from buoy_mooring_ros import parameter_files
+from buoy_mooring_ros import warm_up
 from buoy_mooring_ros.interface import topics
 from buoy_mooring_ros.model import assembly
 from buoy_mooring_ros.model import config
@@ -102,8 +103,7 @@ class MooringNode(Node):
                                      parameter_files)
             system = motion_files.system_from_params(flat)
             parameters.declare(self, flat, [line.name for line in system.lines])
-            self.get_logger().info('preparing the compiled model (numba compiles it on the '
-                                   'first start after an install and caches it)')
+            self.get_logger().info(warm_up.start_message())
             ready = time.monotonic()
             sim = Simulation(system)
             self.get_logger().info(f'model ready in {time.monotonic() - ready:.1f} s')

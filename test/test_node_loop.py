@@ -16,7 +16,6 @@ import pytest
 
 from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.model import config
-from buoy_mooring_ros.ros import host
 from buoy_mooring_ros.ros import winches
 from buoy_mooring_ros.ros.loop import COMMAND
 from buoy_mooring_ros.ros.loop import Inbox
@@ -169,20 +168,6 @@ def test_a_stream_of_winch_targets_is_one_batched_input_a_tick(monkeypatch):
     assert len(restarts) == 1 and errors == [] and warnings == []
     loop.tick()
     assert len(applied) == 1            # nothing new: nothing applied
-
-
-def test_the_latest_host_sample_is_applied_once_a_tick(monkeypatch):
-    """Host samples are latched like the other inputs; a free buoy ignores them, warning."""
-    loop, _, errors, _ = make_loop()
-    warnings = []
-    samples = host.HostSamples(loop.sim, loop.latch, loop.submit, warnings.append, 1.0)
-    loop.on_input(host.KIND, samples.apply)
-    loop.begin()
-    for k in range(20):
-        samples.accept((None, float(k)))
-    loop.tick()
-    assert len(warnings) == 1 and 'buoy.motion is free' in warnings[0]
-    assert errors == []
 
 
 def test_waves_and_current_of_one_tick_make_one_change_of_the_sea(monkeypatch):

@@ -21,6 +21,7 @@ import xml.etree.ElementTree as ElementTree
 import pytest
 
 from buoy_mooring_ros import source_digest
+from buoy_mooring_ros.interface import topics
 from buoy_mooring_ros.testing import clean_env
 from buoy_mooring_ros.testing import ros_context
 from buoy_mooring_ros.testing import running_node
@@ -238,6 +239,8 @@ def test_package_xml_declares_every_package_the_code_imports():
                 if element.tag in ('depend', 'exec_depend', 'test_depend')}
     sources = sorted((REPO / PACKAGE).rglob('*.py')) + sorted((REPO / 'launch').glob('*.py'))
     needed = {ROSDEP_KEYS.get(name, name) for name in imported_modules(sources)}
+    # The node loads the message types of its topics by name (ros/render.py).
+    needed |= {topic.type.split('/')[0] for topic in topics.TOPICS}
     assert needed - declared == set(), 'imported but not declared in package.xml'
     unused = declared - needed - {'ament_flake8', 'ament_pep257', 'python3-pytest-timeout'}
     assert unused == set(), 'declared in package.xml but imported nowhere'

@@ -6,9 +6,8 @@ pose of G in ``world_frame``, twist in ``child_frame_id`` = ``buoy_frame``) is c
 in the executor thread by :func:`odometry` (frames, finite numbers, a unit quaternion;
 else rejected and counted like any bad message,
 :class:`~buoy_mooring_ros.ros.inputs.Rejections`) and handed to the simulation thread as
-a latched input (:class:`HostSamples`, :data:`KIND`): only the newest sample is applied,
-with the tick's other inputs, so a host faster than the publish tick costs one replan
-per tick.  There
+a command (:class:`HostSamples`): only the newest sample waiting is applied, so a host
+faster than the publish tick costs one replan per tick.  There
 :meth:`~buoy_mooring_ros.simulation.Simulation.prescribed_sample` replans the motion from
 the present state.  A sample while ``buoy.motion`` is ``free`` is ignored with a warning;
 while ``prescribed``, no sample for ``buoy.prescribed.timeout`` s of wall time warns once
@@ -31,9 +30,6 @@ from buoy_mooring_ros.ros.inputs import WARNING_THROTTLE
 from buoy_mooring_ros.simulation import Simulation
 
 TOPIC = 'buoy/prescribed_odom'
-
-KIND = 'host_sample'
-"""Kind of the latched host samples (ros/loop.py, ``SimulationLoop.on_input``)."""
 
 QUATERNION_TOLERANCE = 0.01
 """A sample's orientation quaternion must have a norm within this of 1 (then normalized)."""
@@ -79,21 +75,18 @@ def odometry(message, world_frame: str, buoy_frame: str
 
 class HostSamples:
     """
-    The host's samples: latched by the subscription callback, applied on the simulation thread.
+    Subscription side of the host's samples: commands for the simulation thread.
 
-    ``latch(kind, part, value)`` is the loop's :meth:`SimulationLoop.latch`;
-    ``submit(command)`` runs a command between two ticks (the timeout check);
-    ``warn(text)`` logs a warning; ``timeout`` (s, wall) is ``buoy.prescribed.timeout``;
-    ``clock`` the steady clock (s).
+    ``submit(command)`` runs a command between two ticks; ``warn(text)`` logs a warning;
+    ``timeout`` (s, wall) is ``buoy.prescribed.timeout``; ``clock`` the steady clock (s).
     """
 
-    def __init__(self, sim: Simulation, latch: Callable, submit: Callable,
-                 warn: Callable[[str], None], timeout: float,
-                 clock: Callable[[], float] = time.monotonic) -> None:
-        self._sim, self._latch, self._submit = sim, latch, submit
-        self._warn, self._clock = warn, clock
+    def __init__(self, sim: Simulation, submit: Callable, warn: Callable[[str], None],
+                 timeout: float, clock: Callable[[], float] = time.monotonic) -> None:
+        self._sim, self._submit, self._warn, self._clock = sim, submit, warn, clock
         self.timeout = float(timeout)
         self._lock = threading.Lock()
+        self._waiting: Optional[Tuple[prescribed.Pose, Optional[float]]] = None
         self._last = clock()            # wall time of the last sample (or of the start)
         self._silent_warned = False
         self._warned: Dict[str, float] = {}
@@ -101,17 +94,24 @@ class HostSamples:
     def accept(self, sample: Tuple[prescribed.Pose, Optional[float]]) -> None:
         """Apply ``sample`` (from :func:`odometry`) from the next tick on."""
         with self._lock:
+            queued = self._waiting is not None
+            self._waiting = sample
             self._last = self._clock()
-        self._latch(KIND, 0, sample)
+        if not queued:
+            self._submit(self._apply)
 
-    def apply(self, samples: Dict[int, Tuple[prescribed.Pose, Optional[float]]]) -> None:
-        """On the simulation thread: the newest sample (the only part, 0)."""
+    def _apply(self) -> None:
+        """On the simulation thread: the newest waiting sample."""
+        with self._lock:
+            sample, self._waiting = self._waiting, None
+        if sample is None:
+            return
         if self._sim.buoy_motion != 'prescribed':
             self._throttled('free', f'{TOPIC}: sample ignored, buoy.motion is free (set it '
                                     'to prescribed to drive the buoy)')
             return
         self._silent_warned = False
-        self._sim.prescribed_sample(*samples[0])
+        self._sim.prescribed_sample(*sample)
 
     def watch(self) -> None:
         """Timer callback: look for a timeout on the simulation thread."""

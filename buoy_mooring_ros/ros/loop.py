@@ -14,7 +14,7 @@ The executor's threads reach it only through its :class:`~buoy_mooring_ros.ros.i
 * *commands* (services, parameter changes): queued in order and run between two ticks;
   a service waits for its command's result (:meth:`SimulationLoop.call`);
 * *latched inputs* (sea state, current, wrench, one end-point sample and one winch target
-  per line, the host's buoy sample): a new message replaces the one not yet taken.  They
+  per line): a new message replaces the one not yet taken.  They
   do not wake the loop; it takes them once per tick, just before it integrates (and along
   with any command, in arrival order), and applies them together
   (:meth:`Simulation.batch`), so that input streams cost at most one restart of the

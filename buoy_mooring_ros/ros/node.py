@@ -201,9 +201,8 @@ class MooringNode(Node):
         for index, line in enumerate(system.lines):
             subscription(PointStamped, f'lines/{line.name}/end_point', checks.end_point,
                          functools.partial(loop.latch_end_point, index))
-        self.host = host.HostSamples(loop.sim, loop.latch, loop.submit,
-                                     self.get_logger().warning, system.prescribed.timeout)
-        loop.on_input(host.KIND, self.host.apply)
+        self.host = host.HostSamples(loop.sim, loop.submit, self.get_logger().warning,
+                                     system.prescribed.timeout)
         subscription(Odometry, host.TOPIC, functools.partial(
             host.odometry, world_frame=checks.world_frame, buoy_frame=checks.buoy_frame),
             self.host.accept)

@@ -14,6 +14,9 @@ and imports no ROS package::
         [--tolerance X]
     buoy-mooring-sim import-moordyn FILE [-o PARAMS.yaml] [--ignore-bending]
     buoy-mooring-sim export-moordyn PARAMS.yaml [-o FILE] [--set key=value ...]
+    buoy-mooring-sim sweep PARAMS.yaml --grid KEY=V1,V2,... [--grid ...] [--seeds N]
+        --duration S [--output-step S] --out DIR [--scheduler ADDRESS | --workers N]
+        [--plot] [--csv-runs] [--bags] [--set key=value ...] [--quiet]
 
 ``equilibrium`` prints the static equilibrium (no waves) as one JSON snapshot; ``run``
 integrates from the file's initial state and writes the time series (layout in
@@ -22,7 +25,9 @@ the RMS and largest differences of a run against a reference CSV
 (:mod:`buoy_mooring_ros.offline.compare`); ``import-moordyn`` writes the parameter
 file of a MoorDyn v2 input file and ``export-moordyn`` the MoorDyn v2 file of a parameter
 file (:mod:`buoy_mooring_ros.moordyn`), to stdout without ``-o``, with what they
-did not carry on stderr.  Exit status: 0 on success; 1 when the model
+did not carry on stderr; ``sweep`` makes many runs on Dask and writes their tables
+(:mod:`buoy_mooring_ros.offline.sweep`, imported only for it: dask is an optional extra).
+Exit status: 0 on success; 1 when the model
 fails (the static solve of ``equilibrium`` does not converge, an integration stops) or a
 compare tolerance is exceeded; 2 for a bad option or file, including a start-up static
 solve of ``run`` that fails (``initial_state``), as for the node: one line
@@ -329,6 +334,19 @@ def cmd_export_moordyn(args) -> int:
     return 0
 
 
+def cmd_sweep(args) -> int:
+    """Make a sweep on Dask (:mod:`buoy_mooring_ros.offline.sweep`)."""
+    missing = [name for name in ('distributed', 'pyarrow')
+               if importlib.util.find_spec(name) is None]
+    if missing:
+        raise config.ConfigError('sweep', f'needs {" and ".join(missing)} (pip install '
+                                          f'"dask[distributed]" pyarrow, or the extra '
+                                          f'buoy_mooring_ros[sweep])')
+    from buoy_mooring_ros.offline import sweep
+
+    return sweep.cmd_sweep(args)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """Return the parser of the command line."""
     parser = _Parser(prog=PROGRAM, description='Simulate a submerged buoy on lumped-mass '
@@ -399,7 +417,43 @@ def build_parser() -> argparse.ArgumentParser:
                      help='MoorDyn input file to write (default: stdout)')
     exp.add_argument('--set', **overrides)
     exp.set_defaults(handler=cmd_export_moordyn)
+    _add_sweep(commands, overrides)
     return parser
+
+
+def _add_sweep(commands, overrides: dict) -> None:
+    """Add the subcommand ``sweep`` to the parser's ``commands``."""
+    swp = commands.add_parser('sweep', help='runs of a grid of parameters and seeds on Dask, '
+                              'with a results table')
+    swp.add_argument('params', metavar='PARAMS.yaml', help='parameter file of the node')
+    swp.add_argument('--grid', action='append', metavar='KEY=V1,V2,...',
+                     help='values of a parameter (flat name, values as YAML); the sweep is '
+                          'the product of the grids; repeatable')
+    swp.add_argument('--seeds', type=int, default=1, metavar='N',
+                     help="seeds per grid point: waves.spectrum.seed = the file's, +1, ... "
+                          '(default 1)')
+    swp.add_argument('--duration', type=float, required=True, metavar='S',
+                     help='simulated time of each run (s)')
+    swp.add_argument('--output-step', type=float, default=DEFAULT_OUTPUT_STEP, metavar='S',
+                     help=f'time between outputs (s, default {DEFAULT_OUTPUT_STEP:g})')
+    swp.add_argument('--out', required=True, metavar='DIR',
+                     help='directory of the tables (made if missing; resumed if it holds '
+                          'this sweep)')
+    swp.add_argument('--scheduler', metavar='ADDRESS',
+                     help='an existing dask.distributed scheduler (default: a local '
+                          "cluster on this machine's cores)")
+    swp.add_argument('--workers', type=int, metavar='N',
+                     help='worker processes of the local cluster (default: the cores)')
+    swp.add_argument('--plot', action='store_true',
+                     help='draw DIR/max_tension.png: the largest tension against Hs, one '
+                          'curve per Tp (needs matplotlib)')
+    swp.add_argument('--csv-runs', action='store_true',
+                     help="write each run's CSV (as run --csv) to DIR/csv/<run_id>.csv")
+    swp.add_argument('--bags', action='store_true',
+                     help="write each run's bag (as run --bag) to DIR/bags/<run_id>/")
+    swp.add_argument('--set', **overrides)
+    swp.add_argument('--quiet', action='store_true', help='no progress on stderr')
+    swp.set_defaults(handler=cmd_sweep)
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:

@@ -65,6 +65,34 @@ class Progress:
             self._drawn = False
 
 
+class RunsProgress(Progress):
+    """
+    Progress of a sweep of ``total`` runs, ``done`` of them before it started (resumed).
+
+    :meth:`update` takes the number of runs done; the line shows runs done and left,
+    the failed ones and the expected wall time left, from the rate of this session::
+
+        runs 12/100 [##..................] 12%  failed 1  wall 7.2 s  left 51 s
+    """
+
+    def __init__(self, total: int, done: int = 0, stream: Optional[TextIO] = None,
+                 enabled: bool = True) -> None:
+        super().__init__(float(total), stream, enabled)
+        self.first = done
+        self.failed = 0
+
+    def line(self, t: float, wall: float) -> str:
+        """Return the text of the bar with ``t`` runs done at wall time ``wall`` (s)."""
+        total = int(self.duration)
+        fraction = t / total if total else 1.0
+        filled = int(round(fraction * WIDTH))
+        rate = (t - self.first) / wall if wall > 0 else 0.0
+        left = (total - t) / rate if rate > 0 else float('inf')
+        return (f'runs {int(t)}/{total} [{"#" * filled}{"." * (WIDTH - filled)}] '
+                f'{100 * fraction:3.0f}%  failed {self.failed}  wall {wall:.1f} s  '
+                f'left {_duration(left)}')
+
+
 def _duration(seconds: float) -> str:
     """Return a wall time (s) as ``42 s``, ``3 min 05 s`` or ``?``."""
     if seconds != seconds or seconds == float('inf'):

@@ -22,7 +22,7 @@ every segment by the events detector of ``run --events``
 and the largest (N), and the buoy's largest excursion: the largest distance of G from
 its position at t = 0 (m).  It never raises: a run whose start-up fails (``initial_state``)
 or whose integration stops (ERROR and hold: the state out of bounds, a line broken) is a
-row with ``status`` ``failed``, its one-line message and no results (NaN).  No dask here:
+row with ``status`` ``failed``, its one-line message and no results (empty cells).  No dask here:
 the module runs in the sweep's workers and in-process alike.
 """
 

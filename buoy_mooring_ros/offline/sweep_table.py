@@ -112,12 +112,17 @@ def _replace(path: Path, write_to) -> None:
     os.replace(partial, path)
 
 
-def read_runs(directory: Path) -> List[Dict[str, Any]]:
-    """Return the rows of the runs table in ``directory`` ([] if there is none)."""
+def read_table(directory: Path, name: str) -> List[Dict[str, Any]]:
+    """Return the rows of the table ``name`` in ``directory`` ([] if there is none)."""
     import pyarrow.parquet as pq
 
-    path = directory / f'{RUNS}.parquet'
+    path = directory / f'{name}.parquet'
     return pq.read_table(path).to_pylist() if path.exists() else []
+
+
+def read_runs(directory: Path) -> List[Dict[str, Any]]:
+    """Return the rows of the runs table in ``directory`` ([] if there is none)."""
+    return read_table(directory, RUNS)
 
 
 def summary(rows: Sequence[Mapping[str, Any]], grid_names: Sequence[str],

@@ -42,6 +42,12 @@
   <!-- Optional: imported only when `buoy-mooring-sim run` writes a bag (offline/bag.py);
        pip: the extra `buoy_mooring_ros[bag]`, and requirements.txt for the venv. -->
   <exec_depend>python3-rosbags-pip</exec_depend>
+  <!-- Optional: imported only by `buoy-mooring-sim sweep` (offline/sweep.py, the one module
+       importing dask; offline/sweep_table.py for Parquet); the node and the other
+       subcommands run without them. pip: the extra `buoy_mooring_ros[sweep]`
+       (dask[distributed], pyarrow). The keys are those of the Debian packages. -->
+  <exec_depend>python3-distributed</exec_depend>
+  <exec_depend>python3-pyarrow</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>

@@ -37,7 +37,9 @@ setup(
     data_files=data_files,
     python_requires='>=3.11',
     install_requires=['numpy', 'scipy', 'numba', 'PyYAML'],
-    extras_require={'plot': ['matplotlib'], 'bag': ['rosbags>=0.11,<0.12'], 'test': ['pytest']},
+    # sweep: `buoy-mooring-sim sweep` (offline/sweep.py, the only module importing dask).
+    extras_require={'plot': ['matplotlib'], 'bag': ['rosbags>=0.11,<0.12'],
+                    'sweep': ['dask[distributed]', 'pyarrow'], 'test': ['pytest']},
     zip_safe=False,
     maintainer='buoy_mooring_ros maintainers',
     maintainer_email='maintainers@users.noreply.buoymooringros.example',

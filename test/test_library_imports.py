@@ -11,6 +11,10 @@ The import graph of the package: model -> simulation -> (ros | offline), no arro
   ``buoy_mooring_ros.offline.cli``, which imports no ROS);
 - ``buoy_mooring_ros.testing``: the pytest plugin, above everything, imported by nothing.
 
+Dask (the optional extra ``sweep``) is imported by one module only,
+``buoy_mooring_ros.offline.sweep``, which the offline command imports for ``sweep`` alone:
+the node and the rest of the offline command run without it.
+
 The arrows are read from the source (every ``import``, also inside functions); the
 absence of ROS is also checked by importing the modules in a fresh interpreter.
 """
@@ -122,13 +126,17 @@ def test_the_model_imports_no_yaml():
     assert found == []
 
 
-def loaded_after_import(names) -> list:
-    """Import ``names`` in a fresh interpreter; return the rclpy and matplotlib modules."""
+DASK_MODULE = f'{PACKAGE}.offline.sweep'
+"""The one module that imports dask."""
+
+
+def loaded_after_import(names, watched=('rclpy', 'matplotlib')) -> list:
+    """Import ``names`` in a fresh interpreter; return the ``watched`` packages loaded."""
     code = ('import importlib, sys\n'
             f'for name in {sorted(names)!r}:\n'
             '    importlib.import_module(name)\n'
             'print(sorted({m.split(".")[0] for m in sys.modules if m.split(".")[0] in '
-            '("rclpy", "matplotlib")}))\n')
+            f'{tuple(watched)!r}}}))\n')
     result = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
                             check=True)
     return result.stdout.strip()
@@ -146,5 +154,29 @@ def test_the_simulation_and_the_offline_command_import_no_ros():
     """The simulation layer and the offline command load no rclpy (nor matplotlib)."""
     names = ['buoy_mooring_ros.simulation', 'buoy_mooring_ros.parameter_files'] + [
         name for name in package_modules() if layer(name) == 'offline']
-    assert loaded_after_import(set(names) - {'buoy_mooring_ros.offline.plots'}) == '[]'
-    assert loaded_after_import({'buoy_mooring_ros.offline.plots'}) in ('[]', "['matplotlib']")
+    plotting = {'buoy_mooring_ros.offline.plots', 'buoy_mooring_ros.offline.sweep_plot'}
+    assert loaded_after_import(set(names) - plotting - {DASK_MODULE}) == '[]'
+    assert loaded_after_import(plotting) in ('[]', "['matplotlib']")
+
+
+def test_only_the_sweep_imports_dask():
+    """No module but offline/sweep.py imports dask or distributed (also inside functions)."""
+    found = []
+    for module, path in package_modules().items():
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = ([alias.name for alias in node.names] if isinstance(node, ast.Import)
+                     else [node.module or ''] if isinstance(node, ast.ImportFrom) else [])
+            found += [module for name in names if name.split('.')[0] in ('dask', 'distributed')]
+    assert set(found) == {DASK_MODULE}
+
+
+def test_the_layers_below_the_front_ends_and_the_offline_command_load_no_dask():
+    """
+    Importing every module of model, simulation and offline but the sweep's loads no dask.
+
+    The node's modules import only those layers (the layer rule) and none imports dask
+    itself (above), so the node does not need it either.
+    """
+    names = {name for name in package_modules()
+             if layer(name) in ('model', 'simulation', 'offline')} - {DASK_MODULE}
+    assert loaded_after_import(names, ('dask', 'distributed')) == '[]'

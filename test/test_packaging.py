@@ -157,7 +157,8 @@ def test_package_xml_matches_installed_distribution():
 
 ROSDEP_KEYS = {'yaml': 'python3-yaml', 'numpy': 'python3-numpy', 'scipy': 'python3-scipy',
                'numba': 'python3-numba', 'matplotlib': 'python3-matplotlib',
-               'pytest': 'python3-pytest', 'rosbags': 'python3-rosbags-pip'}
+               'pytest': 'python3-pytest', 'rosbags': 'python3-rosbags-pip',
+               'distributed': 'python3-distributed', 'pyarrow': 'python3-pyarrow'}
 """rosdep keys of the Python modules whose key is not the module's name."""
 
 

@@ -26,6 +26,7 @@ import pytest
 
 import buoy_mooring_ros
 from buoy_mooring_ros.offline import cli
+from buoy_mooring_ros.offline import progress
 from buoy_mooring_ros.offline import series
 from buoy_mooring_ros.offline import sweep_runs
 from buoy_mooring_ros.offline import sweep_table
@@ -70,11 +71,17 @@ def assert_same_rows(found, expected) -> None:
 
 
 @pytest.fixture(scope='module')
-def reference(tmp_path_factory):
-    """Return the runs table of the sweep made uninterrupted on a local cluster of 2 workers."""
+def reference_dir(tmp_path_factory) -> Path:
+    """Return DIR of the sweep made uninterrupted on a local cluster of 2 workers."""
     out = tmp_path_factory.mktemp('sweep') / 'reference'
-    assert cli.main([*SWEEP, '--workers', '2', '--out', str(out)]) == 0
-    return sweep_table.read_runs(out)
+    assert cli.main([*SWEEP, '--workers', '2', '--out', str(out), '--csv-runs']) == 0
+    return out
+
+
+@pytest.fixture(scope='module')
+def reference(reference_dir) -> list:
+    """Return the runs table of the uninterrupted sweep."""
+    return sweep_table.read_runs(reference_dir)
 
 
 def expected_row(row: dict, tmp_path: Path, capsys) -> dict:
@@ -110,8 +117,8 @@ def expected_row(row: dict, tmp_path: Path, capsys) -> dict:
     return expected
 
 
-def test_a_sweep_on_two_workers_gives_run_by_run_the_results_of_run(reference, tmp_path,
-                                                                    capsys):
+def test_a_sweep_on_two_workers_gives_run_by_run_the_results_of_run(reference, reference_dir,
+                                                                    tmp_path, capsys):
     assert [row['status'] for row in reference] == ['ok'] * RUNS
     assert [(row['waves.spectrum.hs'], row['seed']) for row in reference] == [
         (hs, seed) for hs in (1.0, 2.5) for seed in (1, 2, 3)]
@@ -122,6 +129,9 @@ def test_a_sweep_on_two_workers_gives_run_by_run_the_results_of_run(reference, t
         found = {k: row[k] for k in expected}
         # Bit-identical: the same floats, not close ones (same runs, same arithmetic).
         assert_same_rows([found], [expected])
+        # --csv-runs: the worker's CSV of the run is the file of `run --csv`, byte for byte.
+        assert (reference_dir / 'csv' / f'{row["run_id"]}.csv').read_bytes() == (
+            tmp_path / f'{row["run_id"]}.csv').read_bytes()
 
 
 def wait_for_rows(out: Path, process: subprocess.Popen) -> list:
@@ -141,11 +151,12 @@ def test_an_interrupted_sweep_resumes_with_the_missing_runs_to_the_same_table(
     process = subprocess.Popen(
         [sys.executable, '-m', 'buoy_mooring_ros.offline.cli', *SWEEP, '--workers', '1',
          '--out', str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-        env={**os.environ, 'PYTHONPATH': PACKAGE_PATH})
+        env={**os.environ, 'PYTHONPATH': PACKAGE_PATH}, start_new_session=True)
     first = wait_for_rows(out, process)
-    process.send_signal(signal.SIGINT)
+    os.killpg(process.pid, signal.SIGINT)   # as Ctrl-C: the sweep and its workers
     _, stderr = process.communicate(timeout=TIMEOUT)
     assert process.returncode == cli.EXIT_INTERRUPTED, stderr
+    assert 'Traceback' not in stderr, stderr
     kept = sweep_table.read_runs(out)
     assert len(first) <= len(kept) < RUNS, 'the sweep ended before the interrupt'
     by_id = {row['run_id']: row for row in reference}
@@ -272,3 +283,11 @@ def test_the_most_probable_maximum_is_the_mode_of_the_fitted_gumbel():
     assert abs(sweep_table.most_probable_maximum(maxima) - 1000.0) < 5 * 1.053 * 50.0 / math.sqrt(
         2000)
     assert math.isnan(sweep_table.most_probable_maximum(maxima[:2]))
+
+
+def test_the_progress_line_counts_runs_done_left_and_failed():
+    bar = progress.RunsProgress(10, done=4)
+    bar.failed = 1
+    # 2 runs done in this session in 20 s: 10 s a run, 4 left, 40 s.
+    assert bar.line(6, 20.0) == ('runs 6/10 [############........]  60%  failed 1  '
+                                 'wall 20.0 s  left 40 s')

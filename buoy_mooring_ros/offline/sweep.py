@@ -34,7 +34,9 @@ import logging
 import math
 import os
 from pathlib import Path
+import signal
 import sys
+import threading
 import time
 from typing import Any, Dict, List, Optional, Sequence
 
@@ -63,13 +65,23 @@ PLUGIN = 'buoy_mooring_ros-warm-up'
 
 
 class WarmUp(WorkerPlugin):
-    """Run one tick of the sweep's first run in every worker when it starts (module docstring)."""
+    """
+    Run one tick of the sweep's first run in every worker when it starts (module docstring).
 
-    def __init__(self, params: Dict[str, Any]) -> None:
+    ``local``: the worker is one of the sweep's own local cluster; it then ignores
+    SIGINT, which a Ctrl-C in the terminal sends to every process of the sweep: the
+    sweep stops its workers itself, and a worker interrupted in a run would print a
+    traceback.  Workers started by the user (``--scheduler``) keep their Ctrl-C.
+    """
+
+    def __init__(self, params: Dict[str, Any], local: bool = False) -> None:
         self.params = params
+        self.local = local
 
     def setup(self, worker) -> None:
         """Compile or load the model's kernels in this worker's process."""
+        if self.local and threading.current_thread() is threading.main_thread():
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
         sweep_runs.warm_up(self.params)
 
 
@@ -138,7 +150,8 @@ def connect(args, specs: Sequence[sweep_runs.RunSpec]):
             raise config.ConfigError('--scheduler', f'cannot reach {args.scheduler} '
                                                     f'({text})') from None
     if specs:
-        client.register_plugin(WarmUp(dict(specs[0].params)), name=PLUGIN)
+        client.register_plugin(WarmUp(dict(specs[0].params), local=cluster is not None),
+                               name=PLUGIN)
     return client, cluster
 
 

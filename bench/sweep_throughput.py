@@ -16,7 +16,13 @@ sweep's wall time from the first submission to the last result; the throughput r
 (serial wall / sweep wall, without the start-up, and with it); the per-run overhead,
 (workers x sweep wall - sum of the runs' own wall times) / runs, the worker time spent
 outside the runs (scheduling, transfer, collection, the idle tail), also as a share of
-the mean serial run; and whether the two loops gave the same rows (bit for bit).
+the mean serial run, and of it the mean gap between two runs of a worker (dispatch and
+collection of results, from the runs' start and end times in the workers) and the idle
+tail at the end of the sweep; its decomposition: the workers' busy share, sum of run wall times /
+(workers x sweep wall), and the slowdown of a run in the sweep against the serial one
+(mean run wall times; 1 when the workers have a free core each, 2 when they share one),
+throughput ratio = workers x busy share / slowdown; and whether the two loops gave the
+same rows (bit for bit).
 
 Run from the repository root: ``python bench/sweep_throughput.py`` (``--help``).
 """
@@ -56,21 +62,50 @@ def serial(specs) -> tuple:
     return time.perf_counter() - start, rows
 
 
+def timed(spec) -> tuple:
+    """Make one run in a worker; return (worker, start, end (s, time.time), its row)."""
+    from distributed import get_worker
+
+    start = time.time()
+    row = sweep_runs.execute(spec)
+    return get_worker().address, start, time.time(), row
+
+
+def gaps(spans, first: float, last: float) -> tuple:
+    """
+    Return (mean idle time between two runs of a worker, mean idle tail of a worker) (s).
+
+    ``spans``: (worker, start, end) of every run; ``first``, ``last``: the first
+    submission and the last result (time.time).  The gaps are dispatch and collection;
+    the tail is the end of the sweep, where a worker has no run left to take.
+    """
+    by_worker = {}
+    for worker, start, end in sorted(spans, key=lambda s: s[1]):
+        by_worker.setdefault(worker, []).append((start, end))
+    between, tails = [], []
+    for runs in by_worker.values():
+        between += [b[0] - a[1] for a, b in zip(runs, runs[1:])]
+        between.append(runs[0][0] - first)
+        tails.append(last - runs[-1][1])
+    return sum(between) / len(between), sum(tails) / len(tails)
+
+
 def parallel(specs, workers: int) -> tuple:
-    """Return (start-up (s), sweep wall (s), rows) of the runs on a local cluster."""
+    """Return (start-up, sweep wall, rows, gap, tail) of the runs on a local cluster (s)."""
     start = time.perf_counter()
     with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                       dashboard_address=None, silence_logs=logging.ERROR) as cluster, \
             Client(cluster) as client:
         client.register_plugin(sweep.WarmUp(dict(specs[0].params)), name=sweep.PLUGIN)
-        ready = time.perf_counter()
-        futures = {client.submit(sweep_runs.execute, spec, pure=False): index
+        ready, first = time.perf_counter(), time.time()
+        futures = {client.submit(timed, spec, pure=False): index
                    for index, spec in enumerate(specs)}
-        rows = [None] * len(specs)
+        rows, spans = [None] * len(specs), []
         for future in as_completed(futures):
-            rows[futures[future]] = future.result()
-        end = time.perf_counter()
-    return ready - start, end - ready, rows
+            worker, begin, finish, rows[futures[future]] = future.result()
+            spans.append((worker, begin, finish))
+        end, last = time.perf_counter(), time.time()
+    return (ready - start, end - ready, rows) + gaps(spans, first, last)
 
 
 def main() -> int:
@@ -85,7 +120,7 @@ def main() -> int:
     serial_wall, serial_rows = serial(specs)
     print(f'serial: {args.runs} runs of {args.duration:g} s in {serial_wall:.1f} s '
           f'({serial_wall / args.runs:.2f} s per run)')
-    startup, sweep_wall, rows = parallel(specs, args.workers)
+    startup, sweep_wall, rows, gap, tail = parallel(specs, args.workers)
     busy = sum(row['wall_time'] for row in rows)
     overhead = (args.workers * sweep_wall - busy) / args.runs
     print(f'sweep on {args.workers} workers: start-up {startup:.1f} s, runs {sweep_wall:.1f} s '
@@ -94,6 +129,14 @@ def main() -> int:
           f'{serial_wall / (startup + sweep_wall):.2f}x with it')
     print(f'per-run overhead: {overhead:.2f} s = {100 * overhead / (serial_wall / args.runs):.1f}'
           f' % of a serial run')
+    print(f'of which: {gap * 1000:.0f} ms between two runs of a worker (dispatch and '
+          f'collection, {100 * gap / (serial_wall / args.runs):.2f} % of a serial run), '
+          f'{tail:.2f} s idle tail per worker')
+    busy_share = busy / (args.workers * sweep_wall)
+    slowdown = (busy / args.runs) / (serial_wall / args.runs)
+    print(f'busy share of the workers: {100 * busy_share:.1f} %; slowdown of a run in the '
+          f'sweep: {slowdown:.2f}x; with free cores (slowdown 1) the ratio would be '
+          f'{args.workers * busy_share:.2f}x')
     print(f'rows identical: {all(same(a, b) for a, b in zip(rows, serial_rows))}; '
           f'failed runs: {sum(row["status"] != "ok" for row in rows)}')
     print(f'load average after: {os.getloadavg()}')

@@ -32,6 +32,7 @@ import itertools
 import json
 import math
 from pathlib import Path
+import shutil
 import time
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
@@ -249,7 +250,11 @@ def statistics(snapshots: Sequence[Any], events: Sequence[Any]) -> Dict[str, Any
 
 def _sinks(run: simulation.Simulation, name: str, csv_dir: Optional[str],
            bag_dir: Optional[str]) -> list:
-    """Return the per-run writers asked for, as callables (a snapshot; None closes)."""
+    """
+    Return the per-run writers asked for, as callables (a snapshot; None closes).
+
+    A run not in the table has no files but those of an interrupted attempt: replaced.
+    """
     sinks = []
     if csv_dir is not None:
         writer = series.CsvWriter(Path(csv_dir) / f'{name}.csv')
@@ -257,6 +262,7 @@ def _sinks(run: simulation.Simulation, name: str, csv_dir: Optional[str],
                      writer.write(series.csv_row(s, run.model)))
     if bag_dir is not None:
         params = run.system.params
+        shutil.rmtree(Path(bag_dir) / name, ignore_errors=True)   # of an interrupted run
         bag = bags.BagWriter(str(Path(bag_dir) / name), [line.name for line in run.system.lines],
                              config.parameter(params, 'world_frame'),
                              config.parameter(params, 'buoy_frame'), 'mcap',

@@ -28,6 +28,7 @@ import buoy_mooring_ros
 from buoy_mooring_ros.offline import cli
 from buoy_mooring_ros.offline import progress
 from buoy_mooring_ros.offline import series
+from buoy_mooring_ros.offline import sweep_plot
 from buoy_mooring_ros.offline import sweep_runs
 from buoy_mooring_ros.offline import sweep_table
 
@@ -74,7 +75,7 @@ def assert_same_rows(found, expected) -> None:
 def reference_dir(tmp_path_factory) -> Path:
     """Return DIR of the sweep made uninterrupted on a local cluster of 2 workers."""
     out = tmp_path_factory.mktemp('sweep') / 'reference'
-    assert cli.main([*SWEEP, '--workers', '2', '--out', str(out), '--csv-runs']) == 0
+    assert cli.main([*SWEEP, '--workers', '2', '--out', str(out), '--csv-runs', '--plot']) == 0
     return out
 
 
@@ -266,6 +267,15 @@ def test_a_directory_of_another_sweep_is_refused(reference, tmp_path, capsys):
     assert status == cli.EXIT_USAGE
     assert capsys.readouterr().err.startswith(f'--out: {out} holds {RUNS} runs that are not')
     assert (out / 'runs.csv').read_bytes() == before
+
+
+def test_the_figure_has_one_curve_of_the_seeds_maxima_against_hs(reference, reference_dir):
+    assert (reference_dir / 'max_tension.png').read_bytes()[:8] == b'\x89PNG\r\n\x1a\n'
+    curves = sweep_plot.curves(reference, ['waves.spectrum.hs'], ['a1', 'a2', 'a3'])
+    assert list(curves) == [()]
+    assert {hs: len(peaks) for hs, peaks in curves[()].items()} == {1.0: 3, 2.5: 3}
+    assert curves[()][1.0][0] == max(reference[0][f'lines.{n}.tension_max']
+                                     for n in ('a1', 'a2', 'a3'))
 
 
 def test_grid_values_split_at_the_commas_outside_brackets_and_quotes():

@@ -260,11 +260,11 @@ def cmd_sweep(args) -> int:
         print('interrupted; the tables hold the runs finished', file=sys.stderr)
     finally:
         progress.close()
+        tables.write_all()   # before the cluster's shutdown, which a second Ctrl-C may cut
         if client is not None:
             client.close()
         if cluster is not None:
             cluster.close()
-    tables.write_all()
     failures = sum(row['status'] != sweep_runs.OK for row in tables.rows.values())
     if args.plot:
         from buoy_mooring_ros.offline import sweep_plot

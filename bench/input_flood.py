@@ -10,13 +10,16 @@ or on ``lines/a1/end_point`` (a towing point jittering +- 0.1 m about the anchor
 CPU that a message costs is the difference of the two phases' CPU rates over the message
 rate.  The same flood into a bare rclpy subscriber (an EventsExecutor and a callback that
 keeps the message) gives the floor that DDS and rclpy set.  Issue 24's target: the state
-topics keep >= 95 % of their rate.
+topics keep >= 95 % of their rate.  Throughout the node's phases ``~/pause`` (false: no
+effect) is called every :data:`SERVICE_PERIOD` and its answer timed; ``--hogs N`` runs N
+processes that keep a core busy each, for a loaded machine.
 
     python bench/input_flood.py --markdown
 """
 
 import argparse
 import contextlib
+import math
 import os
 import subprocess
 import sys
@@ -116,23 +119,47 @@ def cpu_seconds(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
 
 
-def phase(recorder, pid: int, seconds: float, publish=None, rate: float = 0.0):
-    """Spin ``seconds`` (publishing ``publish(k)`` at ``rate`` Hz); return the counts."""
+SERVICE_PERIOD = 0.5
+"""s between two timed calls of ``~/pause`` during the node's phases."""
+
+HOG = 'while True: pass'
+"""A process that keeps one core busy (``--hogs``)."""
+
+
+def phase(recorder, pid: int, seconds: float, publish=None, rate: float = 0.0,
+          pause=None):
+    """
+    Spin ``seconds`` (publishing ``publish(k)`` at ``rate`` Hz); return the counts.
+
+    With ``pause`` (a client of ``~/pause``) a call every :data:`SERVICE_PERIOD`, and the
+    longest and the median answer time (s).
+    """
+    from std_srvs.srv import SetBool
+
     poses = len(recorder.messages['/buoy/pose'])
     cpu = cpu_seconds(pid)
     start = time.monotonic()
-    sent = 0
+    sent, pending, answers = 0, None, []
     while (now := time.monotonic()) - start < seconds:
         if publish is not None:
             due = int((now - start) * rate) + 1
             while sent < due:
                 publish(sent)
                 sent += 1
-        recorder.executor.spin_once(timeout_sec=0.0 if publish else 0.02)
+        if pause is not None and pending is None and now - start >= SERVICE_PERIOD * len(
+                answers):
+            pending = (pause.call_async(SetBool.Request(data=False)), now)
+        if pending is not None and pending[0].done():
+            answers.append(now - pending[1])
+            pending = None
+        recorder.executor.spin_once(timeout_sec=0.0005 if publish else 0.02)
     elapsed = time.monotonic() - start
+    answers.sort()
     return {'seconds': elapsed, 'sent': sent,
             'pose_hz': (len(recorder.messages['/buoy/pose']) - poses) / elapsed,
-            'cpu': (cpu_seconds(pid) - cpu) / elapsed}
+            'cpu': (cpu_seconds(pid) - cpu) / elapsed,
+            'answer_max': answers[-1] if answers else math.nan,
+            'answer_median': answers[len(answers) // 2] if answers else math.nan}
 
 
 def main() -> None:
@@ -141,10 +168,13 @@ def main() -> None:
     parser.add_argument('--seconds', type=float, default=10.0)
     parser.add_argument('--rate', type=float, default=1000.0)
     parser.add_argument('--topic', choices=sorted(FLOODS), default='/buoy/wrench')
+    parser.add_argument('--hogs', type=int, default=0,
+                        help='processes that keep a core busy each during the node phases')
     parser.add_argument('--markdown', action='store_true')
     args = parser.parse_args()
 
     from geometry_msgs.msg import PoseStamped
+    from std_srvs.srv import SetBool
 
     kind, messages = FLOODS[args.topic]()
 
@@ -156,12 +186,20 @@ def main() -> None:
         recorder = Recorder(probe, {'/buoy/pose': PoseStamped}, qos=500)
         recorder.wait_count('/buoy/pose', 1, START_TIMEOUT, node)
         publisher = probe.create_publisher(kind, args.topic, 10)
+        pause = probe.create_client(SetBool, '/buoy_mooring/pause')
+        assert pause.wait_for_service(timeout_sec=30.0), 'no ~/pause service'
         wait_matched(probe, publisher, recorder=recorder)
         recorder.spin(2.0)
         pid = node.process.pid
-        quiet = phase(recorder, pid, args.quiet)
-        flood = phase(recorder, pid, args.seconds, publish, args.rate)
-        after = phase(recorder, pid, args.quiet)
+        hogs = [subprocess.Popen([sys.executable, '-c', HOG]) for _ in range(args.hogs)]
+        try:
+            quiet = phase(recorder, pid, args.quiet, pause=pause)
+            flood = phase(recorder, pid, args.seconds, publish, args.rate, pause=pause)
+            after = phase(recorder, pid, args.quiet, pause=pause)
+        finally:
+            for hog in hogs:
+                hog.kill()
+                hog.wait()
         assert node.running(), node.output()[-2000:]
     with ros_context() as probe, bare_subscriber(args.topic) as bare:
         recorder = Recorder(probe, {'/buoy/pose': PoseStamped})
@@ -182,9 +220,12 @@ def main() -> None:
               f"{after['pose_hz']:.2f} |")
         print(f"| node CPU (cores) | {quiet['cpu']:.3f} | {flood['cpu']:.3f} | "
               f"{after['cpu']:.3f} |")
+        print('| `~/pause` answer, median / longest (ms) | ' + ' | '.join(
+            f"{1e3 * p['answer_median']:.1f} / {1e3 * p['answer_max']:.1f}"
+            for p in (quiet, flood, after)) + ' |')
         print(f"\n{flood['sent']} messages in {flood['seconds']:.1f} s; CPU per message: "
               f'node {1e6 * node_cost:.0f} us, bare subscriber {1e6 * bare_cost:.0f} us; '
-              f'load average {load:.1f}')
+              f'load average {load:.1f}, {args.hogs} hogs')
     else:
         print(quiet, flood, after, bare_quiet, bare_flood, sep='\n')
         print(f'CPU per message: node {1e6 * node_cost:.0f} us, bare subscriber '

@@ -251,6 +251,20 @@ def test_pause_stops_simulated_time_and_reports_paused():
     assert loop.sim.t > t
 
 
+def test_resuming_a_running_loop_keeps_its_schedule():
+    """``~/pause`` false to a running node changes nothing: no tick is dropped or moved."""
+    loop, _, _, _ = make_loop()
+    loop.begin()
+    loop.tick()
+    schedule = loop._pacer.generation
+    loop.submit(lambda: loop._pause(False))
+    loop.tick()
+    assert loop._pacer.generation == schedule
+    loop.submit(lambda: loop._pause(True))
+    loop.tick()
+    assert loop._pacer.generation == schedule + 1
+
+
 # ---------------------------------------------------------- the thread
 def test_services_answer_from_the_running_thread_and_stop_fails_the_waiting_ones():
     loop, publisher, errors, _ = make_loop()

@@ -395,8 +395,9 @@ class SimulationLoop:
         return True, f'reset to the initial state at t = {self.sim.t:.3f} s'
 
     def _pause(self, paused: bool) -> Tuple[bool, str]:
-        self._paused = bool(paused)
-        self._pacer.anchor(self._clock(), self.sim.t)
+        if bool(paused) != self._paused:    # the same state again keeps the schedule
+            self._paused = bool(paused)
+            self._pacer.anchor(self._clock(), self.sim.t)
         return True, f'{"paused" if self._paused else "running"} at t = {self.sim.t:.3f} s'
 
     def _settle(self) -> Tuple[bool, str]:

@@ -34,44 +34,43 @@ from buoy_mooring_ros.testing import START_TIMEOUT
 from buoy_mooring_ros.testing import wait_matched
 
 
+def _stream(kind, fill) -> list:
+    """Return 100 messages of ``kind``, frame ``world``, ``fill(message, k)`` setting message k."""
+    messages = []
+    for k in range(100):
+        message = kind()
+        message.header.frame_id = 'world'
+        fill(message, k)
+        messages.append(message)
+    return messages
+
+
 def wrenches():
     """Return the type and 100 messages of a ``buoy/wrench`` flood: small, all different."""
     from geometry_msgs.msg import WrenchStamped
 
-    messages = []
-    for k in range(100):
-        message = WrenchStamped()
-        message.header.frame_id = 'world'
+    def fill(message, k):
         message.wrench.force.x = 100.0 + k
-        messages.append(message)
-    return WrenchStamped, messages
+    return WrenchStamped, _stream(WrenchStamped, fill)
 
 
 def end_points():
     """Return the type and messages of a ``lines/a1/end_point`` flood: its anchor +- 0.1 m."""
     from geometry_msgs.msg import PointStamped
 
-    messages = []
-    for k in range(100):
-        message = PointStamped()
-        message.header.frame_id = 'world'
+    def fill(message, k):
         message.point.x = 12.0 + 0.1 * (-1) ** k
-        messages.append(message)
-    return PointStamped, messages
+    return PointStamped, _stream(PointStamped, fill)
 
 
 def end_point_jumps():
     """Return the type and messages of test_node_fuzz's valid ``lines/a2/end_point``s."""
     from geometry_msgs.msg import PointStamped
 
-    messages = []
-    for k in range(100):
-        message = PointStamped()
-        message.header.frame_id = 'world'
+    def fill(message, k):
         message.point.x = -6.0 + (0.2 if (k * 7919) % 11 < 5 else 0.0)
         message.point.y = 10.392304845413264
-        messages.append(message)
-    return PointStamped, messages
+    return PointStamped, _stream(PointStamped, fill)
 
 
 FLOODS = {'/buoy/wrench': wrenches, '/lines/a1/end_point': end_points,

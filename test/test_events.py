@@ -44,7 +44,7 @@ def test_an_episode_gives_start_end_and_the_snap_peak():
     assert [(e.kind, e.t, e.tension) for e in events] == [
         ('slack_start', times[1], 0.0), ('slack_end', times[3], 3.0),
         ('snap', times[4], 9.0)]
-    assert counts == {'slack_start': 1, 'slack_end': 1, 'snap': 1}
+    assert counts == {'slack_start': 1, 'slack_end': 1, 'snap': 1, 'part': 0}
 
 
 def test_a_window_ends_at_the_next_slack_start_and_small_peaks_are_no_snap():

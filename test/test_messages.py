@@ -12,6 +12,7 @@ so the tests do not depend on the model.
 import numpy as np
 import pytest
 
+from buoy_mooring_ros.interface import markers
 from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.ros import messages
 from buoy_mooring_ros.ros import templates
@@ -199,7 +200,7 @@ def test_vertex_tensions_average_the_segments_meeting_there():
 
 def test_vertex_colours_of_all_lines_at_once_are_those_of_each_line():
     lines = [np.array([10.0, 20.0, -4.0]), np.array([300.0]), np.array([0.0, 5.0, 6.0, 1e4])]
-    colours = messages.vertex_rgba(lines, REFERENCE)
+    colours = markers.vertex_rgba(lines, REFERENCE)
     assert len(colours) == len(lines)
     for tensions, rgba in zip(lines, colours):
         np.testing.assert_array_equal(

@@ -30,7 +30,7 @@ STATUS_LINE = re.compile(r't = [0-9.]+ s, real-time factor [0-9.e+-]+ \(target [
 def snapshot(t, slack=0):
     """Return a stand-in snapshot of one line a1 with 800 N at the buoy."""
     return SimpleNamespace(t=t, slack_segments=slack, lines={
-        'a1': SimpleNamespace(tensions=np.array([800.0, 790.0]))})
+        'a1': SimpleNamespace(tensions=np.array([800.0, 790.0]), parted=None)})
 
 
 def make(rejected=0):

@@ -27,8 +27,10 @@ TICK = 0.02
 
 def snap(t, a1, a2):
     """Return a stand-in snapshot at ``t`` with the segment tensions of both lines."""
-    return SimpleNamespace(t=t, lines={'a1': SimpleNamespace(tensions=np.array(a1, float)),
-                                       'a2': SimpleNamespace(tensions=np.array([a2], float))})
+    return SimpleNamespace(t=t, lines={'a1': SimpleNamespace(tensions=np.array(a1, float),
+                                                             parted=None),
+                                       'a2': SimpleNamespace(tensions=np.array([a2], float),
+                                                             parted=None)})
 
 
 SERIES = [snap(k * TICK, a1, a2) for k, (a1, a2) in enumerate([
@@ -78,7 +80,7 @@ def test_the_events_are_the_detectors_and_each_message_holds_one_time():
         assert len({fields(status)['t'] for status in message.status}) == 1
     counts = log.counts()
     assert set(counts) == {f'events {line} {kind}' for line in ('a1', 'a2')
-                           for kind in ('slack_start', 'slack_end', 'snap')}
+                           for kind in ('slack_start', 'slack_end', 'snap', 'part')}
     assert sum(counts.values()) == len(found)
     assert counts['events a2 slack_start'] == 1 and counts['events a1 snap'] == 2
 

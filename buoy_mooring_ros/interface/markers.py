@@ -3,8 +3,9 @@ The RViz markers of docs/interface.md, "Published topics" (``markers``, ``marker
 
 Plain fields of visualization_msgs/msg/MarkerArray (:mod:`buoy_mooring_ros.interface.fields`'
 conventions) and the tension colours.  ``markers``: the buoy as a sphere, each line as a
-``LINE_STRIP`` coloured by tension, the end points that follow ``lines/<line>/end_point``;
-``markers/fixed``: the seabed and still-water patches and the anchors.  Units m, N.
+``LINE_STRIP`` coloured by tension (a parted segment in :data:`PARTED_COLOR`), the end
+points that follow ``lines/<line>/end_point``; ``markers/fixed``: the seabed and
+still-water patches and the anchors.  Units m, N.
 """
 
 import functools
@@ -36,6 +37,8 @@ TOWING_COLOR = (0.9, 0.1, 0.9, 1.0)
 SEABED_COLOR = (0.55, 0.45, 0.3, 0.6)
 SURFACE_COLOR = (0.2, 0.5, 0.9, 0.15)
 SLACK_COLOR = (0.6, 0.6, 0.6, 1.0)
+PARTED_COLOR = (1.0, 1.0, 0.0, 1.0)
+"""The two vertices of a parted segment (model/parting.py): yellow, off the tension scale."""
 WHITE = (1.0, 1.0, 1.0, 1.0)
 
 
@@ -79,6 +82,21 @@ def vertex_rgba(tensions: Sequence[np.ndarray], reference: float) -> List[np.nda
     segments = np.concatenate(tensions)
     return np.split(tension_rgba(0.5 * (segments[before] + segments[after]), reference),
                     splits)
+
+
+def line_rgba(snap: Snapshot, reference: float) -> List[np.ndarray]:
+    """
+    Return the vertex colours (n_i + 2, 4) of every line of ``snap``: :func:`vertex_rgba`.
+
+    The two vertices of a parted segment are :data:`PARTED_COLOR`, so that RViz draws that
+    segment in it.
+    """
+    lines = list(snap.lines.values())
+    colours = vertex_rgba([line.tensions for line in lines], reference)
+    for line, rgba in zip(lines, colours):
+        if line.parted is not None:
+            rgba[line.parted.segment:line.parted.segment + 2] = PARTED_COLOR
+    return colours
 
 
 @functools.lru_cache(maxsize=64)
@@ -132,7 +150,7 @@ def state_markers(snap: Snapshot, stamped: Fields, buoy_radius: float,
     markers = [marker(stamped, 'buoy', 0, SPHERE, snap.position, snap.orientation,
                       [2.0 * buoy_radius] * 3, BUOY_COLOR)]
     moved = set(moved)
-    colours = vertex_rgba([line.tensions for line in snap.lines.values()], reference)
+    colours = line_rgba(snap, reference)
     for index, ((name, line), rgba) in enumerate(zip(snap.lines.items(), colours)):
         strip = marker(stamped, f'lines/{name}', 0, LINE_STRIP, scale=(LINE_WIDTH, 0.0, 0.0),
                        rgba=WHITE)

@@ -29,13 +29,14 @@ configuration and keeps the inputs; ``rhs`` is pure (inputs are set between call
 groups themselves live in their own modules.)
 """
 
-from typing import NamedTuple, Optional, Sequence
+from typing import Dict, NamedTuple, Optional, Sequence
 
 import numpy as np
 
 from buoy_mooring_ros.model import drag
 from buoy_mooring_ros.model import fluid_inertia
 from buoy_mooring_ros.model import gravity
+from buoy_mooring_ros.model import parting
 from buoy_mooring_ros.model import prescribed
 from buoy_mooring_ros.model import rotation
 from buoy_mooring_ros.model import seabed
@@ -480,6 +481,9 @@ class MooringModel:
         self._winch_ramps = np.array([unit.ramp for unit in winch.start(config.lines)])
         self._motion_scratch = prescribed.free(self.size)
         self._buoy_motion = self._motion_scratch
+        self._rigged = (layout.stiffness.copy(), layout.damping.copy())
+        self.parts: Dict[int, parting.Part] = {}
+        """The lines parted so far: {line index: :class:`~parting.Part`}."""
 
     # ----------------------------------------------------------------- inputs
     def set_fluid(self, fluid) -> None:
@@ -518,6 +522,17 @@ class MooringModel:
         self._buoy_motion = scratch if motion is None else motion._replace(
             state=scratch.state, rates=scratch.rates, frames=scratch.frames)
         self._inputs = None
+
+    def part(self, line: int, part: parting.Part) -> None:
+        """Part ``line`` at ``part.segment`` (:mod:`parting`); a parted line stays as it is."""
+        if line not in self.parts:
+            parting.part_segment(self.layout, line, part.segment)
+            self.parts[line] = part
+
+    def rig(self) -> None:
+        """Re-rig every parted line: its segments as configured again."""
+        self.layout.stiffness[:], self.layout.damping[:] = self._rigged
+        self.parts.clear()
 
     def line_lengths(self, t: float) -> np.ndarray:
         """Return the unstretched lengths (nu,) m of all lines at ``t`` (s)."""

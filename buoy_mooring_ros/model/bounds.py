@@ -4,17 +4,18 @@ Physical bounds of a simulated state: beyond them the run has failed (docs/inter
 Checked by the simulation layer after every integration
 (:meth:`buoy_mooring_ros.simulation.Simulation.advance`) on the world-frame
 :class:`~buoy_mooring_ros.model.outputs.Snapshot` that would be published: speeds of the
-buoy, tensions against each segment's ``breaking_load``, positions in the water column.
-Units SI, world frame.
+buoy, tensions against each segment's ``breaking_load``, positions in the water column;
+and where lines part at their breaking load (:func:`breaks`).  Units SI, world frame.
 """
 
-from typing import List, Optional
+from typing import Dict, List, Optional, Tuple
 
 import numpy as np
 
 from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import layout
 from buoy_mooring_ros.model import outputs
+from buoy_mooring_ros.model import parting
 
 MAX_SPEED = 100.0
 """m/s: no moored buoy moves this fast (currents are at most :data:`config.MAX_CURRENT`,
@@ -67,8 +68,9 @@ def out_of_bounds(snap: outputs.Snapshot, system: config.SystemConfig, sea: np.n
     Return why ``snap`` is outside the physical bounds, or None (docs/interface.md).
 
     Bounds: the buoy's speed and the speed of its surface |omega| R_B at most
-    :data:`MAX_SPEED`; every segment's tension at most its ``breaking_load`` (N); G and
-    every point of the lines in the water column: above the seabed by the margins of
+    :data:`MAX_SPEED`; every segment's tension at most its ``breaking_load`` (N), but for
+    the rated segments of a line that parts there and has not parted yet (:func:`breaks`);
+    G and every point of the lines in the water column: above the seabed by the margins of
     :func:`seabed_limits` (``limits``, computed if not given) and up to the highest crest
     of the sea state ``sea`` (k, 4) (the sum of the heights above the still water level)
     plus the buoy's radius.  A prescribed buoy is where its host puts it, a vessel maybe
@@ -98,9 +100,30 @@ def out_of_bounds(snap: outputs.Snapshot, system: config.SystemConfig, sea: np.n
                      else f'above the water column (up to {top:.4g} m)')
             return f'line {line.name}: P_{k} at z = {z[k]:.4g} m, {where}'
         over = out.tensions > line.breaking_load
+        if line.failure.on_break == 'part' and out.parted is None:
+            over &= ~line.rated     # rated segments part there instead (:func:`breaks`)
         if np.any(over):
             k = int(np.argmax(out.tensions - line.breaking_load))
             return (f'line {line.name}: tension {out.tensions[k]:.4g} N of segment {k} above '
                     f'its breaking load {line.breaking_load[k]:.4g} N '
                     f'(line.{line.name}.breaking_load)')
     return None
+
+
+def breaks(snap: outputs.Snapshot, system: config.SystemConfig) -> Dict[int, Tuple[int, float]]:
+    """
+    Return the lines of ``snap`` that part at their breaking load: {line index: (segment, N)}.
+
+    A line parts (:mod:`~buoy_mooring_ros.model.parting`) where a rated segment's tension
+    has reached its breaking load, if its ``on_break`` is ``part`` and it has not parted
+    yet: at the segment most above its load (by ratio), with that segment's tension.
+    """
+    found = {}
+    for index, line in enumerate(system.lines):
+        out = snap.lines[line.name]
+        if line.failure.on_break != 'part' or out.parted is not None:
+            continue
+        k = parting.overloaded(out.tensions, line.breaking_load, line.rated)
+        if k is not None:
+            found[index] = (k, float(out.tensions[k]))
+    return found

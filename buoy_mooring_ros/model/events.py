@@ -15,6 +15,10 @@ the offline command's output times), :class:`EventDetector` reports
   Only peaks of at least ``snap_tension`` (N) are reported; with the default 0 N every
   episode ends in a reported snap, its largest tension.
 
+* ``part`` when a line has parted (:mod:`~buoy_mooring_ros.model.parting`): the time of
+  the break, its segment and the tension there at the break; the parted segment then
+  reports nothing more (its tension is 0 from then on, not a slack episode).
+
 A segment already slack at the first tick starts an episode there.  Events come out in
 the order found; a ``snap`` carries the time of its peak, which is before the tick that
 closes its window.  The defaults and their reasons are in docs/interface.md
@@ -28,12 +32,12 @@ message classes: the same fields from one place.
 
 from dataclasses import dataclass
 import math
-from typing import Dict, Iterable, List, Sequence, Tuple
+from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-KINDS = ('slack_start', 'slack_end', 'snap')
-"""The kinds of event, in the order of an episode."""
+KINDS = ('slack_start', 'slack_end', 'snap', 'part')
+"""The kinds of event: those of a slack episode in its order, and a line's break."""
 
 
 @dataclass(frozen=True)
@@ -134,19 +138,32 @@ class EventDetector:
         self._peak = np.zeros(n)
         self._peak_t = np.zeros(n)
         self._started = False
+        self._cut = np.zeros(n, dtype=bool)
+        self.parts: Dict[str, Any] = {}
+        """The breaks reported so far: {line: its Part}; give those of a detector that
+        this one follows (after a jump) so that they are not reported again."""
         self.counts: Dict[str, int] = dict.fromkeys(KINDS, 0)
         """Events found so far, per kind."""
 
-    def update(self, t: float, tensions: Sequence[np.ndarray]) -> List[Event]:
+    def observe(self, snap: Any) -> List[Event]:
+        """:meth:`update` with the tensions and breaks of a Snapshot (model/outputs.py)."""
+        lines = snap.lines.values()
+        return self.update(snap.t, [line.tensions for line in lines],
+                           [line.parted for line in lines])
+
+    def update(self, t: float, tensions: Sequence[np.ndarray],
+               parted: Optional[Sequence[Any]] = None) -> List[Event]:
         """
         Take the segment tensions (N) of every line at tick time t (s); return new events.
 
-        ``tensions[i]`` has the shape (segments of line i,), index 0 at the buoy.  Times
-        must increase from call to call.
+        ``tensions[i]`` has the shape (segments of line i,), index 0 at the buoy;
+        ``parted[i]`` is line i's :class:`~buoy_mooring_ros.model.parting.Part` or None.
+        Times must increase from call to call.
         """
         limits = self.thresholds
         values = np.concatenate([np.asarray(v, dtype=float) for v in tensions])
-        slack = values <= limits.slack_tension
+        breaks = self._breaks(parted or [None] * len(self.lines))
+        slack = (values <= limits.slack_tension) & ~self._cut
         start = slack & ~self._slack if self._started else slack
         end = ~slack & self._slack
         higher = self._window & ~slack & (values > self._peak)
@@ -155,8 +172,8 @@ class EventDetector:
         # A window closes at its end time or when the segment goes slack again.
         close = self._window & ((t >= self._window_end) | slack)
         snaps = close & (self._peak >= limits.snap_tension)
-        found = self._events(t, values, snaps, start, end) if (snaps | start | end).any() \
-            else []
+        found = breaks + (self._events(t, values, snaps, start, end)
+                          if (snaps | start | end).any() else [])
         self._window &= ~close
         self._window |= end
         self._window_end[end] = t + limits.snap_window
@@ -164,6 +181,26 @@ class EventDetector:
         self._peak_t[end] = t
         self._slack = slack
         self._started = True
+        return found
+
+    def _breaks(self, parted: Sequence[Any]) -> List[Event]:
+        """Return the ``part`` events of the breaks not reported yet; stop their segments."""
+        found = []
+        for name, first, last, part in zip(self.lines, self._offsets[:-1], self._offsets[1:],
+                                           parted):
+            if part is None:
+                if self.parts.pop(name, None) is not None:    # re-rigged
+                    self._cut[first:last] = False
+                continue
+            cut = first + part.segment
+            if not self._cut[cut]:
+                self._cut[cut] = True
+                self._slack[cut] = self._window[cut] = False
+            if self.parts.get(name) != part:
+                self.parts[name] = part
+                found.append(Event(float(part.t), name, int(part.segment), 'part',
+                                   float(part.tension)))
+                self.counts['part'] += 1
         return found
 
     def finish(self) -> List[Event]:

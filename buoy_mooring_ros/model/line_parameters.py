@@ -31,7 +31,8 @@ from buoy_mooring_ros.model.limits import BREAKING_STRAIN, check_end_point, LINE
 from buoy_mooring_ros.model.schema import (
     body_parameter_name, BODY_PARAMETERS, check_value, ConfigError, line_parameter_name,
     LINE_PARAMETERS, MAX_MASSES, SECTION_KEYS, section_parameter_name, SECTION_PARAMETERS)
-from buoy_mooring_ros.model.system import BuoyConfig, LineConfig, PointBodyConfig
+from buoy_mooring_ros.model.system import BuoyConfig, LineConfig, LineFailure
+from buoy_mooring_ros.model.system import PointBodyConfig
 from buoy_mooring_ros.model.system import WaterConfig
 
 LINE = {spec.name: spec for spec in LINE_PARAMETERS}
@@ -108,6 +109,7 @@ def _properties(params: Mapping[str, Any], name_of, segments: int, kind: str,
     weakest = float(np.min(out['youngs_modulus'] * math.pi / 4.0 * out['diameter']**2))
     default = known.get('breaking_load', BREAKING_STRAIN * weakest)
     out['breaking_load'] = np.full(segments, given or default)
+    out['rated'] = np.full(segments, bool(given) or 'breaking_load' in known)
     return out
 
 
@@ -242,9 +244,21 @@ def line_config(params: Mapping[str, Any], name: str, buoy: BuoyConfig,
         masses=segment_length.size - 1, segment_length=segment_length,
         lumping=get('lumping'), end_point_max_speed=get('end_point_max_speed'),
         max_strain=get('max_strain'), winch=_winch_limits(name, length, get),
-        winch_target=get('winch_target'), bodies=bodies, **values)
+        winch_target=get('winch_target'), bodies=bodies,
+        failure=_failure(name, segment_length.size, get), **values)
     _check_reach(line, buoy)
     return _check_winch_target(line)
+
+
+def _failure(name: str, segments: int, get) -> LineFailure:
+    """Return how line ``name`` of ``segments`` segments parts (its ``failure.*`` keys)."""
+    segment = get('failure.segment')
+    if segment >= segments:
+        raise ConfigError(line_parameter_name(name, 'failure.segment'),
+                          f'segment {segment} is not on the line: it has {segments} '
+                          f'segments, 0 (at the buoy) to {segments - 1}')
+    return LineFailure(on_break=get('on_break'), time=get('failure.time'), segment=segment,
+                       parted=get('parted'))
 
 
 def _winch_limits(name: str, length: float, get) -> tuple:

@@ -27,6 +27,7 @@ from buoy_mooring_ros.model.compiled import helper
 from buoy_mooring_ros.model.compiled import kernel
 from buoy_mooring_ros.model.fluid_inertia import MassBlocks
 from buoy_mooring_ros.model.layout import LineLayout
+from buoy_mooring_ros.model.parting import Part
 
 # Offsets of the flat output array (buoy part; the lines' parts follow, see offsets()).
 POSITION, ORIENTATION, VELOCITY, ANGULAR_VELOCITY = 0, 3, 7, 10
@@ -42,6 +43,7 @@ class LineOutput:
     tensions: np.ndarray         # (n + 1,) B_k of S_1..S_{n+1}, N
     fairlead_force: np.ndarray   # (3,) force of the line on the buoy at P_0, N
     moment: np.ndarray           # (3,) moment of that force about G, N m
+    parted: Optional[Part] = None  # the line's break, if it has parted (model/parting.py)
 
 
 @dataclass(frozen=True)
@@ -172,7 +174,8 @@ def snapshot(model: MooringModel, t: float, y: np.ndarray) -> Snapshot:
         rows = layout.segment_rows(i)
         lines[name] = LineOutput(points[rows.start:rows.stop + 1], out[tensions:forces][rows],
                                  out[forces + 3 * i:forces + 3 * i + 3],
-                                 out[moments + 3 * i:moments + 3 * i + 3])
+                                 out[moments + 3 * i:moments + 3 * i + 3],
+                                 model.parts.get(i))
     return Snapshot(
         t=float(t), position=out[POSITION:POSITION + 3],
         orientation=out[ORIENTATION:ORIENTATION + 4], velocity=out[VELOCITY:VELOCITY + 3],

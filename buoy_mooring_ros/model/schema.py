@@ -397,12 +397,29 @@ LINE_PARAMETERS: tuple = (
           'winch limits); -1: length (no motion). Changing it at run time replans from the '
           'present length', minimum=-1.0, runtime=True),
     _spec('breaking_load', 'double', 0.0, 'N',
-          'tension above which the running simulation stops with ERROR (the line has '
-          'failed or the integration has run away); 0 means the catalogue breaking load of '
-          'type, or without a type 10 E A of the weakest segment, the tension of a '
-          'linear-elastic line stretched to 11 times its length (the elastic line of §10.1 '
-          'in the paper reaches E A at rest): give the breaking load of a real line',
-          minimum=0.0),
+          'minimum breaking load: a segment whose tension reaches it parts (on_break: part) '
+          'or stops the run with ERROR (on_break: hold); 0 means the catalogue breaking '
+          'load of type, or without a type no breaking load of its own: then 10 E A of the '
+          'weakest segment, the tension of a linear-elastic line stretched to 11 times its '
+          'length (the elastic line of §10.1 in the paper reaches E A at rest), which only '
+          'a run-away integration reaches, stops the run with ERROR and never parts the '
+          'line', minimum=0.0),
+    _spec('on_break', 'string', 'part', '',
+          'what a segment does when its tension reaches the breaking load that the line '
+          'has of its own (breaking_load or the catalogue): part (it carries nothing from '
+          'then on, both pieces go on) or hold (the run stops with ERROR and holds, as for '
+          'a divergence)', choices=('part', 'hold'), runtime=True),
+    _spec('failure.time', 'double', -1.0, 's',
+          'simulated time at which the line parts at failure.segment; -1 (any value < 0): '
+          'never. A time already passed when it is set parts the line at once',
+          runtime=True),
+    _spec('failure.segment', 'int', 0, '',
+          'segment at which failure.time and parted part the line, 0 at the buoy '
+          '(S_1) to masses (S_{n+1}, at the end point)', minimum=0, runtime=True),
+    _spec('parted', 'bool', False, '',
+          'true parts the line at failure.segment now (a command); the node sets it true '
+          'when the line parts for any reason. Only ~/reset re-rigs a parted line (and sets '
+          'it false)', runtime=True),
 )
 
 SECTION_KEYS = ('type', 'nominal_diameter', 'diameter', 'youngs_modulus', 'mass_per_length',

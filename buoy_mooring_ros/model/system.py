@@ -133,6 +133,23 @@ class PointBodyConfig:
 
 
 @dataclass(frozen=True)
+class LineFailure:
+    """
+    How a line parts (model/parting.py; docs/interface.md, "Lines that part").
+
+    ``on_break`` 'part' or 'hold': what a rated segment does at its breaking load (part,
+    or stop the run with ERROR as a divergence); ``time`` s, when the line parts (< 0:
+    never); ``segment`` where a time or a command parts it (0 at the buoy); ``parted``
+    the command: the line parts as soon as it is True.
+    """
+
+    on_break: str = 'part'
+    time: float = -1.0
+    segment: int = 0
+    parted: bool = False
+
+
+@dataclass(frozen=True)
 class LineConfig:
     """
     One mooring line: n lumped masses, n + 1 segments; arrays have shape (n + 1,).
@@ -160,6 +177,9 @@ class LineConfig:
     winch: tuple = (0.2, 0.0, math.inf)  # pay-out speed m/s, min and max length m
     winch_target: float = math.nan       # m, the length to head for (nan: stay)
     breaking_load: np.ndarray = field(default_factory=lambda: np.zeros(0))  # (n + 1,) N
+    rated: np.ndarray = field(default_factory=lambda: np.zeros(0, bool))
+    #                                 (n + 1,) breaking_load is the line's own
+    failure: 'LineFailure' = field(default_factory=lambda: LineFailure())
     bodies: tuple = ()               # PointBodyConfig, in the order of their nodes
 
 

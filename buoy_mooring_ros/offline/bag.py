@@ -246,5 +246,4 @@ class BagWriter:
                 self._write(self._names(topic)[0], received, topic.fields(fixed))
         self._received = received
         if self.events is not None:
-            self._write_events(self.events.update(
-                snap.t, [line.tensions for line in snap.lines.values()]), received)
+            self._write_events(self.events.observe(snap), received)

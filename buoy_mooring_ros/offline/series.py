@@ -116,8 +116,7 @@ class EventWriter:
 
     def write(self, snapshot: Any) -> None:
         """Feed one snapshot's tensions to the detector and write the events it finds."""
-        self._rows(self._detector.update(
-            snapshot.t, [line.tensions for line in snapshot.lines.values()]))
+        self._rows(self._detector.observe(snapshot))
 
     def close(self) -> None:
         """Write the snaps whose window is still open, and close the file."""

@@ -205,8 +205,7 @@ def execute(spec: RunSpec, csv_dir: Optional[str] = None,
             for t in output_times(spec.duration, spec.output_step):
                 snapshot = run.advance(t)
                 snapshots.append(snapshot)
-                events += detector.update(snapshot.t, [line.tensions for line in
-                                                       snapshot.lines.values()])
+                events += detector.observe(snapshot)
                 for sink in sinks:
                     sink(snapshot)
         events += detector.finish()

@@ -83,7 +83,7 @@ class EventLog:
 
     def update(self, snap: Any) -> List[Event]:
         """Feed the tensions (N) of the published state ``snap``; publish and return events."""
-        found = self._detector.update(snap.t, [line.tensions for line in snap.lines.values()])
+        found = self._detector.observe(snap)
         return self._send(found)
 
     def restart(self, snap: Any) -> List[Event]:
@@ -93,7 +93,9 @@ class EventLog:
         Returns the events published: the closed windows' snaps, then those of ``snap``.
         """
         closed = self._send(self._detector.finish())
+        reported = self._detector.parts
         self._detector = EventDetector(self._names, self._segments, self.thresholds)
+        self._detector.parts.update(reported)     # a settle does not break a line again
         return closed + self.update(snap)
 
     def counts(self) -> Dict[str, int]:

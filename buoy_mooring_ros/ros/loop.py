@@ -98,6 +98,9 @@ class SimulationLoop:
         when publishing fails.
     publish_events : callable
         ``publish_events(events)`` sends the events of a state (ros/events.py, EventLog).
+    on_parts : callable
+        ``on_parts(names)`` is told the names of the parted lines whenever they change
+        (a break, a reset), on the simulation thread: it must not block.
 
     """
 
@@ -105,7 +108,8 @@ class SimulationLoop:
                  log_error: Callable[[str], None] = lambda text: None,
                  clock: Callable[[], float] = time.monotonic,
                  alive: Callable[[], bool] = lambda: True,
-                 publish_events: Callable[[list], None] = lambda events: None) -> None:
+                 publish_events: Callable[[list], None] = lambda events: None,
+                 on_parts: Callable[[Tuple[str, ...]], None] = lambda names: None) -> None:
         self.sim = sim
         self.inbox = Inbox()
         self._publisher, self._reporter = publisher, reporter
@@ -123,6 +127,9 @@ class SimulationLoop:
         """A tick not finished in its pass: (simulated time s, pacer generation)."""
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self.run, name='simulation', daemon=True)
+        self._on_parts = on_parts
+        self.parted: Tuple[str, ...] = tuple(sim.parted)
+        """Names of the parted lines (written by the simulation thread, read by any)."""
 
     # ------------------------------------------------------------ any thread
     def start(self) -> None:
@@ -271,6 +278,7 @@ class SimulationLoop:
             return
         self._publisher.state(snap, self._moved)
         self._events.update(snap)
+        self._note_parts()
         now = self._clock()
         stepper = sim.stepper
         steps, self._steps = self._steps + stepper.last_steps, 0
@@ -327,8 +335,17 @@ class SimulationLoop:
             else:
                 future.set_exception(error)
             return
+        finally:
+            self._note_parts()
         if future is not None:
             future.set_result(result)
+
+    def _note_parts(self) -> None:
+        """Update :attr:`parted` and tell ``on_parts`` when it changed."""
+        parted = tuple(self.sim.parted)
+        if parted != self.parted:
+            self.parted = parted
+            self._on_parts(parted)
 
     def _apply_inputs(self, inputs: Dict[Hashable, Any]) -> None:
         """

@@ -30,10 +30,10 @@ from visualization_msgs.msg import MarkerArray
 
 from buoy_mooring_ros.interface import fields
 from buoy_mooring_ros.interface import markers
+from buoy_mooring_ros.interface.markers import line_rgba
 from buoy_mooring_ros.interface.markers import SEABED_SIZE  # noqa: F401 (the contract's)
 from buoy_mooring_ros.interface.markers import SLACK_COLOR  # noqa: F401
 from buoy_mooring_ros.interface.markers import tension_rgba
-from buoy_mooring_ros.interface.markers import vertex_rgba
 from buoy_mooring_ros.interface.markers import vertex_tensions  # noqa: F401
 from buoy_mooring_ros.model.outputs import Snapshot
 from buoy_mooring_ros.ros.render import plain_header
@@ -155,7 +155,8 @@ def _placeholder(lines: Sequence[Tuple[str, int]] = ()) -> Any:
     return SimpleNamespace(
         position=zero, orientation=np.array(IDENTITY), velocity_body=zero,
         angular_velocity_body=zero,
-        lines={name: SimpleNamespace(nodes=np.zeros((k, 3)), tensions=np.zeros(k - 1))
+        lines={name: SimpleNamespace(nodes=np.zeros((k, 3)), tensions=np.zeros(k - 1),
+                                     parted=None)
                for name, k in lines})
 
 
@@ -295,7 +296,7 @@ def serialized_state_markers(snap: Snapshot, header: Header, buoy_radius: float,
     if template is None:
         return state_markers(snap, header, buoy_radius, tension_reference, moved)
     values = [_pose_values(snap)]
-    colors = vertex_rgba([line.tensions for line in snap.lines.values()], tension_reference)
+    colors = line_rgba(snap, tension_reference)
     for line, rgba, is_moved in zip(snap.lines.values(), colors, flags):
         values.append(line.nodes)
         values.append(rgba)

@@ -41,6 +41,7 @@ import rclpy
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy
 from rclpy.qos import HistoryPolicy
 from rclpy.qos import QoSProfile
@@ -116,6 +117,8 @@ class MooringNode(Node):
         self._flat = flat
         """Every parameter (flat names); the parameter callbacks' own, behind the lock."""
         self._motion = system.prescribed.table
+        self._parted_parameters = {line.name: config.line_parameter_name(line.name, 'parted')
+                                   for line in system.lines}
         """The motion file's samples, read once: ``buoy.prescribed.file`` is read-only."""
         self.rejections = Rejections(self.get_logger().warning, self.resolve_topic_name)
         self.checks = InputChecks(settings.world_frame, settings.buoy_frame, system.water.depth,
@@ -136,8 +139,10 @@ class MooringNode(Node):
                                    alive=self.context.ok,
                                    publish_events=events.EventPublisher(
                                        created['mooring_events'][0],
-                                       self.state_publisher.header))
+                                       self.state_publisher.header),
+                                   on_parts=lambda names: self._parts_changed.trigger())
         self._create_inputs(system)
+        self._parts_changed = self.create_guard_condition(self._mirror_parts)
         self.add_on_set_parameters_callback(self._check_parameters)
         self.add_post_set_parameters_callback(self._apply_parameters)
         self.loop.start()
@@ -234,8 +239,9 @@ class MooringNode(Node):
 
     # ------------------------------------------------------------ parameters
     def _check_parameters(self, changed) -> SetParametersResult:
-        refusal = parameters.read_only_change(
+        refusal = (parameters.read_only_change(
             changed, lambda name: self.get_parameter(name).value)
+            or parameters.rerig_change(changed, self.loop.parted))
         if refusal:
             return SetParametersResult(successful=False, reason=refusal)
         try:
@@ -253,6 +259,16 @@ class MooringNode(Node):
             system = motion_files.system_from_params(self._flat, self._motion)
             self.checks.set_theory(system.waves.theory)
             self.loop.set_parameters(system, names)   # in the order of the changes
+
+    def _mirror_parts(self) -> None:
+        """Make ``line.<line>.parted`` say which lines have parted (a break, a reset)."""
+        parted = self.loop.parted
+        changes = [Parameter(name, Parameter.Type.BOOL, line in parted)
+                   for line, name in self._parted_parameters.items()
+                   if self.get_parameter(name).value != (line in parted)]
+        for result in self.set_parameters(changes):
+            if not result.successful:
+                self.get_logger().warning(f'parted lines not mirrored: {result.reason}')
 
     # -------------------------------------------------------------- services
     def _on_reset(self, request: Trigger.Request, response: Trigger.Response):

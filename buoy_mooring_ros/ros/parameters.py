@@ -122,18 +122,16 @@ def spec_of(name: str) -> Any:
         if spec.name == name:
             return spec
     parts = name.split('.')
-    if parts[0] != 'line':
+    if parts[0] != 'line' or len(parts) < 3:
         return None
-    if len(parts) == 3:
-        specs = config.LINE_PARAMETERS
-    elif len(parts) == 5 and parts[2] == 'section':
-        specs = config.SECTION_PARAMETERS
+    if len(parts) == 5 and parts[2] == 'section':
+        specs, key = config.SECTION_PARAMETERS, parts[-1]
     elif len(parts) == 5 and parts[2] == 'body':
-        specs = config.BODY_PARAMETERS
+        specs, key = config.BODY_PARAMETERS, parts[-1]
     else:
-        return None
+        specs, key = config.LINE_PARAMETERS, '.'.join(parts[2:])   # failure.time
     for spec in specs:
-        if spec.name == parts[-1]:
+        if spec.name == key:
             return spec
     return None
 
@@ -173,6 +171,21 @@ def read_only_change(parameters: Iterable[Parameter], present: Callable[[str], A
         if python_value(parameter.value) != python_value(present(parameter.name)):
             return (f'{parameter.name}: read-only, set at start-up (restart the node with '
                     f'the new value)')
+    return ''
+
+
+def rerig_change(parameters: Iterable[Parameter], parted: Sequence[str]) -> str:
+    """
+    Return the refusal of ``line.<line>.parted`` set false for a parted line, or ''.
+
+    ``parted`` names the lines that have parted: only ``~/reset`` re-rigs them.
+    """
+    for parameter in parameters:
+        name = parameter.name.split('.')
+        if (len(name) == 3 and name[0] == 'line' and name[2] == 'parted'
+                and parameter.value is False and name[1] in parted):
+            return (f'{parameter.name}: line {name[1]} has parted; ~/reset re-rigs it '
+                    f'(with every other line)')
     return ''
 
 

@@ -210,6 +210,10 @@ class Reporter:
                          f'errors above {rosenbrock.FLOOR_ERROR_LIMIT:g} x)')
         else:
             level, text = OK, 'running'
+        parted = parted_text(snap)
+        if parted and not state.failure:
+            level = max(level, WARN)
+            text = parted if text == 'running' else f'{parted}; {text}'
         values = {
             'simulated time (s)': f'{state.t:.6f}',
             'real-time factor target': f'{state.real_time_factor:g}',
@@ -229,9 +233,20 @@ class Reporter:
             'steps below the floor in window': str(window.sub_floor_steps),
             'rhs evaluations': str(state.rhs_evaluations),
             'slack segments': str(snap.slack_segments if snap else 0),
+            'parted lines': parted or 'none',
             **{key: str(count) for key, count in state.events.items()},
             'rejected inputs': str(self.counters.rejected),
             'state': 'failed' if state.failure else 'paused' if state.paused else 'running',
         }
         self._floor_error = 0.0
         return level, text, values
+
+
+def parted_text(snap: Optional[outputs.Snapshot]) -> str:
+    """Return what ``snap`` says of the parted lines ('' if none): each line's break."""
+    if snap is None:
+        return ''
+    parts = [f'line {name} parted at segment {line.parted.segment} (t = {line.parted.t:.3f} '
+             f's, {line.parted.tension:.4g} N, {line.parted.cause})'
+             for name, line in snap.lines.items() if line.parted is not None]
+    return ', '.join(parts)

@@ -12,6 +12,12 @@ settle.  Every input change restarts the stepper, so that no integrator step str
 it.  It is used from one thread only (the node's simulation thread,
 :mod:`buoy_mooring_ros.ros.loop`).  Units SI, world frame.
 
+Lines that part (:mod:`~buoy_mooring_ros.model.parting`): at a rated segment's breaking
+load, checked every :data:`BREAK_CHECK_PERIOD` and at the end of each :meth:`Simulation.advance`
+(:func:`~buoy_mooring_ros.model.bounds.breaks`); at a line's ``failure.time``, reached
+exactly; or by :meth:`Simulation.part` (``parted`` set).  Each break is an input change:
+the integrator restarts after it.
+
 Inputs: every change of an input goes through :meth:`Simulation.batch`, which goes on
 from the last good state after a failure and restarts the integrator once at its end,
 for all the changes made inside it (the node's loop applies each tick's inputs in one).
@@ -36,6 +42,7 @@ the last good state.
 
 import contextlib
 import functools
+import math
 import time
 from typing import Dict, Optional, Sequence, Tuple
 
@@ -47,6 +54,7 @@ from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import integrate
 from buoy_mooring_ros.model import outputs
+from buoy_mooring_ros.model import parting
 from buoy_mooring_ros.model import prescribed
 from buoy_mooring_ros.model import trajectory
 from buoy_mooring_ros.model import waves
@@ -58,6 +66,14 @@ from buoy_mooring_ros.simulation.step_floor import StepFloor
 
 RHS_SAMPLES = 20
 """Right-hand sides timed for the first estimate of a step's cost (step_floor.py)."""
+
+BREAK_CHECK_PERIOD = 0.02
+"""s (simulated): tensions are checked against the breaking loads of the lines that part
+there on the grid t = k BREAK_CHECK_PERIOD, and at the end of every :meth:`Simulation.advance`
+(docs/interface.md, "Lines that part"): 50 Hz, the node's default publish rate, so that the
+node and the offline command check at the same times whatever their ticks.  A snap's peak
+lasts some 0.1 s (§11: the re-tautening of a slack segment); the grid's points are
+interpolated from the integrator's steps (dense output), not steps of their own."""
 
 STALL_TIME = 2.0
 """s (wall): a stall is judged over this long a run of calls cut by their deadline."""
@@ -111,6 +127,11 @@ class Simulation:
         self._deferred: Optional[bool] = None   # in batch(): whether a restart is due
         self.host = HostBuoy(system.prescribed.table)
         self.set_buoy_motion(system.prescribed.motion)
+        self._failure_times: Dict[int, float] = {}
+        """Armed ``failure.time`` of the lines: {line index: s}; each fires once."""
+        self._failure_parameters(system, [config.line_parameter_name(line.name, key)
+                                          for line in system.lines
+                                          for key in ('failure.time', 'parted')])
 
     def _rhs_cost(self) -> float:
         """Return the wall time (s) of one right-hand side at the initial state (measured)."""
@@ -207,6 +228,24 @@ class Simulation:
             raise RuntimeError(self.failure)
         if self.host.source is not None:
             return self._advance_source(t, deadline)
+        while True:     # through the failure times and the break checks up to t
+            when, index = self._next_failure(t)
+            if when <= self.t:
+                self.part(index, cause='time')
+                continue
+            stop = min(when, self._next_check(t))
+            snap = self._integrate(stop, deadline)
+            if snap is None:
+                return None
+            if stop == when:
+                self.part(index, cause='time')
+                continue
+            broke = self._part_overloaded(snap)
+            if stop == t:
+                return self.snapshot() if broke else snap
+
+    def _integrate(self, t: float, deadline: Optional[float]) -> Optional[outputs.Snapshot]:
+        """:meth:`advance` to ``t`` (s), without the failure times and break checks."""
         try:
             with np.errstate(all='ignore'):
                 y = self._on_motion(self.stepper.advance_to(t, deadline), self.stepper.t)
@@ -227,6 +266,29 @@ class Simulation:
         if isinstance(fluid, waves.RampedField) and reached >= fluid.t_end:
             self.model.set_fluid(fluid.new)   # same field from t_end on: no restart
         return snap if reached >= t else None
+
+    def _next_failure(self, t: float) -> Tuple[float, int]:
+        """Return the earliest failure time (s) up to ``t`` and its line, or (inf, -1)."""
+        due = [(when, index) for index, when in self._failure_times.items() if when <= t]
+        return min(due) if due else (math.inf, -1)
+
+    def _next_check(self, t: float) -> float:
+        """Return the next break check after the present time, at most ``t`` (s)."""
+        if not any(line.failure.on_break == 'part' and line.rated.any()
+                   and index not in self.model.parts
+                   for index, line in enumerate(self.system.lines)):
+            return t
+        return min(t, (math.floor(self.t / BREAK_CHECK_PERIOD) + 1) * BREAK_CHECK_PERIOD)
+
+    def _part_overloaded(self, snap: outputs.Snapshot) -> bool:
+        """Part the lines of ``snap`` at their breaking loads (:func:`bounds.breaks`)."""
+        found = bounds.breaks(snap, self.system)
+        for index, (segment, tension) in found.items():
+            with self.batch():
+                self._failure_times.pop(index, None)
+                self.model.part(index, parting.Part(segment, snap.t, tension, 'tension'))
+                self._restart()
+        return bool(found)
 
     def _check_progress(self, complete: bool) -> None:
         """Raise RuntimeError when calls have been cut by their deadline for too long."""
@@ -337,8 +399,44 @@ class Simulation:
             external = system.external
             self.set_external(external.force, external.torque, external.frame)
         self._winch_parameters(system, names)
+        self._failure_parameters(system, names)
         if 'buoy.motion' in names:
             self.set_buoy_motion(system.prescribed.motion)
+
+    # ----------------------------------------------------------- line failure
+    @_input
+    def part(self, index: int, segment: Optional[int] = None, cause: str = 'command') -> bool:
+        """
+        Part line ``index`` now at ``segment`` (default its ``failure.segment``).
+
+        Returns False when the line has parted already (it stays as it is).  The break's
+        tension is the segment's at the present state (model/parting.py).
+        """
+        self._failure_times.pop(index, None)
+        if index in self.model.parts:
+            return False
+        line = self.system.lines[index]
+        segment = line.failure.segment if segment is None else int(segment)
+        tension = float(self.snapshot().lines[line.name].tensions[segment])
+        self.model.part(index, parting.Part(segment, self.t, tension, cause))
+        self._restart()
+        return True
+
+    @property
+    def parted(self) -> Dict[str, parting.Part]:
+        """Return the lines parted so far: {line name: their break}."""
+        return {self.line_names[index]: part for index, part in self.model.parts.items()}
+
+    def _failure_parameters(self, system: config.SystemConfig, names: Sequence[str]) -> None:
+        """Arm the changed ``failure.time`` of the lines; part those with ``parted`` set."""
+        for index, line in enumerate(system.lines):
+            if config.line_parameter_name(line.name, 'failure.time') in names:
+                if line.failure.time >= 0.0 and index not in self.model.parts:
+                    self._failure_times[index] = line.failure.time
+                else:
+                    self._failure_times.pop(index, None)
+            if config.line_parameter_name(line.name, 'parted') in names and line.failure.parted:
+                self.part(index)
 
     # -------------------------------------------------------------- winches
     def _start_winches(self, system: config.SystemConfig, t: float = 0.0) -> list:
@@ -380,7 +478,8 @@ class Simulation:
         Go back to the initial state; inputs back to the parameters' values.
 
         Simulated time goes on (stamps and ``/clock`` never run backwards).  Inputs that
-        came from topics (sea state, current, wrench, end points) are dropped.
+        came from topics (sea state, current, wrench, end points) are dropped; parted
+        lines are re-rigged (failure times already passed stay spent).
         """
         system = system or self.system
         self.system = system
@@ -392,6 +491,7 @@ class Simulation:
         for index, line in enumerate(system.lines):
             self.model.set_end_point(index, motion=None, position=line.end_point)
         self._trackers.clear()
+        self.model.rig()
         self.winches = self._start_winches(system, self.t)
         self.failure = None
         self._stall = None

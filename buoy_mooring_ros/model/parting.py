@@ -1,0 +1,59 @@
+"""
+Lines that part: a segment that carries nothing from its break on (not in the paper).
+
+A line parts at one segment S_k (``segment`` k - 1, counted from the buoy as on the
+topics and in the events).  From then on that segment's tension-only spring and its
+structural damping are gone: k_k = 0 in eq. (6.1) and C^S_k = 0 in eq. (7.5), in the
+right-hand side, the Jacobian, the outputs and the static solve alike, since all of them
+read the layout's ``stiffness`` and ``damping``.  The segment's lumped masses keep their
+weight and buoyancy (5.1), drag (7.16)-(7.21), fluid inertia and added mass (8.14): the
+two pieces go on being simulated, the piece P_0..P_{k-1} hanging from the buoy and the
+piece P_k..P_{n+1} held by the end point (the anchor's falls to the seabed).  The strain
+energy ``1/2 k_k Z_9,k^2`` that the segment held is released at the break: it leaves the
+mechanical energy there, the one loss of the break (test/test_parting.py).
+
+A break is made between two integrator steps (the simulation layer restarts the
+integrator after it): by a segment's tension reaching its breaking load at an output
+tick, at a set time, or by a command (docs/interface.md, "Lines that part").  Units SI.
+"""
+
+from dataclasses import dataclass
+from typing import Optional
+
+import numpy as np
+
+from buoy_mooring_ros.model.layout import LineLayout
+
+CAUSES = ('tension', 'time', 'command')
+"""What made a line part: its breaking load, ``failure.time``, or ``parted`` set."""
+
+
+@dataclass(frozen=True)
+class Part:
+    """A line's break: ``segment`` (0 at the buoy), time ``t`` (s), ``tension`` then (N)."""
+
+    segment: int
+    t: float
+    tension: float
+    cause: str
+
+
+def part_segment(layout: LineLayout, line: int, segment: int) -> None:
+    """Take the stiffness and damping of ``segment`` of ``line`` out of ``layout`` (in place)."""
+    row = layout.segment_rows(line).start + segment
+    layout.stiffness[row] = 0.0
+    layout.damping[row] = 0.0
+
+
+def overloaded(tensions: np.ndarray, breaking_load: np.ndarray,
+               rated: np.ndarray) -> Optional[int]:
+    """
+    Return the segment of a line whose tension most exceeds its breaking load, or None.
+
+    ``tensions``, ``breaking_load`` (N) and ``rated`` (bool: the load is the line's own,
+    from its parameters or the catalogue) have one entry per segment.  Only rated
+    segments break; "most" is by the ratio of tension to breaking load.
+    """
+    ratio = np.where(rated, tensions / breaking_load, 0.0)
+    k = int(np.argmax(ratio))
+    return k if ratio[k] >= 1.0 else None

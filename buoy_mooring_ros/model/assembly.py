@@ -481,7 +481,7 @@ class MooringModel:
         self._winch_ramps = np.array([unit.ramp for unit in winch.start(config.lines)])
         self._motion_scratch = prescribed.free(self.size)
         self._buoy_motion = self._motion_scratch
-        self._rigged = (layout.stiffness.copy(), layout.damping.copy())
+        self._rigged = {name: getattr(layout, name).copy() for name in parting.PARTED_ROWS}
         self.parts: Dict[int, parting.Part] = {}
         """The lines parted so far: {line index: :class:`~parting.Part`}."""
 
@@ -528,11 +528,19 @@ class MooringModel:
         if line not in self.parts:
             parting.part_segment(self.layout, line, part.segment)
             self.parts[line] = part
+            self._mass_blocks_again()
 
     def rig(self) -> None:
         """Re-rig every parted line: its segments as configured again."""
-        self.layout.stiffness[:], self.layout.damping[:] = self._rigged
+        for name, rigged in self._rigged.items():
+            getattr(self.layout, name)[:] = rigged
         self.parts.clear()
+        self._mass_blocks_again()
+
+    def _mass_blocks_again(self) -> None:
+        """Recompute the mass blocks of the present layout, in place (the kernels hold them)."""
+        for name, value in fluid_inertia.mass_blocks(self.layout)._asdict().items():
+            getattr(self.mass_blocks, name)[:] = value
 
     def line_lengths(self, t: float) -> np.ndarray:
         """Return the unstretched lengths (nu,) m of all lines at ``t`` (s)."""

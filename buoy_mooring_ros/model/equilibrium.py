@@ -76,6 +76,11 @@ zero, since their residual is zero; the others change by a relative 1e-10."""
 GROUNDED = 1e-6
 """An end point within this share of the depth of the seabed is an anchor on it."""
 
+HANG_STRETCH = 1e-6
+"""Strain of the segments of a parted piece hanging straight down in the start of the solve:
+taut, so that Newton's first step sees their stiffness (the weight below then stretches
+them to their own strain, of the same order for mooring lines at rest)."""
+
 HEAP_SLACK = 0.9
 """A heap is laid out in a zigzag whose segments are this share of their length: slack,
 so that they carry nothing, as the heap's catenary says."""
@@ -307,6 +312,13 @@ def catenary_guess(model: MooringModel, position: np.ndarray, c: np.ndarray,
     guesses = []
     for i, line in enumerate(model.config.lines):
         top = position + c @ line.attachment
+        if i in model.parts:
+            first, last = layout.attachment_index[i], layout.end_index[i]
+            guesses.append(_parted_guess(top, model.end_points(t)[0][i],
+                                         layout.length[first:last],
+                                         rest[first - 2 * i:last - 2 * i - 1],
+                                         model.parts[i].segment))
+            continue
         s = _arclengths(model, i, t)
         try:
             solution, shape, end = _solve_line(model, i, top, t)
@@ -342,6 +354,45 @@ def catenary_guess(model: MooringModel, position: np.ndarray, c: np.ndarray,
     return points
 
 
+def _parted_guess(top: np.ndarray, end: np.ndarray, lengths: np.ndarray, rest: np.ndarray,
+                  segment: int) -> np.ndarray:
+    """
+    Return mass positions (n, 3) of a line parted at ``segment``: two hanging pieces.
+
+    The piece on the buoy hangs from its attachment ``top`` and the other from the end
+    point ``end`` (:func:`_hang`), each lying on towards the other where it reaches the
+    seabed; ``lengths`` (n + 1,) m are the segments' unstretched lengths and ``rest``
+    (n,) m the heights at which the masses rest on the seabed.
+    """
+    _, _, direction = _plane(top, end)
+    upper = _hang(top, lengths[:segment], rest[:segment], direction)
+    lower = _hang(end, lengths[segment + 1:][::-1], rest[segment:][::-1], -direction)
+    return np.concatenate([upper, lower[::-1]])
+
+
+def _hang(held: np.ndarray, lengths: np.ndarray, rest: np.ndarray,
+          direction: np.ndarray) -> np.ndarray:
+    """
+    Return the masses (len(rest), 3) of a piece of line hanging from ``held`` (3,), m.
+
+    Straight down, each segment of ``lengths`` (m) stretched by :data:`HANG_STRETCH` so
+    that Newton's first step sees it taut; a mass that would sink below its ``rest``
+    height (m) lies there instead, and the rest of the piece on along ``direction``
+    (horizontal unit vector), its segments slack (:data:`HEAP_SLACK`).
+    """
+    points, point = [], np.asarray(held, dtype=float)
+    for length, floor in zip(lengths, rest):
+        below = point[2] - (1.0 + HANG_STRETCH) * length
+        if below >= floor:
+            point = point - np.array([0.0, 0.0, point[2] - below])
+        else:
+            drop = max(point[2] - floor, 0.0)
+            step = np.sqrt(max((HEAP_SLACK * length)**2 - drop**2, 0.0))
+            point = point + step * direction - np.array([0.0, 0.0, drop])
+        points.append(point)
+    return np.array(points).reshape(-1, 3)
+
+
 def _zigzag(points: np.ndarray, s: np.ndarray, grounded: float, span: float,
             direction: np.ndarray) -> np.ndarray:
     """
@@ -366,6 +417,11 @@ def _zigzag(points: np.ndarray, s: np.ndarray, grounded: float, span: float,
 def _catenary_force(model: MooringModel, line: int, top: np.ndarray, t: float,
                     starts: dict) -> np.ndarray:
     """Return the force (3,) N of ``line`` on its attachment at ``top`` (world), catenary."""
+    if line in model.parts:     # the weight of the piece on the buoy, hanging from it
+        layout = model.layout_at(t)
+        first = layout.attachment_index[line]
+        piece = layout.point_weight[first + 1:first + 1 + model.parts[line].segment]
+        return -float(np.maximum(piece, 0.0).sum()) * UP
     try:
         solution, _, end = _solve_line(model, line, top, t, starts.get(line))
     except (ValueError, RuntimeError):

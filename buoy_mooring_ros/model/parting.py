@@ -5,16 +5,21 @@ A line parts at one segment S_k (``segment`` k - 1, counted from the buoy as on 
 topics and in the events).  From then on that segment's tension-only spring and its
 structural damping are gone: k_k = 0 in eq. (6.1) and C^S_k = 0 in eq. (7.5), in the
 right-hand side, the Jacobian, the outputs and the static solve alike, since all of them
-read the layout's ``stiffness`` and ``damping``.  The segment's lumped masses keep their
-weight and buoyancy (5.1), drag (7.16)-(7.21), fluid inertia and added mass (8.14): the
-two pieces go on being simulated, the piece P_0..P_{k-1} hanging from the buoy and the
-piece P_k..P_{n+1} held by the end point (the anchor's falls to the seabed).  The strain
-energy ``1/2 k_k Z_9,k^2`` that the segment held is released at the break: it leaves the
-mechanical energy there, the one loss of the break (test/test_parting.py).
+read the layout's rows (:data:`PARTED_ROWS`).  So are the segment's own drag
+(7.16)-(7.21) and added mass (8.14): reckoned on the chord between its two loose ends,
+they would tie the pieces together through the fluid (a pull of about 1 N on the §11
+buoy from a line parted at it, more than that light line's weight).  The segment's mass,
+weight and buoyancy (5.1) stay on its two end masses, and every other segment keeps its
+loads: the two pieces go on being simulated, the piece P_0..P_{k-1} hanging from the
+buoy and the piece P_k..P_{n+1} held by the end point (the anchor's falls to the
+seabed).  The strain energy ``1/2 k_k Z_9,k^2`` that the segment held is released at the
+break: it leaves the mechanical energy there, with the kinetic energy of the segment's
+added mass, the only losses of the break (test/test_parting.py).
 
-A break is made between two integrator steps (the simulation layer restarts the
-integrator after it): by a segment's tension reaching its breaking load at an output
-tick, at a set time, or by a command (docs/interface.md, "Lines that part").  Units SI.
+A break is made between two integrator steps, which the simulation layer restarts after
+it: by a segment's tension reaching its breaking load (checked on a grid of simulated
+time, :data:`~buoy_mooring_ros.simulation.run.BREAK_CHECK_PERIOD`), at a set time, or by a
+command (docs/interface.md, "Lines that part").  Units SI.
 """
 
 from dataclasses import dataclass
@@ -38,11 +43,16 @@ class Part:
     cause: str
 
 
+PARTED_ROWS = ('stiffness', 'damping', 'drag_normal', 'drag_tangential', 'inertia_normal',
+               'inertia_tangential')
+"""The per-row arrays of the layout that a parted segment has no more (all set to 0)."""
+
+
 def part_segment(layout: LineLayout, line: int, segment: int) -> None:
-    """Take the stiffness and damping of ``segment`` of ``line`` out of ``layout`` (in place)."""
+    """Take ``segment`` of ``line`` out of ``layout`` (in place): :data:`PARTED_ROWS` = 0."""
     row = layout.segment_rows(line).start + segment
-    layout.stiffness[row] = 0.0
-    layout.damping[row] = 0.0
+    for name in PARTED_ROWS:
+        getattr(layout, name)[row] = 0.0
 
 
 def overloaded(tensions: np.ndarray, breaking_load: np.ndarray,

@@ -117,9 +117,9 @@ class MooringNode(Node):
         self._flat = flat
         """Every parameter (flat names); the parameter callbacks' own, behind the lock."""
         self._motion = system.prescribed.table
+        """The motion file's samples, read once: ``buoy.prescribed.file`` is read-only."""
         self._parted_parameters = {line.name: config.line_parameter_name(line.name, 'parted')
                                    for line in system.lines}
-        """The motion file's samples, read once: ``buoy.prescribed.file`` is read-only."""
         self.rejections = Rejections(self.get_logger().warning, self.resolve_topic_name)
         self.checks = InputChecks(settings.world_frame, settings.buoy_frame, system.water.depth,
                                   system.water.gravity, system.waves.theory,

@@ -278,7 +278,10 @@ class Simulation:
                    and index not in self.model.parts
                    for index, line in enumerate(self.system.lines)):
             return t
-        return min(t, (math.floor(self.t / BREAK_CHECK_PERIOD) + 1) * BREAK_CHECK_PERIOD)
+        check = (math.floor(self.t / BREAK_CHECK_PERIOD) + 1) * BREAK_CHECK_PERIOD
+        if check <= self.t:     # k P rounded down to the present time
+            check += BREAK_CHECK_PERIOD
+        return min(t, check)
 
     def _part_overloaded(self, snap: outputs.Snapshot) -> bool:
         """Part the lines of ``snap`` at their breaking loads (:func:`bounds.breaks`)."""

@@ -350,6 +350,7 @@ class StubSeries:
         self.t = np.array([0.0, 1.0])
         self.velocity = np.array([[0.0, 0.0, 0.0], [speed, 0.0, 0.0]])
         self.nodes = {'a1': np.zeros((2, 4, 3))}
+        self.parts = {}   # no line parts: see test/test_offline_parting.py
 
 
 def test_auto_figure_is_chosen_from_the_data():

@@ -58,6 +58,7 @@ from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.offline import bag as bags
 from buoy_mooring_ros.offline import compare as comparison
+from buoy_mooring_ros.offline import plots
 from buoy_mooring_ros.offline import series
 from buoy_mooring_ros.offline.progress import Progress
 
@@ -269,8 +270,6 @@ def _write_outputs(args, model: assembly.MooringModel,
     if args.json:
         series.write_json(args.json, [s.to_dict() for s in snapshots])
     if args.plot:
-        from buoy_mooring_ros.offline import plots
-
         title = f'{Path(args.params).name}, t = 0 to {snapshots[-1].t:g} s'
         plots.draw(args.plot, args.figure, series.Series(snapshots), model.config,
                    args.profile_times, title)
@@ -376,11 +375,11 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument('--csv', metavar='FILE', help='write one row per output time')
     run.add_argument('--json', metavar='FILE', help='write the list of snapshots')
     run.add_argument('--events', metavar='FILE.csv',
-                     help='write the slack and snap events (t, line, segment, kind, tension)')
+                     help='write the slack, snap and part events (t, line, segment, kind, '
+                          'tension)')
     run.add_argument('--plot', metavar='FILE.png', help='draw a figure (needs matplotlib)')
-    run.add_argument('--figure', choices=('auto', 'profiles', 'tension',
-                                          'normalised-tension', 'overview'),
-                     default='auto', help='figure of --plot (default: auto, from the data)')
+    run.add_argument('--figure', choices=plots.KINDS, default='auto',
+                     help='figure of --plot (default: auto, from the data)')
     run.add_argument('--profile-times', type=float, nargs='+', metavar='T',
                      help='times (s) of the line profiles (default: the last output)')
     run.add_argument('--bag', metavar='NAME',

@@ -23,17 +23,23 @@ Figure kinds (``--figure``):
 ``overview``
     Profiles at the chosen times, the buoy's position (displacement from the first output)
     and orientation (1-2-3 angles) against time, and the tension at the buoy of each line.
+``excursion``
+    The buoy's displacement from the first output and the tension at the buoy of each line
+    against time: what a line that parts does to the buoy and to the other lines.
 ``auto``
-    Chosen from the data by :func:`choose`: ``profiles`` for a run without waves that ends
-    at rest, ``normalised-tension`` for one line in waves, ``tension`` for several lines in
-    waves, ``overview`` otherwise.
+    Chosen from the data by :func:`choose`: ``excursion`` for a run in which a line parts,
+    else ``profiles`` for a run without waves that ends at rest, ``normalised-tension`` for
+    one line in waves, ``tension`` for several lines in waves, ``overview`` otherwise.
+
+Every panel against time marks the breaks of the lines (model/parting.py) with a dotted
+vertical line, and a profile drawn after a line's break has no catenary for that line.
 
 matplotlib is imported inside :func:`draw` with the Agg backend, so that the rest of the
 command never needs it.
 """
 
 from pathlib import Path
-from typing import Optional, Sequence
+from typing import List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -41,7 +47,7 @@ from buoy_mooring_ros.model import catenary
 from buoy_mooring_ros.model.system import LineConfig, SystemConfig
 from buoy_mooring_ros.offline.series import Series
 
-KINDS = ('auto', 'profiles', 'tension', 'normalised-tension', 'overview')
+KINDS = ('auto', 'profiles', 'tension', 'normalised-tension', 'overview', 'excursion')
 REST_SPEED = 1e-3
 """Largest speed (m/s) of the buoy and of any node at the last output for 'at rest'."""
 FIGURE_SIZE = (8.0, 5.5)
@@ -59,6 +65,8 @@ MIN_SPAN = {'displacement': 0.01, 'angles': 0.1}
 
 def choose(series: Series, config: SystemConfig) -> str:
     """Return the figure kind that ``auto`` stands for, from the run's data."""
+    if series.parts:
+        return 'excursion'
     waves = config.sea.rows
     has_waves = bool(len(waves)) and bool(np.any(waves[:, 0] > 0.0))
     if has_waves:
@@ -84,6 +92,12 @@ def profile_indices(series: Series, times: Optional[Sequence[float]]) -> list:
     if not times:
         return [len(series.t) - 1]
     return sorted({int(np.argmin(np.abs(series.t - t))) for t in times})
+
+
+def break_marks(series: Series) -> List[Tuple[float, str]]:
+    """Return (time s, label) of each line's break in ``series``, in time order."""
+    return sorted((part.t, f'line {name} parts at S_{part.segment + 1}, t = {part.t:g} s')
+                  for name, part in series.parts.items())
 
 
 def static_tension(config: SystemConfig) -> float:
@@ -160,6 +174,11 @@ def draw(path: Path, kind: str, series: Series, config: SystemConfig,
         _position(position, series)
         _angles(angles, series)
         _tension(tension, series, None)
+    elif kind == 'excursion':
+        figure = pyplot.figure(figsize=FIGURE_SIZE, dpi=DPI)
+        position = figure.add_subplot(2, 1, 1)
+        _position(position, series)
+        _tension(figure.add_subplot(2, 1, 2, sharex=position), series, None)
     else:
         figure = pyplot.figure(figsize=FIGURE_SIZE, dpi=DPI)
         axes = figure.add_subplot()
@@ -199,8 +218,9 @@ def _profiles(axes, series: Series, config: SystemConfig, indices: Sequence[int]
                 axes.plot(gx, gz, marker='o', markersize=14, markerfacecolor='none',
                           color='0.4', linestyle='none',
                           label='buoy' if order == 0 else None)
-            if index != last:
-                continue
+            part = series.parts.get(line.name)
+            if index != last or (part is not None and part.t <= series.t[index]):
+                continue   # the catenary of the last profile, of an unbroken line
             curve = analytic_profile(nodes, series.fairlead_force[line.name][index], line,
                                      config)
             if curve is not None:
@@ -226,6 +246,7 @@ def _position(axes, series: Series) -> None:
         start = series.position[0, i]
         axes.plot(series.t, series.position[:, i] - start, linewidth=1.0,
                   label=f'{name} - {start:.3f} m')
+    _breaks(axes, series)
     axes.set_ylabel('buoy displacement (m)')
     _at_least(axes, MIN_SPAN['displacement'])
     axes.grid(True, linewidth=0.3)
@@ -237,6 +258,7 @@ def _angles(axes, series: Series) -> None:
     for i in range(3):
         axes.plot(series.t, np.degrees(series.angles[:, i]), linewidth=1.0,
                   label=f'theta{i + 1}')
+    _breaks(axes, series)
     axes.set_ylabel('1-2-3 angles (deg)')
     _at_least(axes, MIN_SPAN['angles'])
     axes.grid(True, linewidth=0.3)
@@ -257,6 +279,7 @@ def _tension(axes, series: Series, normaliser: Optional[float]) -> None:
     for name, tensions in series.tensions.items():
         values = tensions[:, 0] if normaliser is None else tensions[:, 0] / normaliser
         axes.plot(series.t, values, linewidth=1.0, label=f'line {name}, segment 1')
+    _breaks(axes, series)
     if normaliser is None:
         axes.set_ylabel('tension at buoy (N)')
     else:
@@ -265,3 +288,9 @@ def _tension(axes, series: Series, normaliser: Optional[float]) -> None:
     axes.set_xlabel('time t (s)')
     axes.grid(True, linewidth=0.3)
     axes.legend(fontsize='small', loc='best')
+
+
+def _breaks(axes, series: Series) -> None:
+    """Mark the breaks of the lines (:func:`break_marks`) on ``axes``, a panel against time."""
+    for t, label in break_marks(series):
+        axes.axvline(t, color='0.3', linestyle=':', linewidth=1.2, label=label)

@@ -97,10 +97,10 @@ def event_detector(model: Any) -> EventDetector:
 
 class EventWriter:
     """
-    Write the slack and snap events of a run to a CSV file, flushed after each tick.
+    Write the slack, snap and part events of a run to a CSV file, flushed after each tick.
 
     Columns ``t, line, segment, kind, tension`` (s, name, index from 0 at the buoy,
-    ``slack_start`` | ``slack_end`` | ``snap``, N), one row per event in the order
+    ``slack_start`` | ``slack_end`` | ``snap`` | ``part``, N), one row per event in the order
     found (:mod:`buoy_mooring_ros.model.events`).  The detector is fed the tensions of
     every output time.
     """
@@ -170,7 +170,9 @@ class Series:
     (k, 3) space-three 1-2-3 angles of B, rad, unwrapped in time; ``nodes`` maps each
     line to (k, n + 2, 3) node positions P_0..P_{n+1}, m; ``tensions`` maps each line to
     (k, n + 1) segment tensions, N, index 0 at the buoy; ``fairlead_force`` maps each line
-    to (k, 3) forces of the line on the buoy at P_0, N.
+    to (k, 3) forces of the line on the buoy at P_0, N; ``parts`` maps each line that
+    parted in the run to its break (:class:`~buoy_mooring_ros.model.parting.Part`: segment,
+    time s, tension N, cause).
     """
 
     def __init__(self, snapshots: Sequence[Any]) -> None:
@@ -186,3 +188,5 @@ class Series:
                          for n in names}
         self.fairlead_force = {n: np.array([s.lines[n].fairlead_force for s in snapshots])
                                for n in names}
+        self.parts = {n: s.lines[n].parted for s in snapshots for n in names
+                      if s.lines[n].parted is not None}

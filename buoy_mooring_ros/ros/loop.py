@@ -98,9 +98,6 @@ class SimulationLoop:
         when publishing fails.
     publish_events : callable
         ``publish_events(events)`` sends the events of a state (ros/events.py, EventLog).
-    on_parts : callable
-        ``on_parts(names)`` is told the names of the parted lines whenever they change
-        (a break, a reset), on the simulation thread: it must not block.
 
     """
 
@@ -108,8 +105,7 @@ class SimulationLoop:
                  log_error: Callable[[str], None] = lambda text: None,
                  clock: Callable[[], float] = time.monotonic,
                  alive: Callable[[], bool] = lambda: True,
-                 publish_events: Callable[[list], None] = lambda events: None,
-                 on_parts: Callable[[Tuple[str, ...]], None] = lambda names: None) -> None:
+                 publish_events: Callable[[list], None] = lambda events: None) -> None:
         self.sim = sim
         self.inbox = Inbox()
         self._publisher, self._reporter = publisher, reporter
@@ -127,7 +123,6 @@ class SimulationLoop:
         """A tick not finished in its pass: (simulated time s, pacer generation)."""
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self.run, name='simulation', daemon=True)
-        self._on_parts = on_parts
         self.parted: Tuple[str, ...] = tuple(sim.parted)
         """Names of the parted lines (written by the simulation thread, read by any)."""
 
@@ -270,6 +265,8 @@ class SimulationLoop:
             snap = sim.advance(t, start + WORK_BUDGET)
         except RuntimeError:
             return      # sim.failure is set: logged and reported from the next tick on
+        finally:
+            self._note_parts()     # a break before a failure or a deadline counts too
         integrated = self._clock()
         self._integration += integrated - start
         if snap is None:
@@ -278,7 +275,6 @@ class SimulationLoop:
             return
         self._publisher.state(snap, self._moved)
         self._events.update(snap)
-        self._note_parts()
         now = self._clock()
         stepper = sim.stepper
         steps, self._steps = self._steps + stepper.last_steps, 0
@@ -341,11 +337,8 @@ class SimulationLoop:
             future.set_result(result)
 
     def _note_parts(self) -> None:
-        """Update :attr:`parted` and tell ``on_parts`` when it changed."""
-        parted = tuple(self.sim.parted)
-        if parted != self.parted:
-            self.parted = parted
-            self._on_parts(parted)
+        """Update :attr:`parted` from the simulation (after a tick, after a command)."""
+        self.parted = tuple(self.sim.parted)
 
     def _apply_inputs(self, inputs: Dict[Hashable, Any]) -> None:
         """

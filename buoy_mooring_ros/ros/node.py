@@ -81,6 +81,11 @@ EXIT_BAD_PARAMETERS = 2
 SPIN_TIMEOUT = 1.0
 """s: longest wait of the executor for work; SIGINT and shutdown wake it at once."""
 
+PARTS_PERIOD = 0.1
+"""s (wall): how often the node looks for lines parted or re-rigged, to mirror them in
+``line.<line>.parted`` (a comparison of two tuples; rclpy's EventsExecutor has no guard
+conditions for the simulation thread to wake it with)."""
+
 INPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
                        reliability=ReliabilityPolicy.BEST_EFFORT,
                        durability=DurabilityPolicy.VOLATILE)
@@ -117,9 +122,9 @@ class MooringNode(Node):
         self._flat = flat
         """Every parameter (flat names); the parameter callbacks' own, behind the lock."""
         self._motion = system.prescribed.table
+        """The motion file's samples, read once: ``buoy.prescribed.file`` is read-only."""
         self._parted_parameters = {line.name: config.line_parameter_name(line.name, 'parted')
                                    for line in system.lines}
-        """The motion file's samples, read once: ``buoy.prescribed.file`` is read-only."""
         self.rejections = Rejections(self.get_logger().warning, self.resolve_topic_name)
         self.checks = InputChecks(settings.world_frame, settings.buoy_frame, system.water.depth,
                                   system.water.gravity, system.waves.theory,
@@ -139,10 +144,11 @@ class MooringNode(Node):
                                    alive=self.context.ok,
                                    publish_events=events.EventPublisher(
                                        created['mooring_events'][0],
-                                       self.state_publisher.header),
-                                   on_parts=lambda names: self._parts_changed.trigger())
+                                       self.state_publisher.header))
+        self._mirrored = self.loop.parted
+        """The parted lines as :meth:`_mirror_parts` last mirrored them."""
         self._create_inputs(system)
-        self._parts_changed = self.create_guard_condition(self._mirror_parts)
+        self.create_timer(PARTS_PERIOD, self._mirror_parts)
         self.add_on_set_parameters_callback(self._check_parameters)
         self.add_post_set_parameters_callback(self._apply_parameters)
         self.loop.start()
@@ -261,14 +267,25 @@ class MooringNode(Node):
             self.loop.set_parameters(system, names)   # in the order of the changes
 
     def _mirror_parts(self) -> None:
-        """Make ``line.<line>.parted`` say which lines have parted (a break, a reset)."""
+        """
+        Make ``line.<line>.parted`` say which lines have parted, when that changed.
+
+        A break or a reset changes :attr:`SimulationLoop.parted`; only then are the
+        parameters set, so that a ``parted`` set true that the simulation has not applied
+        yet is not set back to false.  A refused change is tried again at the next call.
+        """
         parted = self.loop.parted
+        if parted == self._mirrored:
+            return
         changes = [Parameter(name, Parameter.Type.BOOL, line in parted)
                    for line, name in self._parted_parameters.items()
                    if self.get_parameter(name).value != (line in parted)]
-        for result in self.set_parameters(changes):
-            if not result.successful:
-                self.get_logger().warning(f'parted lines not mirrored: {result.reason}')
+        refused = [result.reason for result in self.set_parameters(changes)
+                   if not result.successful]
+        if refused:
+            self.get_logger().warning(f'parted lines not mirrored: {"; ".join(refused)}')
+        else:
+            self._mirrored = parted
 
     # -------------------------------------------------------------- services
     def _on_reset(self, request: Trigger.Request, response: Trigger.Response):

@@ -38,6 +38,7 @@ from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import SetParametersResult
 import rclpy
+from rclpy.exceptions import ParameterNotDeclaredException
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
@@ -149,6 +150,7 @@ class MooringNode(Node):
         """The parted lines as :meth:`_mirror_parts` last mirrored them."""
         self._create_inputs(system)
         self.create_timer(PARTS_PERIOD, self._mirror_parts)
+        self.add_pre_set_parameters_callback(self._name_undeclared)
         self.add_on_set_parameters_callback(self._check_parameters)
         self.add_post_set_parameters_callback(self._apply_parameters)
         self.loop.start()
@@ -244,6 +246,22 @@ class MooringNode(Node):
             f'{"simulated time on /clock" if settings.publish_clock else "wall time"}')
 
     # ------------------------------------------------------------ parameters
+    def _name_undeclared(self, changed: List[Parameter]) -> List[Parameter]:
+        """
+        Refuse parameters that the node has not declared, naming them; else pass ``changed``.
+
+        rclpy 7.1.5 refuses them after this callback with the names left out ("Invalid
+        access to undeclared parameter(s): []": its generator of the names is spent by
+        ``any()`` before ``list()``); the parameter service answers with the text of the
+        same exception raised here with the names (``line.a9.parted`` of a line a9 that is
+        not in ``lines``, say).
+        """
+        undeclared = [parameter.name for parameter in changed
+                      if not self.has_parameter(parameter.name)]
+        if undeclared:
+            raise ParameterNotDeclaredException(undeclared)
+        return changed
+
     def _check_parameters(self, changed) -> SetParametersResult:
         refusal = (parameters.read_only_change(
             changed, lambda name: self.get_parameter(name).value)

@@ -38,6 +38,7 @@ from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import SetParametersResult
 import rclpy
+from rclpy.exceptions import ParameterNotDeclaredException
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
@@ -80,6 +81,11 @@ EXIT_BAD_PARAMETERS = 2
 
 SPIN_TIMEOUT = 1.0
 """s: longest wait of the executor for work; SIGINT and shutdown wake it at once."""
+
+PARTS_PERIOD = 0.1
+"""s (wall): how often the node looks for lines parted or re-rigged, to mirror them in
+``line.<line>.parted`` (a comparison of two tuples; rclpy's EventsExecutor has no guard
+conditions for the simulation thread to wake it with)."""
 
 INPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
                        reliability=ReliabilityPolicy.BEST_EFFORT,
@@ -139,10 +145,12 @@ class MooringNode(Node):
                                    alive=self.context.ok,
                                    publish_events=events.EventPublisher(
                                        created['mooring_events'][0],
-                                       self.state_publisher.header),
-                                   on_parts=lambda names: self._parts_changed.trigger())
+                                       self.state_publisher.header))
+        self._mirrored = self.loop.parted
+        """The parted lines as :meth:`_mirror_parts` last mirrored them."""
         self._create_inputs(system)
-        self._parts_changed = self.create_guard_condition(self._mirror_parts)
+        self.create_timer(PARTS_PERIOD, self._mirror_parts)
+        self.add_pre_set_parameters_callback(self._name_undeclared)
         self.add_on_set_parameters_callback(self._check_parameters)
         self.add_post_set_parameters_callback(self._apply_parameters)
         self.loop.start()
@@ -238,6 +246,22 @@ class MooringNode(Node):
             f'{"simulated time on /clock" if settings.publish_clock else "wall time"}')
 
     # ------------------------------------------------------------ parameters
+    def _name_undeclared(self, changed: List[Parameter]) -> List[Parameter]:
+        """
+        Refuse parameters that the node has not declared, naming them; else pass ``changed``.
+
+        rclpy 7.1.5 refuses them after this callback with the names left out ("Invalid
+        access to undeclared parameter(s): []": its generator of the names is spent by
+        ``any()`` before ``list()``); the parameter service answers with the text of the
+        same exception raised here with the names (``line.a9.parted`` of a line a9 that is
+        not in ``lines``, say).
+        """
+        undeclared = [parameter.name for parameter in changed
+                      if not self.has_parameter(parameter.name)]
+        if undeclared:
+            raise ParameterNotDeclaredException(undeclared)
+        return changed
+
     def _check_parameters(self, changed) -> SetParametersResult:
         refusal = (parameters.read_only_change(
             changed, lambda name: self.get_parameter(name).value)
@@ -261,14 +285,25 @@ class MooringNode(Node):
             self.loop.set_parameters(system, names)   # in the order of the changes
 
     def _mirror_parts(self) -> None:
-        """Make ``line.<line>.parted`` say which lines have parted (a break, a reset)."""
+        """
+        Make ``line.<line>.parted`` say which lines have parted, when that changed.
+
+        A break or a reset changes :attr:`SimulationLoop.parted`; only then are the
+        parameters set, so that a ``parted`` set true that the simulation has not applied
+        yet is not set back to false.  A refused change is tried again at the next call.
+        """
         parted = self.loop.parted
+        if parted == self._mirrored:
+            return
         changes = [Parameter(name, Parameter.Type.BOOL, line in parted)
                    for line, name in self._parted_parameters.items()
                    if self.get_parameter(name).value != (line in parted)]
-        for result in self.set_parameters(changes):
-            if not result.successful:
-                self.get_logger().warning(f'parted lines not mirrored: {result.reason}')
+        refused = [result.reason for result in self.set_parameters(changes)
+                   if not result.successful]
+        if refused:
+            self.get_logger().warning(f'parted lines not mirrored: {"; ".join(refused)}')
+        else:
+            self._mirrored = parted
 
     # -------------------------------------------------------------- services
     def _on_reset(self, request: Trigger.Request, response: Trigger.Response):

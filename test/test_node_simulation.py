@@ -239,8 +239,10 @@ def test_a_winch_target_after_a_failure_goes_on_from_the_last_good_state():
 
 
 def test_tensions_above_the_breaking_load_are_out_of_bounds():
+    """With ``on_break: hold`` (a line that parts there instead: test_parting.py)."""
     system = parameter_files.load_system(CONFIG / 'paper_10_1_catenary.yaml',
                                          {**OVERRIDES, 'line.a1.breaking_load': 10.0,
+                                          'line.a1.on_break': 'hold',
                                           'initial_state': 'equilibrium'})
     sim = Simulation(system)
     snap = sim.snapshot()

@@ -70,7 +70,9 @@ def test_a_mooring_parted_at_the_buoy_comes_to_rest_where_it_would_without_the_l
     damping decays as 1/t).  What is left, a slow swing of millimetres, is checked as
     a damped oscillation about the static position: over the last 60 s (longer than its
     period, 60 s) the buoy's range of each coordinate contains it, up to the integrator's
-    tolerance, and that range is less than half of the range 100 s before.  The anchor's
+    tolerance, and that range has shrunk since the window that ended 100 s before: below
+    0.8 of it, where the 1/t decay of a quadratic damping gives 200/300 = 0.67 (measured
+    0.50).  The anchor's
     piece lies on the seabed, slack: every mass at the depth w_j / k_E (1.6e-5 m) at
     which its net weight rests on the seabed spring (5.3), within the integrator's
     absolute tolerance on positions, and no tension above the stiffness of a segment
@@ -91,7 +93,7 @@ def test_a_mooring_parted_at_the_buoy_comes_to_rest_where_it_would_without_the_l
     low, high = last.min(axis=0), last.max(axis=0)
     assert np.all(low - ATOL <= static.position) and np.all(static.position <= high + ATOL), (
         low, high, static.position)
-    assert np.all(high - low < 0.5 * (before.max(axis=0) - before.min(axis=0)) + ATOL)
+    assert np.all(high - low < 0.8 * (before.max(axis=0) - before.min(axis=0)) + ATOL)
     piece = snap.lines['a1']
     line = sim.system.lines[0]
     weight = sim.model.layout.point_weight[1:line.masses + 1]

@@ -209,13 +209,26 @@ class Stepper:
         Restart the solver from (``t``, ``y``), by default the present time and state.
 
         Call it after an input changes abruptly (a new external load, a jump of the
-        state) so that no step straddles the change.
+        state) so that no step straddles the change.  At the present time and state the
+        compiled integrator goes on with its step size and Jacobian
+        (:func:`rosenbrock.restart`; :meth:`renew_jacobian` where the equations
+        changed); a jump, or a restart after a failure, starts afresh.
         """
+        warm = y is None and t is None and self.compiled and self.status == 'running'
         self.t = self.t if t is None else float(t)
         self.y = (self.y if y is None else np.array(y, dtype=float))
         self.status = 'running'
         self.message = ''
-        self._start_solver()
+        if warm:
+            rosenbrock.restart(self.model, self._state, self.t, self.y)
+        else:
+            self._start_solver()
+        self._restarted = warm
+
+    def renew_jacobian(self) -> None:
+        """Linearize afresh at the next step: the equations have changed (a line parted)."""
+        if self.compiled:
+            self._state.scalars[rosenbrock.HAVE_JACOBIAN] = 0.0
 
     def set_min_step(self, min_step: float) -> None:
         """Set the bounded-cost floor ``min_step`` (s, 0 for none) from the next step on."""
@@ -307,6 +320,12 @@ class Stepper:
     def _advance_compiled(self, t: float, deadline: Optional[float]) -> tuple:
         s = self._state
         sc = s.scalars
+        if self._restarted and 0.0 < t - self.t < sc[rosenbrock.H]:
+            # After an input change the first step ends at the next stop at the latest: the
+            # next input may come there (a stream, one per tick), and the rest of a longer
+            # step would be thrown away by its restart.
+            sc[rosenbrock.H] = t - self.t
+        self._restarted = False
         steps_before = sc[rosenbrock.STEPS]
         sc[rosenbrock.FLOOR_ERROR] = 0.0
         y = np.empty_like(s.y)

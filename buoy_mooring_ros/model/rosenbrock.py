@@ -415,6 +415,30 @@ def solver_state(model: MooringModel, tab: Tableau, t: float, y: np.ndarray,
                        else structure)
 
 
+def restart(model: MooringModel, s: SolverState, t: float, y: np.ndarray) -> None:
+    """
+    Restart ``s`` at (``t`` s, ``y``) after an input change, keeping what still holds.
+
+    The state, its derivative under the new inputs and the dense output's start are
+    those at (t, y); the step size that the controller proposed, the Jacobian and its
+    factorization, and the counters stay.  A W-method keeps its order with any matrix
+    in place of the Jacobian (module docstring), so one linearized before the change
+    costs no accuracy, and the step control rejects a step it would spoil; the first
+    step is the one that the dynamics asked for, not Hairer's guess from scratch, which
+    starts small and takes several steps to grow back (a restart per tick of an input
+    stream cost 4x the steps and 12x the right-hand sides of a run without one,
+    docs/benchmarks.md).  Where the equations themselves change (a line parts, the buoy
+    is handed to its host), clear ``scalars[HAVE_JACOBIAN]`` too.
+    """
+    sc = s.scalars
+    s.y[:] = y
+    s.y_old[:] = y
+    s.f[:] = model.rhs(t, y)
+    s.f_old[:] = s.f
+    sc[T] = sc[T_OLD] = t
+    sc[NFEV] += 1
+
+
 class Rosenbrock(OdeSolver):
     """
     The compiled Rosenbrock-W integrator of a :class:`MooringModel` as a scipy OdeSolver.

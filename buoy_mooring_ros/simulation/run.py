@@ -290,6 +290,7 @@ class Simulation:
             with self.batch():
                 self._failure_times.pop(index, None)
                 self.model.part(index, parting.Part(segment, snap.t, tension, 'tension'))
+                self.stepper.renew_jacobian()
                 self._restart()
         return bool(found)
 
@@ -422,6 +423,7 @@ class Simulation:
         segment = line.failure.segment if segment is None else int(segment)
         tension = float(self.snapshot().lines[line.name].tensions[segment])
         self.model.part(index, parting.Part(segment, self.t, tension, cause))
+        self.stepper.renew_jacobian()
         self._restart()
         return True
 
@@ -578,6 +580,7 @@ class Simulation:
                 return
             self.model.set_buoy_motion(self.host.start(self.t, self.buoy_pose(),
                                                        self.system.prescribed))
+            self.stepper.renew_jacobian()     # the buoy's rows follow its host now
             self._restart()
 
     def prescribed_sample(self, sample: prescribed.Pose, stamp: Optional[float] = None

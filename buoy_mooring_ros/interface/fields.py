@@ -14,7 +14,6 @@ from typing import Any, Callable, Dict, Iterable, List, Mapping, Sequence
 import numpy as np
 
 from buoy_mooring_ros.model.events import Event
-from buoy_mooring_ros.model.events import message_contents
 from buoy_mooring_ros.model.outputs import Snapshot
 
 Fields = Dict[str, Any]
@@ -126,20 +125,30 @@ def diagnostics(stamped: Fields, name: str, level: int, message: str,
                         'values': [{'key': k, 'value': v} for k, v in values.items()]}]}
 
 
-def event_status(contents: Mapping[str, Any]) -> Fields:
-    """Return the DiagnosticStatus of one event (:meth:`~buoy_mooring_ros.model.events.Event`)."""
-    return {'level': OK, 'name': contents['name'], 'message': contents['message'],
-            'hardware_id': contents['hardware_id'],
-            'values': [{'key': key, 'value': value} for key, value in contents['values']]}
+def event_status(event: Event) -> Fields:
+    """
+    Return the DiagnosticStatus of one event, level OK.
+
+    ``name`` ``<line>/<segment>``, ``message`` the kind, ``hardware_id`` the line and
+    ``values`` the pairs ``line, segment, kind, t, tension`` (s, N), the numbers in
+    ``repr``, which parses back to the same doubles.
+    """
+    values = {'line': event.line, 'segment': str(event.segment), 'kind': event.kind,
+              't': repr(float(event.t)), 'tension': repr(float(event.tension))}
+    return {'level': OK, 'name': f'{event.line}/{event.segment}', 'message': event.kind,
+            'hardware_id': event.line,
+            'values': [{'key': key, 'value': value} for key, value in values.items()]}
 
 
 def events(found: Iterable[Event], header_of: Callable[[float], Fields]) -> List[Fields]:
     """
     Return the ``mooring_events`` messages of ``found``: one DiagnosticArray per event time.
 
-    In the order found; the content is
-    :func:`~buoy_mooring_ros.model.events.message_contents`'s, ``header_of(t)`` the
-    header of simulated time ``t`` (s), stamped as the state topics.
+    ``found`` are the events of one update (model/events.py); one message per event time,
+    in the order found, with the :func:`event_status` of its events in the order found;
+    ``header_of(t)`` is the header of simulated time ``t`` (s), stamped as the state topics.
     """
-    return [{'header': header_of(t), 'status': [event_status(fields) for fields in group]}
-            for t, group in message_contents(list(found))]
+    by_time: Dict[float, List[Fields]] = {}
+    for event in found:
+        by_time.setdefault(event.t, []).append(event_status(event))
+    return [{'header': header_of(t), 'status': group} for t, group in by_time.items()]

@@ -28,7 +28,6 @@ import numpy as np
 
 from buoy_mooring_ros.interface import fields
 from buoy_mooring_ros.interface import markers
-from buoy_mooring_ros.model.events import HISTORY_DEPTH
 from buoy_mooring_ros.model.outputs import Snapshot
 
 RELIABLE, BEST_EFFORT = 'reliable', 'best_effort'
@@ -54,9 +53,19 @@ FIXED_QOS = Qos(RELIABLE, TRANSIENT_LOCAL, 1)
 TF_QOS = Qos(RELIABLE, VOLATILE, 100)
 """``/tf``: tf2_ros' TransformBroadcaster's QoS."""
 
-EVENTS_QOS = Qos(RELIABLE, TRANSIENT_LOCAL, HISTORY_DEPTH)
-"""``mooring_events``: keep last :data:`~buoy_mooring_ros.model.events.HISTORY_DEPTH`,
-transient local (a late transient-local subscriber gets the history)."""
+EVENTS_DEPTH = 1000
+"""History depth (messages) of ``mooring_events``: the node's publisher (reliable,
+transient local, keep last) and the offered QoS of the offline bag.  One tick publishes at
+most 1 + (ticks in a snap window) messages: one for the tick's own time (starts, ends,
+snaps peaking at it) and one per earlier peak time of the windows it closes, which lie
+within ``events.snap_window`` (<= 1 s) before it.  At the default 50 Hz that is at most
+51; 1000 covers the burst of one tick up to ``publish_rate`` 999 Hz at the largest
+window, and a subscriber that falls behind by up to 1000 messages (§11 publishes about
+11 a simulated second) loses none."""
+
+EVENTS_QOS = Qos(RELIABLE, TRANSIENT_LOCAL, EVENTS_DEPTH)
+"""``mooring_events``: keep last :data:`EVENTS_DEPTH`, transient local (a late
+transient-local subscriber gets the history)."""
 
 
 @dataclass(frozen=True)

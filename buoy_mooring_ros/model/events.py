@@ -24,15 +24,14 @@ the order found; a ``snap`` carries the time of its peak, which is before the ti
 closes its window.  The defaults and their reasons are in docs/interface.md
 ("Events").  Plain numpy over the tension arrays of the lines; no ROS.
 
-:func:`message_contents` gives the content of the messages on the topic
-``mooring_events`` (docs/interface.md, "Published topics"), ROS-free, so that the node
-(ros/events.py) and the offline command's bag (offline/bag.py) only wrap it in their
-message classes: the same fields from one place.
+The events are plain data; the messages of the topic ``mooring_events`` made of them are
+the interface's (:func:`buoy_mooring_ros.interface.fields.events`), and the rows of the
+offline command's ``--events`` CSV are :meth:`Event.row`.
 """
 
 from dataclasses import dataclass
 import math
-from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple
+from typing import Any, Dict, List, Optional, Sequence
 
 import numpy as np
 
@@ -68,43 +67,6 @@ class Event:
     def row(self) -> list:
         """Return the CSV row ``[t, line, segment, kind, tension]``."""
         return [repr(self.t), self.line, self.segment, self.kind, repr(self.tension)]
-
-    def status(self) -> Dict[str, object]:
-        """
-        Return the fields of this event's diagnostic_msgs/msg/DiagnosticStatus but level.
-
-        ``name`` ``<line>/<segment>``, ``message`` the kind, ``hardware_id`` the line and
-        ``values``, (key, text) pairs of ``line, segment, kind, t, tension`` (s, N) with
-        the numbers in ``repr``, which parses back to the same doubles.  The level is OK.
-        """
-        values = {'line': self.line, 'segment': str(self.segment), 'kind': self.kind,
-                  't': repr(float(self.t)), 'tension': repr(float(self.tension))}
-        return {'name': f'{self.line}/{self.segment}', 'message': self.kind,
-                'hardware_id': self.line, 'values': list(values.items())}
-
-
-HISTORY_DEPTH = 1000
-"""History depth (messages) of ``mooring_events``: the node's publisher (reliable,
-transient local, keep last) and the offered QoS of the offline bag.  One tick publishes at
-most 1 + (ticks in a snap window) messages: one for the tick's own time (starts, ends,
-snaps peaking at it) and one per earlier peak time of the windows it closes, which lie
-within ``events.snap_window`` (<= 1 s) before it.  At the default 50 Hz that is at most
-51; 1000 covers the burst of one tick up to ``publish_rate`` 999 Hz at the largest
-window, and a subscriber that falls behind by up to 1000 messages (§11 publishes about
-11 a simulated second) loses none."""
-
-
-def message_contents(events: Iterable[Event]) -> List[Tuple[float, List[Dict[str, object]]]]:
-    """
-    Return the ``mooring_events`` messages of events found together (one update).
-
-    One message per event time, in the order found: (time t s, the header's stamp; the
-    :meth:`Event.status` fields of its events, in the order found).
-    """
-    by_time: Dict[float, List[Dict[str, object]]] = {}
-    for event in events:
-        by_time.setdefault(event.t, []).append(event.status())
-    return list(by_time.items())
 
 
 class EventDetector:

@@ -39,7 +39,7 @@ EVENTS = topics.BY_KEY['mooring_events']
 """The declared topic (its name, relative: in the node's namespace, and its QoS)."""
 
 EVENTS_DEPTH = EVENTS.qos.depth
-"""Messages kept by the publisher (:data:`~buoy_mooring_ros.model.events.HISTORY_DEPTH`,
+"""Messages kept by the publisher (:data:`~buoy_mooring_ros.interface.topics.EVENTS_DEPTH`,
 with its reasons): a subscriber that asks for transient-local durability gets the last
 ones when it joins; a volatile one matches too and gets the new ones."""
 

@@ -45,8 +45,9 @@ if WHEEL_COMMANDS.intersection(sys.argv):
 # tree's model/__pycache__, which the source's test runs use too). numba keys each cached
 # kernel by its source file's SHA-256 (numba 0.68; older releases: its mtime and size,
 # which `setup.py install` keeps and a wheel does not), the Python version and the CPU, so
-# a cache from another source or machine is not used; buoy_mooring_ros/__init__.py drops
-# the whole cache when any model file differs from the one it was built from.
+# a cache from another source or machine is not used; model/kernel_cache.py drops the
+# whole cache when any model file differs from the one it was built from (before the first
+# kernel is declared).
 COMPILE_SWITCH = 'BUOY_MOORING_ROS_COMPILE'
 """0 builds without the kernels (the Makefile does: it compiles after installing)."""
 WARM_UP_FILE = Path(__file__).resolve().parent / 'config' / 'default.yaml'

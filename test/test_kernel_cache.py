@@ -3,13 +3,21 @@ numba's cache of the model is kept only for the source it was built from.
 
 numba keys a cached kernel by its own file only (its SHA-256 in numba 0.68, its time stamp
 and size before), so a caller compiled with a callee inlined would survive a change in the
-callee's file; :func:`buoy_mooring_ros.drop_stale_kernel_cache` drops the cache when the
-hash of the model's source changes.  The node says whether it loads or compiles
+callee's file; :func:`buoy_mooring_ros.model.kernel_cache.drop_stale_kernel_cache` drops
+the cache when the hash of the model's source changes, and the kernels' decorators
+(:func:`buoy_mooring_ros.model.compiled.fresh_cache`) run it before the first kernel is
+declared, not the package's import.  The node says whether it loads or compiles
 (:func:`buoy_mooring_ros.warm_up.start_message`).
 """
+import subprocess
+import sys
+from types import SimpleNamespace
+
 import pytest
 
-from buoy_mooring_ros import drop_stale_kernel_cache
+from buoy_mooring_ros.model import compiled
+from buoy_mooring_ros.model import kernel_cache
+from buoy_mooring_ros.model.kernel_cache import drop_stale_kernel_cache
 from buoy_mooring_ros.warm_up import start_message
 
 pytestmark = pytest.mark.packaging
@@ -70,3 +78,27 @@ def test_the_start_names_numba_cache_dir_when_set(tmp_path, monkeypatch):
     monkeypatch.setenv('NUMBA_CACHE_DIR', str(tmp_path))
     model = fake_model(tmp_path)
     assert 'NUMBA_CACHE_DIR' in start_message(model / '__pycache__')
+
+
+def test_the_check_runs_once_before_the_first_kernel_is_declared(monkeypatch):
+    calls = []
+    monkeypatch.setattr(kernel_cache, 'drop_stale_kernel_cache',
+                        lambda: calls.append('check') or False)
+    monkeypatch.setattr(compiled, 'numba', SimpleNamespace(
+        njit=lambda *args, **options: calls.append('njit') or (lambda function: function)))
+    compiled.fresh_cache.cache_clear()
+    try:
+        compiled.kernel(lambda: 0)
+        compiled.helper('void()')
+        compiled.helper(lambda: 0)
+    finally:
+        compiled.fresh_cache.cache_clear()     # the next declaration checks for real
+    assert calls == ['check', 'njit', 'njit', 'njit']
+
+
+def test_importing_the_package_touches_no_cache():
+    code = ('import sys, buoy_mooring_ros\n'
+            'print(sorted(m for m in sys.modules if m.startswith("buoy_mooring_ros.")))')
+    loaded = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True,
+                            check=True).stdout.strip()
+    assert loaded == '[]'

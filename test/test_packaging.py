@@ -20,8 +20,8 @@ import xml.etree.ElementTree as ElementTree
 
 import pytest
 
-from buoy_mooring_ros import source_digest
 from buoy_mooring_ros.interface import topics
+from buoy_mooring_ros.model.kernel_cache import source_digest
 from buoy_mooring_ros.testing import clean_env
 from buoy_mooring_ros.testing import ros_context
 from buoy_mooring_ros.testing import running_node

@@ -26,11 +26,34 @@ layout (each layout of each argument is one more compilation), and inlines the s
 the integrator into its loop (:func:`~buoy_mooring_ros.model.rosenbrock.step`).
 
 Under ``NUMBA_DISABLE_JIT=1`` both decorators return the plain Python function.
+
+Both decorators first run :func:`fresh_cache`, the check that a stale or foreign cache
+is never used (:mod:`~buoy_mooring_ros.model.kernel_cache`).
 """
+
+import functools
 
 import numba
 
+from buoy_mooring_ros.model import kernel_cache
+
 _OPTIONS = {'cache': True, 'no_cfunc_wrapper': True, 'error_model': 'numpy', 'nogil': True}
+
+
+@functools.lru_cache(maxsize=None)
+def fresh_cache() -> bool:
+    """
+    Drop numba's cache of the model if its source changed (once a process); return whether.
+
+    :func:`~buoy_mooring_ros.model.kernel_cache.drop_stale_kernel_cache`.  It runs here
+    because these decorators are the only way to numba in the package, and the first
+    one to run comes before any kernel is compiled or loaded from the cache (a
+    :func:`helper` with a signature compiles, or loads, as it is declared, at the import
+    of its module): so every use is covered, the node, the offline command, the warm-up
+    and a plain ``from buoy_mooring_ros.model import assembly``, while importing the
+    package itself, or a module that declares and imports no kernel, touches no file.
+    """
+    return kernel_cache.drop_stale_kernel_cache()
 
 
 def kernel(function=None, **options):
@@ -39,6 +62,7 @@ def kernel(function=None, **options):
 
     Use as ``@kernel`` or ``@kernel(inline='always', ...)`` with extra numba options.
     """
+    fresh_cache()
     decorate = numba.njit(**_OPTIONS, **options)
     return decorate if function is None else decorate(function)
 
@@ -50,6 +74,7 @@ def helper(signature=None, **options):
     Use as ``@helper``, or ``@helper('void(f8[:, :], ...)')`` to compile it once, eagerly,
     for that signature (arrays of other layouts are converted to it at the call).
     """
+    fresh_cache()
     options = {**_OPTIONS, 'no_cpython_wrapper': True, **options}
     if callable(signature):
         return numba.njit(**options)(signature)

@@ -132,7 +132,6 @@ class Controls(NamedTuple):
     atol: float
     max_step: float         # s
     min_step: float         # s; > 0: bounded cost (see the module docstring)
-    floor_error_limit: float = FLOOR_ERROR_LIMIT    # x the tolerance, at the floor
 
 
 class SolverState(NamedTuple):
@@ -287,7 +286,7 @@ def step(t_bound: float, tab: Tableau, ctl: Controls, layout: LineLayout,
             total += (error_vector[i] / scale) ** 2
         error = math.sqrt(total / n) if finite else math.inf
         at_floor = ctl.min_step > 0.0 and h <= ctl.min_step
-        limit = ctl.floor_error_limit if at_floor else 1.0
+        limit = FLOOR_ERROR_LIMIT if at_floor else 1.0
         if finite and error > 1.0 and at_floor and sc[AGE] > 0:
             renew = True
             continue

@@ -208,10 +208,11 @@ def scheduler_and_worker():
 def test_a_failing_grid_point_is_recorded_on_a_separately_started_cluster(
         scheduler_and_worker, tmp_path, capsys):
     out = tmp_path / 'cluster'
-    # 100 N is below the start tension of line a1 (about 800 N): ERROR and hold at once.
+    # 100 N is below the start tension of line a1 (about 800 N): with on_break hold,
+    # ERROR and hold at once (a line that parts there instead: test_parting.py).
     status = cli.main(['sweep', str(PARAMS), '--grid', 'line.a1.breaking_load=0,100,0.0',
                        '--duration', '1', '--scheduler', scheduler_and_worker, '--out',
-                       str(out), *SMALL])
+                       str(out), *SMALL, '--set', 'line.a1.on_break=hold'])
     assert status == cli.EXIT_FAILED
     assert '3 runs in' in capsys.readouterr().err
     rows = sweep_table.read_runs(out)

@@ -27,7 +27,7 @@ from buoy_mooring_ros.model import integrate
 from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.model import parting
 from buoy_mooring_ros.model.events import EventDetector
-from buoy_mooring_ros.simulation import run
+from buoy_mooring_ros.simulation import failures
 from buoy_mooring_ros.simulation import Simulation
 
 pytestmark = pytest.mark.simulation
@@ -307,8 +307,8 @@ def test_a_failure_time_parts_the_line_exactly_then_and_once():
     assert sim.parted['a3'].segment == 10 and sim.parted['a3'].cause == 'command'
     past = default_params(**{'line.a1.failure.time': 1.0})
     sim.apply_runtime(config.from_params(past), ['line.a1.failure.time'])
-    sim.advance(sim.t + run.BREAK_CHECK_PERIOD)
-    assert sim.parted['a1'].t == pytest.approx(sim.t - run.BREAK_CHECK_PERIOD, abs=1e-12)
+    sim.advance(sim.t + failures.BREAK_CHECK_PERIOD)
+    assert sim.parted['a1'].t == pytest.approx(sim.t - failures.BREAK_CHECK_PERIOD, abs=1e-12)
     assert sim.parted['a1'].cause == 'time'
 
 

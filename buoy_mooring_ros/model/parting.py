@@ -18,8 +18,8 @@ added mass, the only losses of the break (test/test_parting.py).
 
 A break is made between two integrator steps, which the simulation layer restarts after
 it: by a segment's tension reaching its breaking load (checked on a grid of simulated
-time, :data:`~buoy_mooring_ros.simulation.run.BREAK_CHECK_PERIOD`), at a set time, or by a
-command (docs/interface.md, "Lines that part").  Units SI.
+time, simulation/failures.py), at a set time, or by a command (docs/interface.md, "Lines
+that part").  Units SI.
 """
 
 from dataclasses import dataclass

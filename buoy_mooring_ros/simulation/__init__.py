@@ -11,7 +11,9 @@ and neither front end is imported by it (test/test_library_imports.py).
   (``initial_state``);
 * :mod:`~buoy_mooring_ros.simulation.step_floor`: the step floor of the bounded-cost
   mode, from the measured cost of a step;
-* :mod:`~buoy_mooring_ros.simulation.host_buoy`: the host-driven buoy (``buoy.motion``).
+* :mod:`~buoy_mooring_ros.simulation.host_buoy`: the host-driven buoy (``buoy.motion``);
+* :mod:`~buoy_mooring_ros.simulation.failures`: when lines part (failure times, the
+  checks of their tensions).
 """
 
 from buoy_mooring_ros.simulation.host_buoy import MOTION_SAMPLE_PERIOD

@@ -13,9 +13,10 @@ it.  It is used from one thread only (the node's simulation thread,
 :mod:`buoy_mooring_ros.ros.loop`).  Units SI, world frame.
 
 Lines that part (:mod:`~buoy_mooring_ros.model.parting`): at a rated segment's breaking
-load, checked every :data:`BREAK_CHECK_PERIOD` and at the end of each :meth:`Simulation.advance`
-(:func:`~buoy_mooring_ros.model.bounds.breaks`); at a line's ``failure.time``, reached
-exactly; or by :meth:`Simulation.part` (``parted`` set).  Each break is an input change:
+load, checked on the grid of :mod:`~buoy_mooring_ros.simulation.failures` and at the end
+of each :meth:`Simulation.advance` (:func:`~buoy_mooring_ros.model.bounds.breaks`); at a
+line's ``failure.time``, reached exactly; or by :meth:`Simulation.part` (``parted``
+set).  Each break is an input change:
 the integrator restarts after it.
 
 Inputs: every change of an input goes through :meth:`Simulation.batch`, which goes on
@@ -42,7 +43,6 @@ the last good state.
 
 import contextlib
 import functools
-import math
 import time
 from typing import Dict, Optional, Sequence, Tuple
 
@@ -59,6 +59,9 @@ from buoy_mooring_ros.model import prescribed
 from buoy_mooring_ros.model import trajectory
 from buoy_mooring_ros.model import waves
 from buoy_mooring_ros.model import winch
+from buoy_mooring_ros.simulation.failures import all_failure_parameters
+from buoy_mooring_ros.simulation.failures import FailureSchedule
+from buoy_mooring_ros.simulation.failures import next_check
 from buoy_mooring_ros.simulation.host_buoy import HostBuoy
 from buoy_mooring_ros.simulation.host_buoy import MOTION_SAMPLE_PERIOD
 from buoy_mooring_ros.simulation.start import start_state
@@ -66,14 +69,6 @@ from buoy_mooring_ros.simulation.step_floor import StepFloor
 
 RHS_SAMPLES = 20
 """Right-hand sides timed for the first estimate of a step's cost (step_floor.py)."""
-
-BREAK_CHECK_PERIOD = 0.02
-"""s (simulated): tensions are checked against the breaking loads of the lines that part
-there on the grid t = k BREAK_CHECK_PERIOD, and at the end of every :meth:`Simulation.advance`
-(docs/interface.md, "Lines that part"): 50 Hz, the node's default publish rate, so that the
-node and the offline command check at the same times whatever their ticks.  A snap's peak
-lasts some 0.1 s (§11: the re-tautening of a slack segment); the grid's points are
-interpolated from the integrator's steps (dense output), not steps of their own."""
 
 STALL_TIME = 2.0
 """s (wall): a stall is judged over this long a run of calls cut by their deadline."""
@@ -127,11 +122,8 @@ class Simulation:
         self._deferred: Optional[bool] = None   # in batch(): whether a restart is due
         self.host = HostBuoy(system.prescribed.table)
         self.set_buoy_motion(system.prescribed.motion)
-        self._failure_times: Dict[int, float] = {}
-        """Armed ``failure.time`` of the lines: {line index: s}; each fires once."""
-        self._failure_parameters(system, [config.line_parameter_name(line.name, key)
-                                          for line in system.lines
-                                          for key in ('failure.time', 'parted')])
+        self.failures = FailureSchedule()
+        self._failure_parameters(system, all_failure_parameters(system))
 
     def _rhs_cost(self) -> float:
         """Return the wall time (s) of one right-hand side at the initial state (measured)."""
@@ -229,11 +221,11 @@ class Simulation:
         if self.host.source is not None:
             return self._advance_source(t, deadline)
         while True:     # through the failure times and the break checks up to t
-            when, index = self._next_failure(t)
+            when, index = self.failures.next_time(t)
             if when <= self.t:
                 self.part(index, cause='time')
                 continue
-            stop = min(when, self._next_check(t))
+            stop = min(when, next_check(self.t, t, self.system, self.model.parts))
             snap = self._integrate(stop, deadline)
             if snap is None:
                 return None
@@ -267,28 +259,12 @@ class Simulation:
             self.model.set_fluid(fluid.new)   # same field from t_end on: no restart
         return snap if reached >= t else None
 
-    def _next_failure(self, t: float) -> Tuple[float, int]:
-        """Return the earliest failure time (s) up to ``t`` and its line, or (inf, -1)."""
-        due = [(when, index) for index, when in self._failure_times.items() if when <= t]
-        return min(due) if due else (math.inf, -1)
-
-    def _next_check(self, t: float) -> float:
-        """Return the next break check after the present time, at most ``t`` (s)."""
-        if not any(line.failure.on_break == 'part' and line.rated.any()
-                   and index not in self.model.parts
-                   for index, line in enumerate(self.system.lines)):
-            return t
-        check = (math.floor(self.t / BREAK_CHECK_PERIOD) + 1) * BREAK_CHECK_PERIOD
-        if check <= self.t:     # k P rounded down to the present time
-            check += BREAK_CHECK_PERIOD
-        return min(t, check)
-
     def _part_overloaded(self, snap: outputs.Snapshot) -> bool:
         """Part the lines of ``snap`` at their breaking loads (:func:`bounds.breaks`)."""
         found = bounds.breaks(snap, self.system)
         for index, (segment, tension) in found.items():
             with self.batch():
-                self._failure_times.pop(index, None)
+                self.failures.spend(index)
                 self.model.part(index, parting.Part(segment, snap.t, tension, 'tension'))
                 self.stepper.renew_jacobian()
                 self._restart()
@@ -416,7 +392,7 @@ class Simulation:
         Returns False when the line has parted already (it stays as it is).  The break's
         tension is the segment's at the present state (model/parting.py).
         """
-        self._failure_times.pop(index, None)
+        self.failures.spend(index)
         if index in self.model.parts:
             return False
         line = self.system.lines[index]
@@ -434,14 +410,8 @@ class Simulation:
 
     def _failure_parameters(self, system: config.SystemConfig, names: Sequence[str]) -> None:
         """Arm the changed ``failure.time`` of the lines; part those with ``parted`` set."""
-        for index, line in enumerate(system.lines):
-            if config.line_parameter_name(line.name, 'failure.time') in names:
-                if line.failure.time >= 0.0 and index not in self.model.parts:
-                    self._failure_times[index] = line.failure.time
-                else:
-                    self._failure_times.pop(index, None)
-            if config.line_parameter_name(line.name, 'parted') in names and line.failure.parted:
-                self.part(index)
+        for index in self.failures.update(system, names, self.model.parts):
+            self.part(index)
 
     # -------------------------------------------------------------- winches
     def _start_winches(self, system: config.SystemConfig, t: float = 0.0) -> list:

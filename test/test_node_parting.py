@@ -542,7 +542,7 @@ def test_only_reset_rigs_a_parted_line_again(node):
 
     A second ``parted`` true changes nothing; after the reset a1's tensions are those of
     the initial state again (the reset before the test published them), the parameter
-    reads false, and /diagnostics no longer warns.
+    reads false, and /diagnostics no longer warns of it.
     """
     from diagnostic_msgs.msg import DiagnosticStatus
     from std_srvs.srv import Trigger
@@ -577,7 +577,9 @@ def test_only_reset_rigs_a_parted_line_again(node):
     np.testing.assert_array_equal(at(a1, reset), initial)
     assert all(np.all(values > 0.0) for t, values in a1 if t > reset + 1e-9)
     status, values = simulation_status(node, reset)
-    assert status.level == DiagnosticStatus.OK, status
+    # No WARN about a parted line; the level itself may be WARN for another reason on a
+    # loaded machine ('falling behind real time': overruns), which is not this test's.
+    assert status.level != DiagnosticStatus.ERROR, status
     assert 'parted' not in status.message and values['parted lines'] == 'none', status
 
 

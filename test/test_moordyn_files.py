@@ -192,6 +192,68 @@ def test_ignore_bending_drops_ei_with_a_note(tmp_path):
     assert flat['line.l3.length'] == 70.0
 
 
+FAILURE_HEAD = ('---------------------- FAILURE ----------------------',
+                'FailureID  Point  Line(s)  FailTime  FailTen', '()  ()  (,)  (s or 0)  (N or 0)')
+
+
+def with_failures(*rows: str) -> str:
+    """Return the hand-written file with a FAILURE section of ``rows`` before OPTIONS."""
+    return inserted('3 chain', *FAILURE_HEAD, *rows)
+
+
+def test_failures_part_our_lines_at_the_segment_of_their_point(tmp_path):
+    """
+    MoorDyn-F's FAILURE rows: the line freed at a point parts at its segment there.
+
+    Line 2 (rope, 4 segments) at the buoy's point 2 is segment 0 of our l2, and line 3
+    (5 segments) at its anchor, point 5, is l3's last segment, 4.  FailTime becomes
+    failure.time, FailTen the breaking load of the line (or of its section, below), with
+    a note; and the parameters are the model's.
+    """
+    text = with_failures('1 2 2 30.0 0', '2 P5 3 0 2.0e5')
+    flat, notes = moordyn.read_moordyn(write(tmp_path, text))
+    assert flat['line.l2.failure.segment'] == 0 and flat['line.l2.failure.time'] == 30.0
+    assert flat['line.l3.failure.segment'] == 4 and flat['line.l3.breaking_load'] == 2.0e5
+    assert 'line.l3.failure.time' not in flat
+    joined = '\n'.join(notes)
+    assert 'FailTen 200000 N of line 3 at point 5 is line.l3.breaking_load' in joined
+    system = config.from_params(flat)
+    assert system.lines[1].failure.time == 30.0 and system.lines[0].rated.all()
+
+
+def test_a_failure_of_a_section_sets_that_sections_breaking_load(tmp_path):
+    """Line 1 (6 segments, after line 2's 4 in l2) at the clump's point 3: segment 4."""
+    text = with_failures('1 3 1 0 5.0e4', '2 5 3 0 0')
+    flat, notes = moordyn.read_moordyn(write(tmp_path, text))
+    assert flat['line.l2.failure.segment'] == 4
+    assert flat['line.l2.section.s1.breaking_load'] == 5.0e4
+    assert 'line.l2.section.s2.breaking_load' not in flat
+    assert any('FAILURE 2 has neither a time nor a tension: the line never parts' in note
+               for note in notes)
+
+
+FAILURES_REFUSED = {
+    'several lines': ('1 3 1,2 0 5e4', 'FAILURE Line(s): 1,2: several lines freed together'),
+    'not at that point': ('1 5 2 10 0', 'FAILURE Point: line 2 is not attached to point 5'),
+    'a rod end': ('1 R1a 2 10 0', 'FAILURE Point: R1a: rods are not in the model'),
+    'no such line': ('1 3 7 10 0', 'FAILURE Line(s): line 7 is not in LINES'),
+}
+
+
+@pytest.mark.parametrize('case', sorted(FAILURES_REFUSED) + ['twice'])
+def test_bad_failures_are_one_line_naming_the_row(tmp_path, case):
+    rows = (['1 2 2 30 0', '2 3 1 0 5e4'] if case == 'twice'
+            else [FAILURES_REFUSED[case][0]])
+    expected = ('FAILURE Line(s): line 1: a second failure of our line l2' if case == 'twice'
+                else FAILURES_REFUSED[case][1])
+    text = with_failures(*rows)
+    path = write(tmp_path, text)
+    with pytest.raises(config.ConfigError) as caught:
+        moordyn.read_moordyn(path)
+    assert str(caught.value).startswith(f'{path}: line {line_of(text, rows[-1])}: {expected}'), \
+        str(caught.value)
+
+
 BAD = {
     'not a MoorDyn file': ('buoy_mooring:\n  ros__parameters: {lines: [a]}\n', None,
                            'not a MoorDyn input file: no LINES section'),

@@ -6,8 +6,8 @@ files") and returns the flat parameters of the same system, with notes on what i
 not use; :func:`write_moordyn` writes a system as a MoorDyn v2 input file.  The file:
 
 * sections start at a line holding ``---`` and a keyword (LINE TYPES / LINE DICTIONARY,
-  BODIES / BODY LIST, POINTS / POINT LIST, LINES / LINE LIST, OPTIONS, OUTPUTS, and the
-  refused ROD TYPES, RODS, FAILURE); a table section has two header lines (column names,
+  BODIES / BODY LIST, POINTS / POINT LIST, LINES / LINE LIST, OPTIONS, OUTPUTS, MoorDyn-F's
+  FAILURE, and the refused ROD TYPES, RODS); a table section has two header lines (column names,
   units) after its keyword; the text before the first section is free;
 * a line starting with ``#`` is a comment, and so is the rest of a line from a ``#`` or
   ``--`` after a blank; fields are separated by blanks; ``a|b|c`` is a vector;
@@ -46,6 +46,15 @@ shifted by the depth; units SI):
   MU_KT and MU_KA are read too), FricDamp (or CV) -> ``seabed.friction.damping``,
   StatDynFricScale (or MC) -> ``seabed.friction.static_scale``.  Unset, MoorDyn's
   defaults: g 9.8, rho 1025, kBot 3e6, cBot 3e5, the depth of the lowest point.
+
+* FAILURE (MoorDyn-F: FailureID, Point, Line(s), FailTime, FailTen): a row that frees one
+  line from a point at one of its ends parts our line at that line's segment at the point
+  (``line.<l>.failure.segment``), at FailTime > 0 (``failure.time``) or when the tension
+  reaches FailTen > 0 (``breaking_load`` of the line, or of its section: every segment of
+  it parts at that tension here, where it is reached first, with a note; MoorDyn-F checks
+  the tension at the point), whichever comes first, as in MoorDyn-F.  Several lines in one
+  row (MoorDyn keeps them joined at a free point) and a second failure of one of our
+  lines are refused.  MoorDyn-C has no FAILURE section, and the export writes none.
 
 Refused, with one line naming the feature, the file and its line: rods, several bodies,
 a Fixed body or a rotated one, lines that do not make a chain from the buoy to an end

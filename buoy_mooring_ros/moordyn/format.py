@@ -35,7 +35,7 @@ SECTIONS = (
 TABLES = ('line_types', 'rod_types', 'bodies', 'rods', 'points', 'lines', 'failure')
 """Sections with two header lines (column names, units) before their rows."""
 
-REFUSED_SECTIONS = {'rod_types': 'rod types', 'rods': 'rods', 'failure': 'line failures'}
+REFUSED_SECTIONS = {'rod_types': 'rod types', 'rods': 'rods'}
 
 SOLVER_OPTIONS = ('writeLog', 'dtM', 'tScheme', 'CFL', 'dtIC', 'TmaxIC', 'threshIC',
                   'ICthresh', 'CdScaleIC', 'ICDfac', 'ICgenDynamic', 'dtOut', 'Echo',
@@ -83,6 +83,9 @@ POINT_COLUMNS = ('ID', 'Attachment', 'X', 'Y', 'Z', 'Mass', 'Volume', 'CdA', 'Ca
 POINT_FORCE_COLUMNS = ('ID', 'Attachment', 'X', 'Y', 'Z', 'Mass', 'Volume', 'Fx', 'Fy',
                        'Fz', 'CdA', 'Ca')
 """POINTS columns of a file with point forces (Fx Fy Fz in N)."""
+
+FAILURE_COLUMNS = ('FailureID', 'Point', 'Line(s)', 'FailTime', 'FailTen')
+"""The columns of a FAILURE row (MoorDyn-F)."""
 
 LINE_COLUMNS = ('ID', 'LineType', 'AttachA', 'AttachB', 'UnstrLen', 'NumSegs',
                 'LineOutputs')

@@ -8,13 +8,15 @@ with the mapping of :mod:`buoy_mooring_ros.moordyn` (z shifted by the depth; SI 
 
 import math
 from pathlib import Path
+import re
 from typing import Any, Dict, List, Mapping, Optional, Tuple
 
 import numpy as np
 
 from buoy_mooring_ros.model import config
 from buoy_mooring_ros.moordyn.format import (
-    CDA_NOTE, DEFAULTS, Line, parse, Point, REFUSED_SECTIONS, Source, VESSEL_RADIUS)
+    CDA_NOTE, DEFAULTS, FAILURE_COLUMNS, Line, parse, Point, REFUSED_SECTIONS, Source,
+    VESSEL_RADIUS)
 from buoy_mooring_ros.moordyn.tables import (
     LineTypes, read_body, read_line_types, read_lines, read_options, read_points)
 
@@ -118,6 +120,72 @@ def _line_params(name: str, chain: List[Tuple[Line, int]], points: Dict[int, Poi
     if bodies:
         flat[prefix + 'bodies'] = bodies
     return flat
+
+
+def _failures(source: Source, parsed, points: Dict[int, Point], chains, names: List[str],
+              notes: List[str]) -> Dict[str, Any]:
+    """
+    Return the failure parameters of the FAILURE rows (MoorDyn-F; module docstring).
+
+    A row frees one MoorDyn line from a point at its end: our line parts at the segment
+    of that line at the point, at FailTime (s, > 0) or at FailTen (N, > 0), whichever
+    comes first (MoorDyn-F's rule).
+    """
+    flat: Dict[str, Any] = {}
+    section = 'FAILURE'
+    for row in parsed.sections.get('failure', []):
+        text = source.field(row, 1, FAILURE_COLUMNS, section)
+        match = re.fullmatch(r'(?i)(?:P|C|CON|POINT)?(\d+)', text)
+        if match is None or int(match.group(1)) not in points:
+            what = 'rods are not in the model' if re.fullmatch(r'(?i)(R|ROD)\d+[AB]?', text) \
+                else 'names no point of POINTS'
+            raise source.error(row.number, f'{section} Point', f'{text}: {what}')
+        point = int(match.group(1))
+        listed = source.field(row, 2, FAILURE_COLUMNS, section).split(',')
+        if len(listed) != 1 or not listed[0].isdigit():
+            raise source.error(row.number, f'{section} Line(s)', f'{",".join(listed)}: '
+                               f'several lines freed together (MoorDyn keeps them joined at a '
+                               f'free point) are not in the model: one line per row')
+        ident = int(listed[0])
+        fail_time = source.number(row, 3, FAILURE_COLUMNS, section)
+        fail_tension = source.number(row, 4, FAILURE_COLUMNS, section)
+        name, segment, key = _failure_segment(source, row, chains, names, ident, point)
+        prefix = f'line.{name}.'
+        if prefix + 'failure.segment' in flat:
+            raise source.error(row.number, f'{section} Line(s)', f'line {ident}: a second '
+                               f'failure of our line {name} (a line parts once)')
+        flat[prefix + 'failure.segment'] = segment
+        if fail_time > 0.0:
+            flat[prefix + 'failure.time'] = fail_time
+        if fail_tension > 0.0:
+            flat[key] = fail_tension
+            notes.append(f'{source.path} line {row.number}: FailTen {fail_tension:g} N of '
+                         f'line {ident} at point {point} is {key}: every segment of it parts '
+                         f'at that tension here, where it is reached first (MoorDyn-F: the '
+                         f'tension at the point)')
+        if fail_time <= 0.0 and fail_tension <= 0.0:
+            notes.append(f'{source.path} line {row.number}: FAILURE {row.fields[0]} has '
+                         f'neither a time nor a tension: the line never parts')
+    return flat
+
+
+def _failure_segment(source: Source, row, chains, names: List[str], ident: int,
+                     point: int) -> Tuple[str, int, str]:
+    """Return (our line, its segment at ``point``, its breaking-load key) of line ``ident``."""
+    for name, chain in zip(names, chains):
+        offset = 0
+        for line, there in chain:
+            if line.ident == ident:
+                near = line.ends[0] if line.ends[1] == there else line.ends[1]
+                if point not in (near, there):
+                    raise source.error(row.number, 'FAILURE Point', f'line {ident} is not '
+                                       f'attached to point {point}')
+                segment = offset if point == near else offset + line.segments - 1
+                key = (f'line.{name}.breaking_load' if len(chain) == 1
+                       else f'line.{name}.section.s{ident}.breaking_load')
+                return name, segment, key
+            offset += line.segments
+    raise source.error(row.number, 'FAILURE Line(s)', f'line {ident} is not in LINES')
 
 
 def _floats(values) -> List[float]:
@@ -237,6 +305,7 @@ def read_moordyn(path, ignore_bending: bool = False) -> Tuple[Dict[str, Any], Li
             notes.append(f'{source.path} line {points[chain[-1][1]].number}: Coupled point '
                          f'{chain[-1][1]} is the end point of line {name}: drive it on '
                          f'lines/{name}/end_point')
+    flat.update(_failures(source, parsed, points, chains, names, notes))
     flat = {'initial_state': 'equilibrium', 'lines': names, **flat}
     _check(source, flat)
     return flat, notes

@@ -407,3 +407,11 @@ def test_export_writes_the_body_cda_forms_moordyn_reads_whole():
 def body_row(text: str) -> list:
     """Return the fields of the one BODIES row of a written MoorDyn file."""
     return text.split('BODIES')[1].splitlines()[3].split()
+
+
+def test_export_says_that_failures_are_not_written(tmp_path):
+    """MoorDyn-C has no FAILURE section: the export writes none and says so."""
+    flat, _ = moordyn.read_moordyn(write(tmp_path, with_failures('1 2 2 30.0 0')))
+    notes = moordyn.export_notes(config.from_params(flat))
+    assert any(note.startswith('line failures of l2 not written') for note in notes), notes
+    assert 'FAILURE' not in moordyn.write_moordyn(flat)

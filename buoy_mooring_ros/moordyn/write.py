@@ -78,6 +78,12 @@ def export_notes(system: config.SystemConfig) -> List[str]:
         notes.append(f'buoy drag written as six Body CdA* values: {CDA_NOTE}')
     if any(line.lumping != 'half' for line in system.lines):
         notes.append('lumping: paper is ours; MoorDyn lumps each segment half on each end')
+    failing = [line.name for line in system.lines if line.failure.time >= 0.0
+               or line.failure.parted or (line.failure.on_break == 'part' and line.rated.any())]
+    if failing:
+        notes.append(f'line failures of {", ".join(failing)} not written (failure.time, '
+                     f'parted, the breaking loads at which they part): MoorDyn-C has no '
+                     f'FAILURE section')
     return notes
 
 

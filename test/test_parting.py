@@ -363,3 +363,15 @@ def test_the_detector_reports_a_break_once_and_no_slack_of_the_parted_segment():
     assert detector.update(2.0, [np.array([5.0, 0.0, 0.0])], [part])[0].kind == 'slack_start'
     assert [e.segment for e in detector.update(3.0, [np.array([5.0, 0.0, 0.0])], [part])] == []
     assert detector.counts['part'] == 1
+
+
+def test_parted_in_the_parameter_file_parts_the_line_at_the_start():
+    """``parted: true`` in the file: the line parts at t = 0, after the initial state."""
+    params = default_params(**{'line.a2.parted': True, 'line.a2.failure.segment': 2})
+    sim = Simulation(config.from_params(params))
+    intact = Simulation(config.from_params(default_params()))
+    part = sim.parted['a2']
+    assert (part.segment, part.t, part.cause) == (2, 0.0, 'command')
+    assert part.tension == intact.snapshot().lines['a2'].tensions[2]
+    np.testing.assert_array_equal(sim.y0, intact.y0)   # the static solve of the intact mooring
+    assert sim.snapshot().lines['a2'].tensions[2] == 0.0

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from buoy_mooring_ros import parameter_files
+from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.model.assembly import MooringModel
@@ -120,3 +121,42 @@ def test_the_static_mooring_force_does_not_depend_on_the_sea_s_phase():
     scale = np.linalg.norm(force)
     np.testing.assert_allclose(force, snap.mooring_force, rtol=0, atol=1e-9 * scale)
     np.testing.assert_allclose(moment, snap.mooring_moment, rtol=0, atol=1e-9 * scale)
+
+
+def test_a_heap_starts_slack_up_to_its_hanging_part():
+    """
+    The static solve starts a heap slack: no segment beyond its catenary's top tension.
+
+    config/seabed_friction.yaml pushed 3 kN towards two of its anchors: a2 and a3 go slack,
+    a hanging part above a heap on the seabed (H = 0).  The heap's masses lie in a zigzag
+    whose segments are 0.9 of their length (equilibrium.HEAP_SLACK), and the one at the
+    touchdown in the line's plane, so that no segment of the start is stretched (the
+    zigzag once took the arclengths in the masses' order, from the buoy, and stretched the
+    two segments at the touchdown by 29 % and 33 %: a start 2800 times the loads off,
+    from which the solve failed with 15 masses a line).  The hanging part is stretched by
+    its weight, at most V / (E A) with V the catenary's vertical force at the top; 1e-9:
+    rounding of lengths of 2 m.
+    """
+    params = parameter_files.load_parameter_file(CONFIG / 'seabed_friction.yaml')
+    params.update({'waves.components': [], 'current': [0.0, 0.0, 0.0],
+                   'external.force': [-3000.0, 0.0, 0.0]})
+    model = MooringModel(config.from_params(params))
+    y = model.initial_state()
+    c = model.rotation_matrix(y)
+    position, c = equilibrium.catenary_pose(model, c @ model.split(y)[1], c,
+                                            equilibrium._force_scale(model))
+    guess = equilibrium.catenary_guess(model, position, c)
+    layout = model.layout
+    heaps = 0
+    for i, line in enumerate(model.config.lines):
+        top = position + c @ line.attachment
+        solution = equilibrium._solve_line(model, i, top, 0.0)[0]
+        heaps += solution.heap
+        masses = guess[sum(other.masses for other in model.config.lines[:i]):][:line.masses]
+        chain = np.vstack([top, masses, model.end_points(0.0)[0][i]])
+        stretch = (np.linalg.norm(np.diff(chain, axis=0), axis=1)
+                   / layout.length[layout.segment_rows(i)] - 1.0)
+        if solution.heap:     # hanging: stretched at most by the tension V at its top
+            ea = np.min(line.youngs_modulus * np.pi / 4.0 * line.diameter**2)
+            assert np.all(stretch <= solution.vertical / ea + 1e-9), (line.name, stretch)
+    assert heaps == 2

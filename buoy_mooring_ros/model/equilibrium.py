@@ -400,17 +400,21 @@ def _zigzag(points: np.ndarray, s: np.ndarray, grounded: float, span: float,
 
     A heap's grounded part of length ``grounded`` lies over the horizontal ``span`` (m):
     the masses alternate across the line's plane by what makes each segment
-    :data:`HEAP_SLACK` of its unstretched length (``s`` the masses' arclengths).
+    :data:`HEAP_SLACK` of its unstretched length (``s`` the masses' arclengths from the
+    end point, in the order of the masses: from the buoy), but the one at the touchdown,
+    which stays in the plane so that its segment up to the hanging part is not stretched.
     """
-    on_ground = s <= grounded
+    on_ground = np.flatnonzero(s <= grounded)
     across = (np.array([-direction[1], direction[0], 0.0]) if span > 0.0
               else np.array([0.0, 1.0, 0.0]))
     squeeze = span / grounded
-    spacing = np.diff(np.concatenate([[0.0], s[on_ground]]))
+    order = on_ground[np.argsort(s[on_ground])]          # from the end point on
+    spacing = np.diff(np.concatenate([[0.0], s[order]]))
     offset = 0.5 * spacing * np.sqrt(max(HEAP_SLACK**2 - squeeze**2, 0.0))
+    offset[-1] = 0.0    # at the touchdown: the segment up to the hanging part stays slack
     sign = np.where(np.arange(offset.size) % 2 == 0, 1.0, -1.0)
     points = points.copy()
-    points[on_ground] += np.outer(sign * offset, across)
+    points[order] += np.outer(sign * offset, across)
     return points
 
 

@@ -133,7 +133,7 @@ def test_a_heap_starts_slack_up_to_its_hanging_part():
     touchdown in the line's plane, so that no segment of the start is stretched (the
     zigzag once took the arclengths in the masses' order, from the buoy, and stretched the
     two segments at the touchdown by 29 % and 33 %: a start 2800 times the loads off,
-    from which the solve failed with 15 masses a line).  The hanging part is stretched by
+    from which the solve failed with 15 masses a line); and the solve converges.  The hanging part is stretched by
     its weight, at most V / (E A) with V the catenary's vertical force at the top; 1e-9:
     rounding of lengths of 2 m.
     """
@@ -160,3 +160,5 @@ def test_a_heap_starts_slack_up_to_its_hanging_part():
             ea = np.min(line.youngs_modulus * np.pi / 4.0 * line.diameter**2)
             assert np.all(stretch <= solution.vertical / ea + 1e-9), (line.name, stretch)
     assert heaps == 2
+    solved = equilibrium.solve(model)
+    assert solved.residual <= 1e-6 * equilibrium._force_scale(model)   # the solve's own test

@@ -152,7 +152,11 @@ def _static_friction(model: MooringModel) -> float:
 def _residual(model: MooringModel, x: np.ndarray, unknowns: _Unknowns,
               t: float) -> np.ndarray:
     """
-    Return the net forces (3M,) on the masses, then force (3,) and moment (3,) on the buoy.
+    Return the force (3,) and moment (3,) on the buoy, then the net forces (3M,) on the masses.
+
+    In the order of the unknowns (:class:`_Unknowns`: the buoy, then the masses), so that
+    each unknown's own equation is on the Jacobian's diagonal, where Newton's
+    regularization goes (:data:`REGULARIZATION`).
 
     The line loads of :func:`assembly.line_loads` at rest in the world frame (current
     drag, no fluid acceleration), the static friction where it is asked for, and the
@@ -182,8 +186,8 @@ def _residual(model: MooringModel, x: np.ndarray, unknowns: _Unknowns,
     if unknowns.hold:
         return lines.copy()
     force, moment = _buoy_loads(model, c, t)
-    return np.concatenate([lines, work.wrench[:3] + force,
-                           work.wrench[3:] + moment if unknowns.turns else []])
+    return np.concatenate([work.wrench[:3] + force,
+                           work.wrench[3:] + moment if unknowns.turns else [], lines])
 
 
 def mooring_wrench(model: MooringModel, state: np.ndarray, t: float = 0.0) -> tuple:
@@ -207,23 +211,23 @@ def mooring_wrench(model: MooringModel, state: np.ndarray, t: float = 0.0) -> tu
 
 
 def _sparsity(model: MooringModel, unknowns: _Unknowns) -> sparse.csr_matrix:
-    """Return the Jacobian pattern of :func:`_residual` (rows: masses, then the buoy)."""
+    """Return the Jacobian pattern of :func:`_residual` (rows and columns: buoy, masses)."""
     layout = model.layout
     n = model.n_masses
     b = unknowns.buoy
-    pattern = sparse.lil_matrix((3 * n + b, b + 3 * n))
+    pattern = sparse.lil_matrix((b + 3 * n, b + 3 * n))
     line = layout.mass_line
     for j in range(n):
-        rows = slice(3 * j, 3 * j + 3)
+        rows = slice(b + 3 * j, b + 3 * j + 3)
         for k in (j - 1, j, j + 1):
             if 0 <= k < n and line[k] == line[j]:
                 pattern[rows, b + 3 * k:b + 3 + 3 * k] = 1.0
     if b:
         first = np.concatenate([[0], np.cumsum(layout.masses_per_line)[:-1]])
         for j in first:
-            pattern[3 * j:3 * j + 3, :b] = 1.0
-            pattern[3 * n:, b + 3 * j:b + 3 + 3 * j] = 1.0
-        pattern[3 * n:, :b] = 1.0
+            pattern[b + 3 * j:b + 3 * j + 3, :b] = 1.0
+            pattern[:b, b + 3 * j:b + 3 + 3 * j] = 1.0
+        pattern[:b, :b] = 1.0
     return pattern.tocsr()
 
 

@@ -17,8 +17,8 @@ from buoy_mooring_ros.interface.fields import Fields
 from buoy_mooring_ros.interface.fields import IDENTITY
 from buoy_mooring_ros.interface.fields import pose
 from buoy_mooring_ros.interface.fields import xyz
-from buoy_mooring_ros.model.config import SystemConfig
 from buoy_mooring_ros.model.outputs import Snapshot
+from buoy_mooring_ros.model.system import SystemConfig
 
 CUBE, SPHERE, LINE_STRIP = 1, 2, 4
 """visualization_msgs/msg/Marker types."""

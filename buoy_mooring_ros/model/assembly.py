@@ -46,10 +46,10 @@ from buoy_mooring_ros.model import waves
 from buoy_mooring_ros.model import winch
 from buoy_mooring_ros.model.compiled import helper
 from buoy_mooring_ros.model.compiled import kernel
-from buoy_mooring_ros.model.config import SystemConfig
 from buoy_mooring_ros.model.fluid_inertia import MassBlocks
 from buoy_mooring_ros.model.layout import build_layout
 from buoy_mooring_ros.model.layout import LineLayout
+from buoy_mooring_ros.model.system import SystemConfig
 
 
 class BuoyData(NamedTuple):
@@ -431,7 +431,7 @@ class MooringModel:
     """
     Buoy B and its lines as a first-order system ``dy/dt = rhs(t, y)``.
 
-    Built from a :class:`~buoy_mooring_ros.model.config.SystemConfig`.  Inputs that may
+    Built from a :class:`~buoy_mooring_ros.model.system.SystemConfig`.  Inputs that may
     change during a run: :meth:`set_fluid`, :meth:`set_external_load`,
     :meth:`set_end_point`; :attr:`inputs` is their compiled form.
     """

@@ -12,10 +12,10 @@ from typing import Dict, List, Optional, Tuple
 
 import numpy as np
 
-from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import layout
 from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.model import parting
+from buoy_mooring_ros.model.system import SystemConfig
 
 MAX_SPEED = 100.0
 """m/s: no moored buoy moves this fast (currents are at most :data:`config.MAX_CURRENT`,
@@ -35,7 +35,7 @@ back from the state's arithmetic at z = -1.8e-15 m (config/chain_polyester_chain
 stays far below this bound, and a run away would pass it at once."""
 
 
-def seabed_limits(system: config.SystemConfig) -> List[np.ndarray]:
+def seabed_limits(system: SystemConfig) -> List[np.ndarray]:
     """
     Return, per line, the lowest heights (n + 2,) m that its points P_0..P_{n+1} may reach.
 
@@ -62,7 +62,7 @@ def seabed_limits(system: config.SystemConfig) -> List[np.ndarray]:
     return limits
 
 
-def out_of_bounds(snap: outputs.Snapshot, system: config.SystemConfig, sea: np.ndarray,
+def out_of_bounds(snap: outputs.Snapshot, system: SystemConfig, sea: np.ndarray,
                   limits: Optional[List[np.ndarray]] = None) -> Optional[str]:
     """
     Return why ``snap`` is outside the physical bounds, or None (docs/interface.md).
@@ -110,7 +110,7 @@ def out_of_bounds(snap: outputs.Snapshot, system: config.SystemConfig, sea: np.n
     return None
 
 
-def breaks(snap: outputs.Snapshot, system: config.SystemConfig) -> Dict[int, Tuple[int, float]]:
+def breaks(snap: outputs.Snapshot, system: SystemConfig) -> Dict[int, Tuple[int, float]]:
     """
     Return the lines of ``snap`` that part at their breaking load: {line index: (segment, N)}.
 

@@ -34,9 +34,9 @@ import numpy as np
 
 from buoy_mooring_ros.model.compiled import helper
 from buoy_mooring_ros.model.compiled import kernel
-from buoy_mooring_ros.model.config import LineConfig
 from buoy_mooring_ros.model.fluid_inertia import MassBlocks
 from buoy_mooring_ros.model.layout import LineLayout
+from buoy_mooring_ros.model.system import LineConfig
 
 
 class Scaled(NamedTuple):

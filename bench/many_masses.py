@@ -28,7 +28,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import report  # noqa: E402
 
 from buoy_mooring_ros import parameter_files  # noqa: E402
-from buoy_mooring_ros.model import config  # noqa: E402
+from buoy_mooring_ros.interface import parameters  # noqa: E402
 from buoy_mooring_ros.model import equilibrium  # noqa: E402
 from buoy_mooring_ros.simulation import Simulation  # noqa: E402
 
@@ -39,8 +39,8 @@ FIRST_STEPS = 0.1
 
 def lift_mass_limit() -> None:
     """Let from_params accept any number of masses (the measurement goes beyond it)."""
-    spec = config._LINE['masses']
-    config._LINE['masses'] = dataclasses.replace(spec, maximum=None)
+    spec = parameters._LINE['masses']
+    parameters._LINE['masses'] = dataclasses.replace(spec, maximum=None)
 
 
 @contextlib.contextmanager
@@ -67,7 +67,7 @@ def measure(path: Path, masses: int) -> list:
     for line in flat['lines']:
         flat[f'line.{line}.masses'] = masses
     flat['initial_state'] = 'equilibrium'
-    system = config.from_params(flat)
+    system = parameters.from_params(flat)
     with newton_outcomes() as converged:
         start = time.perf_counter()
         sim = Simulation(system)

@@ -47,8 +47,10 @@ import report
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from buoy_mooring_ros import parameter_files, simulation  # noqa: E402
-from buoy_mooring_ros.model import config, equilibrium, outputs, prescribed  # noqa: E402
+from buoy_mooring_ros.interface import parameters  # noqa: E402
+from buoy_mooring_ros.model import equilibrium, outputs, prescribed  # noqa: E402
 from buoy_mooring_ros.model.assembly import MooringModel  # noqa: E402
+from buoy_mooring_ros.model.system import SystemConfig  # noqa: E402
 from buoy_mooring_ros.moordyn import pieces, write_moordyn  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -85,13 +87,13 @@ def flat_params(case: dict, factor: float) -> dict:
                 raise ValueError(f'{key}: {flat[key]} x {factor} is not a whole number')
             flat[key] = int(scaled)
     if case['free_start']:          # hold the buoy where it rests when free
-        free = MooringModel(config.from_params({**flat, 'buoy.motion': 'free'}))
+        free = MooringModel(parameters.from_params({**flat, 'buoy.motion': 'free'}))
         position = outputs.snapshot(free, 0.0, equilibrium.solve(free).state).position
         flat['buoy.position'] = [float(v) for v in position]
     return flat
 
 
-def run_ours(system: config.SystemConfig, ticks: np.ndarray) -> dict:
+def run_ours(system: SystemConfig, ticks: np.ndarray) -> dict:
     """Return our buoy-end tensions (N, tick x line) and buoy positions (m) at ``ticks``."""
     start = time.perf_counter()
     sim = simulation.Simulation(system)
@@ -103,7 +105,7 @@ def run_ours(system: config.SystemConfig, ticks: np.ndarray) -> dict:
             'start': pose, 'wall': time.perf_counter() - start}
 
 
-def run_moordyn(system: config.SystemConfig, motion: prescribed.HarmonicMotion,
+def run_moordyn(system: SystemConfig, motion: prescribed.HarmonicMotion,
                 ticks: np.ndarray, dt: float) -> dict:
     """
     Return MoorDyn's buoy-end tensions (N) and body positions (m, our frame) at ``ticks``.
@@ -149,7 +151,7 @@ def run_moordyn(system: config.SystemConfig, motion: prescribed.HarmonicMotion,
 def compare(name: str, factor: float, tick: float) -> dict:
     """Run case ``name`` with the masses times ``factor`` in both codes; return the figures."""
     case = CASES[name]
-    system = config.from_params(flat_params(case, factor))
+    system = parameters.from_params(flat_params(case, factor))
     ticks = np.round(np.arange(0.0, case['seconds'] + 0.5 * tick, tick), 9)
     ours = run_ours(system, ticks)
     motion = prescribed.HarmonicMotion(ours['start'], system.prescribed.amplitude,

@@ -42,7 +42,8 @@ import report
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from buoy_mooring_ros import parameter_files, simulation  # noqa: E402
-from buoy_mooring_ros.model import config, outputs  # noqa: E402
+from buoy_mooring_ros.interface import parameters  # noqa: E402
+from buoy_mooring_ros.model import outputs  # noqa: E402
 from buoy_mooring_ros.model.assembly import MooringModel  # noqa: E402
 from buoy_mooring_ros.moordyn import pieces, read_moordyn, write_moordyn  # noqa: E402
 
@@ -64,7 +65,7 @@ def cases() -> list:
 
 def ours(flat: dict) -> tuple:
     """Return (model, snapshot) of our static solve of the flat parameters ``flat``."""
-    model = MooringModel(config.from_params(flat))
+    model = MooringModel(parameters.from_params(flat))
     state = simulation.static_state(model)      # a prescribed buoy (a vessel) held
     return model, outputs.snapshot(model, 0.0, state)
 
@@ -125,7 +126,7 @@ def moordyn_statics(model: MooringModel, text: str, position: np.ndarray) -> dic
 def compare(path: Path) -> list:
     """Return the table rows (one per line) of case ``path``."""
     flat = parameter_files.load_parameter_files([path], 'buoy_mooring', ros_rules=True)
-    first = MooringModel(config.from_params(flat))
+    first = MooringModel(parameters.from_params(flat))
     dt = min(DT_MAX, DT_FRACTION * moordyn_runs.step_estimate(first, 'rk2'))
     with tempfile.TemporaryDirectory(prefix='export_') as folder:
         exported = Path(folder) / 'lines.txt'

@@ -49,8 +49,9 @@ import numpy
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from buoy_mooring_ros.interface import schema  # noqa: E402
+from buoy_mooring_ros.interface.parameters import from_params  # noqa: E402
 from buoy_mooring_ros.model import assembly  # noqa: E402
-from buoy_mooring_ros.model import config  # noqa: E402
 from buoy_mooring_ros.model import integrate  # noqa: E402
 from buoy_mooring_ros.ros import parameters  # noqa: E402
 from buoy_mooring_ros.simulation import Simulation  # noqa: E402
@@ -257,8 +258,8 @@ def measure_stepper(path: Path, args: argparse.Namespace) -> dict:
     flat = parameters.from_files([str(path)], NODE_NAME)
     flat['real_time_factor'] = 0.0
     try:
-        sim = Simulation(config.from_params(flat))
-    except config.ConfigError as error:     # bad parameters, or no static solution
+        sim = Simulation(from_params(flat))
+    except schema.ConfigError as error:     # bad parameters, or no static solution
         return {'dof': 'n/a', 'method': 'n/a', 'rate': float('nan'),
                 'cpu_rate': float('nan'), 'steps': 0,
                 'note': f'not started: {error}'}

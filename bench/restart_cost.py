@@ -30,7 +30,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from buoy_mooring_ros import parameter_files  # noqa: E402
-from buoy_mooring_ros.model import config  # noqa: E402
+from buoy_mooring_ros.interface import parameters  # noqa: E402
 from buoy_mooring_ros.simulation import Simulation  # noqa: E402
 
 TICK, SPIN_UP, TICKS = 0.02, 5.0, 1000
@@ -39,7 +39,7 @@ FILES = ('config/default.yaml', 'bench/cases/fine_3x50.yaml', 'bench/cases/fine_
 
 def run(path: str, mode: str) -> dict:
     """Return the counts per simulated second, the wall time (s) and the end position."""
-    sim = Simulation(config.from_params(parameter_files.load_parameter_file(path)))
+    sim = Simulation(parameters.from_params(parameter_files.load_parameter_file(path)))
     sim.advance(SPIN_UP)
     stepper = sim.stepper
     start = (stepper.n_steps, stepper.nfev, stepper.njev)

@@ -26,7 +26,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from many_masses import newton_outcomes  # noqa: E402 (bench/, the script's folder)
 
 from buoy_mooring_ros import parameter_files  # noqa: E402
-from buoy_mooring_ros.model import config  # noqa: E402
+from buoy_mooring_ros.interface import parameters  # noqa: E402
 from buoy_mooring_ros.model import equilibrium  # noqa: E402
 from buoy_mooring_ros.model.assembly import MooringModel  # noqa: E402
 
@@ -78,7 +78,7 @@ def main() -> None:
     print('| lines x masses | target s | median s | all s | Newton converged | residual N |')
     print('| --- | --- | --- | --- | --- | --- |')
     for (lines, masses), target in zip(SIZES, (1.0, 5.0)):
-        model = MooringModel(config.from_params(flat_params(args.case, lines, masses)))
+        model = MooringModel(parameters.from_params(flat_params(args.case, lines, masses)))
         median, times, converged, residual = time_solve(model, args.repeats)
         print(f'| {lines} x {masses} | {target:g} | {median:.3f} | '
               f'{", ".join(f"{t:.3f}" for t in times)} | {"yes" if converged else "no"} '

@@ -37,7 +37,8 @@ import scipy
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from buoy_mooring_ros import parameter_files  # noqa: E402
-from buoy_mooring_ros.model import config  # noqa: E402
+from buoy_mooring_ros.interface import parameters  # noqa: E402
+from buoy_mooring_ros.interface import schema  # noqa: E402
 from buoy_mooring_ros.model import equilibrium  # noqa: E402
 from buoy_mooring_ros.model import integrate  # noqa: E402
 from buoy_mooring_ros.model.assembly import MooringModel  # noqa: E402
@@ -49,7 +50,7 @@ ANCHOR_RADIUS = 12.0    # m, anchors of the 8-line case (as in §11)
 
 def allowed_methods() -> tuple:
     """Return the ``integrator.method`` choices of the configuration schema."""
-    spec = next(s for s in config.GLOBAL_PARAMETERS if s.name == 'integrator.method')
+    spec = next(s for s in schema.GLOBAL_PARAMETERS if s.name == 'integrator.method')
     return spec.choices
 
 
@@ -85,7 +86,7 @@ def eight_lines_params(lines: int = 8, masses: int = 100) -> dict:
 def build(case: str) -> MooringModel:
     """Return the model of ``case`` (one of CASES)."""
     params = paper11_params() if case == 'paper11' else eight_lines_params()
-    return MooringModel(config.from_params(params))
+    return MooringModel(parameters.from_params(params))
 
 
 def start_state(model: MooringModel) -> np.ndarray:

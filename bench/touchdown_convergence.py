@@ -21,7 +21,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'test'))
 import numpy as np  # noqa: E402
 import test_seabed_catenary as cases  # noqa: E402
 
-from buoy_mooring_ros.model import config  # noqa: E402
+from buoy_mooring_ros.interface import parameters  # noqa: E402
 from buoy_mooring_ros.model import equilibrium  # noqa: E402
 from buoy_mooring_ros.model import seabed_catenary  # noqa: E402
 from buoy_mooring_ros.model.assembly import MooringModel  # noqa: E402
@@ -29,7 +29,7 @@ from buoy_mooring_ros.model.assembly import MooringModel  # noqa: E402
 
 def exact(params: dict, friction: float, pieces: bool) -> np.ndarray:
     """Return the closed form's fairlead (H, V) (N) of the case of ``params``."""
-    line = equilibrium.catenary_line(MooringModel(config.from_params(params)), 0)
+    line = equilibrium.catenary_line(MooringModel(parameters.from_params(params)), 0)
     if pieces:
         line = seabed_catenary.Line(line.length, line.weight, line.stiffness,
                                     line.point_weight, friction)
@@ -61,7 +61,7 @@ def main() -> None:
                       else cases.chain_params(run, friction))
             if reference is None:
                 reference = exact(params, friction, args.pieces)
-            model = MooringModel(config.from_params(params))
+            model = MooringModel(parameters.from_params(params))
             n = model.config.lines[0].masses
             error = cases.held_forces(model) - reference
             scaled = error * n**2 / reference

@@ -14,10 +14,10 @@ around the names allowed; lines starting with ``#`` and blank lines are skipped.
 s, m, rad; world frame; (x, y, z) is G; the orientation of B is C = Rz(yaw) Ry(pitch)
 Rx(roll).  :func:`read_motion` checks the file and returns its
 :class:`~buoy_mooring_ros.model.system.MotionTable`, or raises the one-line
-:class:`~buoy_mooring_ros.model.config.ConfigError` naming ``buoy.prescribed.file``, the
+:class:`~buoy_mooring_ros.interface.schema.ConfigError` naming ``buoy.prescribed.file``, the
 file and the line.  :func:`system_from_params` is the one way from flat parameters to the
 system for both front ends: the model reads no files, so the table is read here and
-handed to :func:`~buoy_mooring_ros.model.config.from_params`.
+handed to :func:`~buoy_mooring_ros.interface.parameters.from_params`.
 
 It sits in the simulation layer with :mod:`buoy_mooring_ros.parameter_files` (which makes
 a relative path relative to the parameter file that sets it).
@@ -29,7 +29,9 @@ from typing import Any, List, Mapping, Optional
 
 import numpy as np
 
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros.interface import parameters
+from buoy_mooring_ros.interface import schema
+from buoy_mooring_ros.model.system import MotionTable, SystemConfig
 
 PARAMETER = 'buoy.prescribed.file'
 """The parameter that names a motion file."""
@@ -38,9 +40,9 @@ COLUMNS = ('t', 'x', 'y', 'z', 'roll', 'pitch', 'yaw')
 """The columns of a motion file: time (s), G (m), roll, pitch and yaw (rad)."""
 
 
-def _error(path, reason: str, line: Optional[int] = None) -> config.ConfigError:
+def _error(path, reason: str, line: Optional[int] = None) -> schema.ConfigError:
     where = str(path) if line is None else f'{path} line {line}'
-    return config.ConfigError(PARAMETER, f'{where}: {reason}')
+    return schema.ConfigError(PARAMETER, f'{where}: {reason}')
 
 
 def _header(path, names: List[str], line: int) -> List[int]:
@@ -89,7 +91,7 @@ def _row(path, fields: List[str], order: List[int], line: int) -> List[float]:
     return values
 
 
-def read_motion(path) -> config.MotionTable:
+def read_motion(path) -> MotionTable:
     """
     Read the motion file ``path`` and return its samples, checked.
 
@@ -126,22 +128,22 @@ def read_motion(path) -> config.MotionTable:
         raise _error(path, f'{len(rows)} sample{"s" * (len(rows) != 1)}: a motion needs at '
                            f'least two rows')
     table = np.array(rows)
-    return config.MotionTable(table[:, 0], table[:, 1:4], table[:, 4:7])
+    return MotionTable(table[:, 0], table[:, 1:4], table[:, 4:7])
 
 
 def system_from_params(params: Mapping[str, Any],
-                       motion: Optional[config.MotionTable] = None) -> config.SystemConfig:
+                       motion: Optional[MotionTable] = None) -> SystemConfig:
     """
     Return the system of the flat parameters ``params``, with the motion file read.
 
     The one way from parameters to the system for the node and the offline command: the
     file of ``buoy.prescribed.file`` (if not '') is read by :func:`read_motion` and given
-    to :func:`config.from_params`.  ``motion``: that file's table already read (the node's
+    to :func:`parameters.from_params`.  ``motion``: that file's table already read (the node's
     checks of run-time changes pass the one of its start: the parameter is read-only),
-    then the file is not read again.  Raises ConfigError (:func:`config.from_params`,
+    then the file is not read again.  Raises ConfigError (:func:`parameters.from_params`,
     :func:`read_motion`).
     """
     path = params.get(PARAMETER, '')
     if motion is None and isinstance(path, str) and path:
         motion = read_motion(path)
-    return config.from_params(params, motion)
+    return parameters.from_params(params, motion)

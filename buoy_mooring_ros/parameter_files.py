@@ -8,7 +8,7 @@ The node and the offline command take the same files, in rcl's layout::
         water: {depth: 25.0}
 
 Nested keys flatten to the dotted parameter names of the schema (``water.depth``,
-:mod:`buoy_mooring_ros.model.schema`).  This module is the one reader of that layout:
+:mod:`buoy_mooring_ros.interface.schema`).  This module is the one reader of that layout:
 
 * numbers as rcl's parser reads them (``1e4`` is a double, not YAML 1.1's string:
   :func:`yaml_loader`, also for the offline command's ``--set key=value``,
@@ -35,8 +35,8 @@ import numpy as np
 import yaml
 
 from buoy_mooring_ros import motion_files
-from buoy_mooring_ros.model import config
-from buoy_mooring_ros.model.schema import ConfigError
+from buoy_mooring_ros.interface.schema import ConfigError
+from buoy_mooring_ros.model.system import SystemConfig
 
 NODE_NAME = 'buoy_mooring'
 """Name of the node, and of its section in a parameter file."""
@@ -255,7 +255,7 @@ def load_parameter_files(paths: Sequence, node_name: str = NODE_NAME,
 
 
 def load_system(path, overrides: Optional[Mapping[str, Any]] = None,
-                ros_rules: bool = False) -> config.SystemConfig:
+                ros_rules: bool = False) -> SystemConfig:
     """
     Read a parameter file, apply ``overrides`` (flat names) and build the system.
 

@@ -25,8 +25,9 @@ import sys
 import time
 from typing import Optional, Sequence
 
+from buoy_mooring_ros import model
 from buoy_mooring_ros import parameter_files
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros.interface import schema
 from buoy_mooring_ros.simulation import Simulation
 
 TICK = 0.02
@@ -36,7 +37,7 @@ COMPILE_TIME = '1-2 minutes'
 """Wall time of a compilation of every kernel on one core (docs/benchmarks.md, "First start
 where the package is built": 51-75 s at load 2-4, 131 s with another job on the core)."""
 
-MODEL_CACHE = Path(config.__file__).parent / '__pycache__'
+MODEL_CACHE = Path(model.__file__).parent / '__pycache__'
 """numba's cache of the model's kernels when next to the modules (with the source hash)."""
 
 
@@ -78,7 +79,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     args = parser.parse_args(argv)
     try:
         seconds = compile_kernels(args.params_file)
-    except (OSError, config.ConfigError) as error:
+    except (OSError, schema.ConfigError) as error:
         print(f'{parser.prog}: {error}', file=sys.stderr)
         return 2
     print(f'model kernels compiled (or loaded from the cache) in {seconds:.1f} s')

@@ -32,7 +32,7 @@ import pytest
 
 from buoy_mooring_ros import motion_files
 from buoy_mooring_ros import parameter_files
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros.interface import schema
 from buoy_mooring_ros.simulation import Simulation
 from buoy_mooring_ros.testing import clean_env
 from buoy_mooring_ros.testing import installed_executable
@@ -94,7 +94,7 @@ def test_each_file_is_refused_naming_its_parameter(path):
     if fields.get('stage') == 'startup':
         parameter_files.load_system(path, ros_rules=True)   # valid for the schema; refused later
         return
-    with pytest.raises(config.ConfigError) as error:
+    with pytest.raises(schema.ConfigError) as error:
         parameter_files.load_system(path, ros_rules=True)
     message = str(error.value)
     assert error.value.parameter == expected_parameter(path), message
@@ -141,7 +141,7 @@ def node_start_up(path: Path) -> None:
 
 @pytest.mark.parametrize('path', FILES, ids=[p.stem for p in FILES])
 def test_the_node_refuses_each_file_naming_its_parameter(path):
-    with pytest.raises(config.ConfigError) as error:
+    with pytest.raises(schema.ConfigError) as error:
         node_start_up(path)
     message = str(error.value)
     assert message.startswith(expected_parameter(path) + ': '), message
@@ -163,6 +163,6 @@ def test_the_node_process_exits_2_with_the_offline_line(name):
     assert done.returncode == EXIT_BAD_PARAMETERS == 2, f'{name}: {done.returncode}\n{output}'
     lines = output.splitlines()
     assert len(lines) == 1 and 'Traceback' not in output, output
-    with pytest.raises(config.ConfigError) as offline:
+    with pytest.raises(schema.ConfigError) as offline:
         parameter_files.load_system(path, ros_rules=True)
     assert lines[0].endswith(f'[buoy_mooring]: {offline.value}'), lines[0]

@@ -1,7 +1,7 @@
 """
-The configuration: flat parameters to validated dataclasses (model/config.py).
+The configuration: flat parameters to validated dataclasses (interface/parameters.py).
 
-With the schema of model/schema.py and the limits and validators of model/limits.py.
+With the schema of interface/schema.py and the limits and validators of interface/limits.py.
 
 Every bad value is rejected with ``<parameter>: <reason>`` naming the parameter; the
 node and the offline command print exactly that line.
@@ -13,7 +13,9 @@ import numpy as np
 import pytest
 
 from buoy_mooring_ros import parameter_files
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros.interface import limits
+from buoy_mooring_ros.interface import parameters
+from buoy_mooring_ros.interface import schema
 
 pytestmark = pytest.mark.simulation
 
@@ -30,7 +32,7 @@ def params(name: str = 'paper_11_three_lines_in_waves') -> dict:
 def test_every_shipped_file_builds(path):
     """Each file of config/ builds a system: lines of masses + 1 segments, of their length."""
     flat = parameter_files.load_parameter_file(path)
-    system = config.from_params(flat)
+    system = parameters.from_params(flat)
     for line in system.lines:
         assert line.segment_length.shape == (line.masses + 1,)
         sections = flat.get(f'line.{line.name}.sections', [])
@@ -57,8 +59,8 @@ def test_bad_values_name_the_parameter(name, value, parameter, reason):
     """A bad value raises ConfigError whose message starts with the parameter's name."""
     flat = params()
     flat[name] = value
-    with pytest.raises(config.ConfigError) as error:
-        config.from_params(flat)
+    with pytest.raises(schema.ConfigError) as error:
+        parameters.from_params(flat)
     assert error.value.parameter == parameter
     assert str(error.value).startswith(f'{parameter}: ')
     assert reason in str(error.value)
@@ -68,8 +70,8 @@ def test_missing_required_parameter():
     """A required parameter without a default is reported missing."""
     flat = params()
     del flat['water.depth']
-    with pytest.raises(config.ConfigError, match=r'^water\.depth: required parameter'):
-        config.from_params(flat)
+    with pytest.raises(schema.ConfigError, match=r'^water\.depth: required parameter'):
+        parameters.from_params(flat)
 
 
 def test_sphere_defaults_and_per_segment_values():
@@ -82,7 +84,7 @@ def test_sphere_defaults_and_per_segment_values():
     flat = params('paper_10_1_catenary')
     flat['line.a1.masses'] = 2
     flat['line.a1.diameter'] = [0.035, 0.03, 0.025]
-    system = config.from_params(flat)
+    system = parameters.from_params(flat)
     buoy = system.buoy
     assert buoy.volume == pytest.approx(4.0 / 3.0 * math.pi)
     np.testing.assert_allclose(buoy.inertia, 0.4 * buoy.mass)
@@ -100,10 +102,10 @@ def with_waves(rows, theory='airy', depth=25.0) -> dict:
     return flat
 
 
-def refusal(flat: dict) -> config.ConfigError:
+def refusal(flat: dict) -> schema.ConfigError:
     """Return the ConfigError that from_params raises for ``flat``."""
-    with pytest.raises(config.ConfigError) as error:
-        config.from_params(flat)
+    with pytest.raises(schema.ConfigError) as error:
+        parameters.from_params(flat)
     return error.value
 
 
@@ -116,10 +118,10 @@ def test_breaking_limit_is_miche_in_deep_water_and_mccowan_in_shallow_water():
     be 0.89 h; McCowan's 0.78 h = 14.04 m applies.
     """
     deep = 0.142 * 9.81 * 3.0**2 / (2.0 * math.pi)
-    config.from_params(with_waves([0.999 * deep, 3.0, 0.0, 0.0]))
+    parameters.from_params(with_waves([0.999 * deep, 3.0, 0.0, 0.0]))
     error = refusal(with_waves([1.001 * deep, 3.0, 0.0, 0.0]))
     assert error.parameter == 'waves.components[0]' and 'breaking limit 2 m' in error.reason
-    config.from_params(with_waves([14.03, 60.0, 0.0, 0.0], depth=18.0))
+    parameters.from_params(with_waves([14.03, 60.0, 0.0, 0.0], depth=18.0))
     error = refusal(with_waves([14.05, 60.0, 0.0, 0.0], depth=18.0))
     assert 'breaking limit 14 m' in error.reason, error.reason
 
@@ -129,9 +131,9 @@ def test_stokes_second_order_within_its_ursell_number_only_for_a_single_wave():
     wave = [3.0, 25.0, 0.0, 0.0]            # 25 m deep: L = 385 m, Ur = 28 (no breaking)
     error = refusal(with_waves(wave, 'stokes2'))
     assert error.parameter == 'waves.components[0]' and 'Ursell number' in error.reason
-    config.from_params(with_waves(wave, 'airy'))
-    config.from_params(with_waves(wave + [0.1, 6.0, 0.0, 0.0], 'stokes2'))
-    config.from_params(with_waves([2.5, 25.0, 0.0, 0.0], 'stokes2'))     # Ur = 23
+    parameters.from_params(with_waves(wave, 'airy'))
+    parameters.from_params(with_waves(wave + [0.1, 6.0, 0.0, 0.0], 'stokes2'))
+    parameters.from_params(with_waves([2.5, 25.0, 0.0, 0.0], 'stokes2'))     # Ur = 23
 
 
 @pytest.mark.parametrize('period, accepted', [
@@ -139,17 +141,17 @@ def test_stokes_second_order_within_its_ursell_number_only_for_a_single_wave():
 def test_wave_periods_within_what_a_sea_has(period, accepted):
     flat = with_waves([0.01, period, 0.0, 0.0])
     if accepted:
-        config.from_params(flat)
+        parameters.from_params(flat)
     else:
         assert 'outside 1-300 s' in refusal(flat).reason
 
 
 def test_the_waves_topic_checks_rows_alone_or_with_the_depth():
     """wave_table without a depth (the topic's call) checks rows and periods only."""
-    rows = config.wave_table('waves', [50.0, 10.0, 0.0, 0.0])
+    rows = limits.wave_table('waves', [50.0, 10.0, 0.0, 0.0])
     assert rows.shape == (1, 4)
-    with pytest.raises(config.ConfigError, match=r'^waves\[0\]: height 50 m is beyond'):
-        config.wave_table('waves', [50.0, 10.0, 0.0, 0.0], depth=25.0, gravity=9.81)
+    with pytest.raises(schema.ConfigError, match=r'^waves\[0\]: height 50 m is beyond'):
+        limits.wave_table('waves', [50.0, 10.0, 0.0, 0.0], depth=25.0, gravity=9.81)
 
 
 @pytest.mark.parametrize('z, parameter', [
@@ -160,7 +162,7 @@ def test_end_points_in_the_water_column(z, parameter):
     flat['line.a1.end_point'] = [12.0, 0.0, z]
     flat['buoy.position'] = [0.0, 0.0, 16.0]
     if parameter is None:
-        config.from_params(flat)
+        parameters.from_params(flat)
     else:
         assert refusal(flat).parameter == parameter
 
@@ -172,7 +174,7 @@ def test_buoy_mass_within_the_densities_of_buoys(density, accepted):
     volume = 4.0 / 3.0 * math.pi * flat['buoy.radius'] ** 3
     flat['buoy.mass'] = density * volume * (1.0 + 1e-9 if density < 10 else 1.0 - 1e-9)
     if accepted:
-        config.from_params(flat)
+        parameters.from_params(flat)
     else:
         error = refusal(flat)
         assert error.parameter == 'buoy.mass' and 'average density' in error.reason
@@ -189,33 +191,33 @@ def test_external_load_within_what_the_moorings_hold():
     ea = 6.369e8 * math.pi * 0.0099975**2 / 4.0
     buoyancy = abs(1025.0 * 4.0 / 3.0 * math.pi * 0.75**3 - 1611.0) * 9.81
     force = 3.0 * ea + buoyancy
-    system = config.from_params(flat)
-    limits = config.load_limits(system.water, system.buoy, system.lines)
-    assert limits.force == pytest.approx(force, rel=1e-12)
-    assert limits.torque == pytest.approx(0.75 * force, rel=1e-12)
+    system = parameters.from_params(flat)
+    largest = limits.load_limits(system.water, system.buoy, system.lines)
+    assert largest.force == pytest.approx(force, rel=1e-12)
+    assert largest.torque == pytest.approx(0.75 * force, rel=1e-12)
     for name, limit in (('external.force', force), ('external.torque', 0.75 * force)):
         within, beyond = dict(flat), dict(flat)
         within[name] = [0.0, 0.6 * limit, 0.8 * limit * 0.999]
         beyond[name] = [0.0, 0.6 * limit, 0.8 * limit * 1.001]
-        config.from_params(within)
+        parameters.from_params(within)
         assert refusal(beyond).parameter == name
 
 
 def test_current_speed_at_most_any_at_sea():
     flat = params()
     flat['current'] = [0.0, 12.0, 0.0]
-    config.from_params(flat)
+    parameters.from_params(flat)
     flat['current'] = [9.0, 8.0, 0.0]        # 12.04 m/s
     assert refusal(flat).parameter == 'current'
 
 
 def test_number_of_lines_and_masses_within_what_starts_in_seconds():
     flat = params()
-    flat['line.a2.masses'] = config.MAX_MASSES
-    config.from_params(flat)
-    flat['line.a2.masses'] = config.MAX_MASSES + 1
+    flat['line.a2.masses'] = schema.MAX_MASSES
+    parameters.from_params(flat)
+    flat['line.a2.masses'] = schema.MAX_MASSES + 1
     assert refusal(flat).parameter == 'line.a2.masses'
-    names = [f'l{i}' for i in range(config.MAX_LINES + 1)]
+    names = [f'l{i}' for i in range(limits.MAX_LINES + 1)]
     many = {'lines': names, 'water.depth': 25.0, 'buoy.radius': 0.75, 'buoy.mass': 1611.0,
             'buoy.position': [0.0, 0.0, 16.0]}
     for i, name in enumerate(names):
@@ -227,26 +229,26 @@ def test_number_of_lines_and_masses_within_what_starts_in_seconds():
     del many['line.l16.end_point'], many['line.l16.length'], many['line.l16.diameter']
     del many['line.l16.youngs_modulus'], many['line.l16.mass_per_length']
     many['lines'] = names[:-1]
-    assert len(config.from_params(many).lines) == config.MAX_LINES
+    assert len(parameters.from_params(many).lines) == limits.MAX_LINES
 
 
 def test_limits_are_stated_in_the_parameter_descriptions():
-    specs = {spec.name: spec for spec in config.GLOBAL_PARAMETERS + config.LINE_PARAMETERS}
-    assert specs['masses'].maximum == config.MAX_MASSES
-    assert specs['water.depth'].maximum == config.MAX_DEPTH
-    assert specs['water.gravity'].maximum == config.MAX_GRAVITY
+    specs = {spec.name: spec for spec in schema.GLOBAL_PARAMETERS + schema.LINE_PARAMETERS}
+    assert specs['masses'].maximum == schema.MAX_MASSES
+    assert specs['water.depth'].maximum == schema.MAX_DEPTH
+    assert specs['water.gravity'].maximum == schema.MAX_GRAVITY
     stated = {
-        'masses': [f'{config.MAX_MASSES}'],
-        'lines': [f'{config.MAX_LINES}', f'{config.MAX_LINE_NAME}'],
-        'current': [f'{config.MAX_CURRENT:g} m/s'],
+        'masses': [f'{schema.MAX_MASSES}'],
+        'lines': [f'{limits.MAX_LINES}', f'{limits.MAX_LINE_NAME}'],
+        'current': [f'{limits.MAX_CURRENT:g} m/s'],
         'waves.components': ['1-300 s', 'Miche', 'McCowan', '0.142', '0.78', 'Ursell'],
         'buoy.mass': ['5-20 000 kg/m^3'], 'external.force': ['max_strain'],
         'end_point': ['0 <= z <= water.depth'], 'buoy.position': ['0 < z < water.depth']}
     for name, words in stated.items():
         for word in words:
             assert word in specs[name].description, f'{name}: "{word}" not in the description'
-    assert config.WAVE_PERIOD_RANGE == (1.0, 300.0)
-    assert config.BUOY_DENSITY_RANGE == (5.0, 20000.0)
+    assert limits.WAVE_PERIOD_RANGE == (1.0, 300.0)
+    assert limits.BUOY_DENSITY_RANGE == (5.0, 20000.0)
 
 
 # ---------------------------------------------------------------- line names
@@ -264,14 +266,14 @@ def test_line_names_are_ros_topic_name_tokens(name):
     which rclpy reads as namespaces and substitutions, and '.', which separates
     parameter names.
     """
-    accepted = bool(config.LINE_NAME.fullmatch(name)) and len(name) <= config.MAX_LINE_NAME
+    accepted = bool(limits.LINE_NAME.fullmatch(name)) and len(name) <= limits.MAX_LINE_NAME
     flat = {key.replace('line.a1.', f'line.{name}.'): value for key, value in params().items()}
     flat['lines'] = [name, 'a2', 'a3']
     if accepted:
-        assert config.from_params(flat).lines[0].name == name
+        assert parameters.from_params(flat).lines[0].name == name
     else:
-        with pytest.raises(config.ConfigError, match='^lines: '):
-            config.from_params(flat)
+        with pytest.raises(schema.ConfigError, match='^lines: '):
+            parameters.from_params(flat)
     try:
         from rclpy.validate_topic_name import validate_topic_name
     except ImportError:

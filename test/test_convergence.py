@@ -30,12 +30,13 @@ import numpy as np
 import pytest
 
 from buoy_mooring_ros import parameter_files
+from buoy_mooring_ros.interface import parameters
 from buoy_mooring_ros.model import assembly
 from buoy_mooring_ros.model import catenary
-from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import integrate
 from buoy_mooring_ros.model import outputs
+from buoy_mooring_ros.model.system import SystemConfig
 
 pytestmark = pytest.mark.model
 
@@ -45,16 +46,16 @@ MASSES = (10, 20, 40)
 UP = np.array([0.0, 0.0, 1.0])
 
 
-def _system(masses: int, lumping: str, pull: float) -> config.SystemConfig:
+def _system(masses: int, lumping: str, pull: float) -> SystemConfig:
     """Return §10.3 in still water with ``masses`` masses and a horizontal ``pull`` (N)."""
     params = parameter_files.load_parameter_file(CASE)
     params.update({'line.a1.masses': masses, 'line.a1.lumping': lumping,
                    'waves.components': [], 'initial_state': 'as_given',
                    'external.force': [pull, 0.0, 0.0], 'external.frame': 'world'})
-    return config.from_params(params)
+    return parameters.from_params(params)
 
 
-def _line_constants(cfg: config.SystemConfig) -> tuple:
+def _line_constants(cfg: SystemConfig) -> tuple:
     """Return L0 (m), EA (N), w (N/m) of the line and V (N), the buoy's net buoyancy."""
     line = cfg.lines[0]
     water = cfg.water
@@ -65,7 +66,7 @@ def _line_constants(cfg: config.SystemConfig) -> tuple:
     return float(line.segment_length.sum()), line.youngs_modulus[0] * area, w, buoyancy
 
 
-def discrete_static_line(cfg: config.SystemConfig) -> tuple:
+def discrete_static_line(cfg: SystemConfig) -> tuple:
     """
     Return G (3,) and the mass positions (n, 3), world, of the static lumped-mass line.
 
@@ -188,7 +189,7 @@ def test_stepper_ticks_give_the_states_of_simulate(method, tolerance):
     cfg = _system(10, 'half', 0.0)
     params = dict(cfg.params)
     params['waves.components'] = [0.2, 5.0, 0.0, 0.0]
-    model = assembly.MooringModel(config.from_params(params))
+    model = assembly.MooringModel(parameters.from_params(params))
     y0 = equilibrium.solve(model).state
     rtol = atol = tolerance
     ticks = np.arange(1, 51) * 0.02

@@ -34,8 +34,8 @@ import numpy as np
 import pytest
 
 from buoy_mooring_ros import parameter_files
+from buoy_mooring_ros.interface import parameters
 from buoy_mooring_ros.model import assembly
-from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import integrate
 
@@ -70,7 +70,7 @@ def conservative_model(name: str, overrides: dict) -> assembly.MooringModel:
                        prefix + 'added_mass_normal': 1.0,
                        prefix + 'added_mass_tangential': 1.0})
     params.update(overrides)
-    return assembly.MooringModel(config.from_params(params))
+    return assembly.MooringModel(parameters.from_params(params))
 
 
 def energy(model: assembly.MooringModel, y: np.ndarray) -> dict:

@@ -22,8 +22,9 @@ from test_energy import DRIFT
 from test_energy import energy_history
 from test_energy import RTOL
 
+from buoy_mooring_ros.interface import parameters
+from buoy_mooring_ros.interface import schema
 from buoy_mooring_ros.model import assembly
-from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import integrate
 from buoy_mooring_ros.model import jacobian
@@ -76,7 +77,7 @@ def drag_params(**overrides) -> dict:
 
 def tow(direction: np.ndarray) -> dict:
     """Tow both end points at SPEED along ``direction``; return window means and extremes."""
-    model = assembly.MooringModel(config.from_params(drag_params()))
+    model = assembly.MooringModel(parameters.from_params(drag_params()))
     y = equilibrium.solve(model).state
     for line in range(2):
         start = model.config.lines[line].end_point
@@ -113,7 +114,7 @@ BOTTOM_WEIGHT = 2 * WEIGHT * (LENGTH - SEGMENT)    # N: the two lines' length on
 @pytest.fixture(scope='module')
 def resting() -> tuple:
     """Return the drag case's model and its state at rest (static solve, done once)."""
-    model = assembly.MooringModel(config.from_params(drag_params()))
+    model = assembly.MooringModel(parameters.from_params(drag_params()))
     return model, equilibrium.solve(model).state
 
 
@@ -169,9 +170,9 @@ def test_friction_is_zero_at_rest_and_off_is_a_no_op(resting):
     the kernel returns before touching the forces, so the paper's cases are unchanged.
     """
     on, y = resting
-    off = assembly.MooringModel(config.from_params(drag_params(
+    off = assembly.MooringModel(parameters.from_params(drag_params(
         **{'seabed.friction.transverse': 0.0, 'seabed.friction.axial': 0.0})))
-    other = assembly.MooringModel(config.from_params(drag_params(
+    other = assembly.MooringModel(parameters.from_params(drag_params(
         **{'seabed.friction.transverse': 0.0, 'seabed.friction.axial': 0.0,
            'seabed.friction.damping': 1.0, 'seabed.friction.static_scale': 3.0})))
     assert np.array_equal(on.rhs(0.0, y), off.rhs(0.0, y))
@@ -250,7 +251,7 @@ def test_the_jacobian_has_the_friction_s_speed_derivative(resting):
         numeric[:, i] = ((model.rhs(0.0, y + step) - model.rhs(0.0, y - step)) / 2e-7)[rows]
     np.testing.assert_allclose(analytic[rows, rows], numeric,
                                atol=1e-7 * np.abs(numeric).max())
-    free = assembly.MooringModel(config.from_params(drag_params(
+    free = assembly.MooringModel(parameters.from_params(drag_params(
         **{'seabed.friction.transverse': 0.0, 'seabed.friction.axial': 0.0})))
     without = jacobian.StiffJacobian(free)(0.0, y).toarray()[rows, rows]
     assert np.abs(without - numeric).max() > 100.0, 'friction leaves the Jacobian unchanged'
@@ -280,7 +281,7 @@ def test_the_structured_solve_with_friction_equals_the_sparse_lu(resting):
     ('seabed.friction.transverse', 'rough', 'must be a number')])
 def test_bad_friction_values_are_refused_naming_the_parameter(name, value, reason):
     """A bad value gives the one-line ConfigError ``<parameter>: <reason>``."""
-    with pytest.raises(config.ConfigError) as error:
-        config.from_params(drag_params(**{name: value}))
+    with pytest.raises(schema.ConfigError) as error:
+        parameters.from_params(drag_params(**{name: value}))
     message = str(error.value)
     assert message.startswith(f'{name}: {reason}') and '\n' not in message, message

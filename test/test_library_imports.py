@@ -1,13 +1,18 @@
 """
-The import graph of the package: model -> simulation -> (ros | offline), no arrow back.
+The import graph of the package: model -> interface -> simulation -> (ros | offline).
 
-- ``buoy_mooring_ros.model``: the physics; imports numpy, scipy and numba only, never
-  rclpy, matplotlib or yaml (no file IO), and nothing of the package outside model/;
+No arrow back:
+
+- ``buoy_mooring_ros.model``: the physics and the dataclasses it is made from; imports
+  numpy, scipy and numba only, never rclpy, matplotlib or yaml (no file IO), and nothing
+  of the package outside model/;
+- ``buoy_mooring_ros.interface``: the contract of both front ends, ROS-free, above the
+  model only: the parameters (schema, limits, ``from_params``) and the published topics
+  declared once (both front ends render them);
 - the simulation layer, ROS-free: ``buoy_mooring_ros.simulation`` (the run above the
-  model), ``buoy_mooring_ros.parameter_files`` (the parameter files of both front ends)
+  model), ``buoy_mooring_ros.parameter_files`` (the parameter files of both front ends),
+  ``buoy_mooring_ros.motion_files``, ``buoy_mooring_ros.moordyn`` (MoorDyn input files)
   and ``buoy_mooring_ros.warm_up`` (which compiles the model by running it);
-- ``buoy_mooring_ros.interface``: the published topics declared once, ROS-free, above the
-  model only (both front ends render it);
 - the front ends, side by side and blind to each other: ``buoy_mooring_ros.ros`` (the
   node) and the offline command (``buoy_mooring_ros.offline``, entry point
   ``buoy_mooring_ros.offline.cli``, which imports no ROS);
@@ -37,7 +42,7 @@ ROOT = Path(__file__).resolve().parents[1] / PACKAGE
 """The package's source (the arrows are those of the code under review)."""
 ALLOWED = {
     'model': {'model'},
-    'simulation': {'simulation', 'model'},
+    'simulation': {'simulation', 'interface', 'model'},
     'interface': {'interface', 'model'},
     'ros': {'ros', 'interface', 'simulation', 'model'},
     'offline': {'offline', 'interface', 'simulation', 'model'},
@@ -99,8 +104,8 @@ def test_every_import_goes_down_the_layers_and_never_across_the_front_ends():
         for target in imports_of(module, path):
             if layer(target) not in ALLOWED[layer(module)]:
                 wrong.append(f'{module} imports {target}')
-    assert wrong == [], 'arrows against model -> simulation -> (ros | offline):\n' + '\n'.join(
-        wrong)
+    assert wrong == [], ('arrows against model -> interface -> simulation -> (ros | offline):\n'
+                         + '\n'.join(wrong))
 
 
 def test_the_layer_check_sees_a_wrong_arrow(tmp_path):

@@ -17,7 +17,9 @@ import pytest
 from buoy_mooring_ros import moordyn
 from buoy_mooring_ros import motion_files
 from buoy_mooring_ros import parameter_files
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros.interface import parameters
+from buoy_mooring_ros.interface import schema
+from buoy_mooring_ros.model.system import SystemConfig
 from buoy_mooring_ros.offline import cli
 
 pytestmark = pytest.mark.simulation
@@ -132,7 +134,7 @@ def test_hand_written_file_reads_as_the_mapping_says(tmp_path):
     for expected in ('dtM, writeLog', 'OUTPUTS not used', 'POINTS IDs are not 1, 2',
                      'LINES IDs are not 1, 2', 'BA = -0.5 is -zeta', 'kBot and cBot'):
         assert expected in joined
-    config.from_params(flat)
+    parameters.from_params(flat)
 
 
 def replaced(old: str, new: str) -> str:
@@ -177,7 +179,7 @@ REFUSED = {
 def test_refused_feature_names_itself_the_file_and_its_line(tmp_path, feature):
     text, start, expected = REFUSED[feature]
     path = write(tmp_path, text)
-    with pytest.raises(config.ConfigError) as caught:
+    with pytest.raises(schema.ConfigError) as caught:
         moordyn.read_moordyn(path)
     message = str(caught.value)
     assert '\n' not in message
@@ -210,7 +212,7 @@ BAD = {
 def test_bad_input_is_one_line_naming_file_line_and_field(tmp_path, case):
     text, start, expected = BAD[case]
     path = write(tmp_path, text)
-    with pytest.raises(config.ConfigError) as caught:
+    with pytest.raises(schema.ConfigError) as caught:
         moordyn.read_moordyn(path)
     message = str(caught.value)
     where = f'line {line_of(text, start)}: ' if start else ''
@@ -218,7 +220,7 @@ def test_bad_input_is_one_line_naming_file_line_and_field(tmp_path, case):
         f'{path}: {where}{expected}'), message
 
 
-def same_system(first: config.SystemConfig, second: config.SystemConfig) -> None:
+def same_system(first: SystemConfig, second: SystemConfig) -> None:
     """Assert the physics of two systems agree within :data:`RTOL` (breaking loads aside)."""
     def close(a, b, what, atol=0.0):
         assert np.shape(a) == np.shape(b), what
@@ -256,14 +258,14 @@ def test_export_then_import_gives_the_same_system(tmp_path, path):
     system = motion_files.system_from_params(parameter_files.load_parameter_file(path))
     text = moordyn.write_moordyn(system, title=path.name)
     flat, _ = moordyn.read_moordyn(write(tmp_path, text))
-    same_system(system, config.from_params(flat))
+    same_system(system, parameters.from_params(flat))
 
 
 def test_import_export_import_gives_the_same_values(tmp_path):
     flat, _ = moordyn.read_moordyn(write(tmp_path, HAND_WRITTEN))
     again, _ = moordyn.read_moordyn(write(tmp_path, moordyn.write_moordyn(flat),
                                           'again.dat'))
-    same_system(config.from_params(flat), config.from_params(again))
+    same_system(parameters.from_params(flat), parameters.from_params(again))
     # the rope's -zeta came back as the BA it stands for, the clump on its joint
     name = again['lines'][1]
     top = again[f'line.{name}.sections'][0]
@@ -294,7 +296,7 @@ def test_cli_import_writes_a_parameter_file_the_node_reads(tmp_path, capsys):
     assert 'not used' in capsys.readouterr().err
     params = parameter_files.load_parameter_file(output, ros_rules=True)
     flat, _ = moordyn.read_moordyn(source)
-    same_system(config.from_params(params), config.from_params(flat))
+    same_system(parameters.from_params(params), parameters.from_params(flat))
     assert cli.main(['export-moordyn', str(output), '--set', 'water.depth=60.0']) == 0
     assert '60.0 WtrDpth' in capsys.readouterr().out
 
@@ -314,7 +316,7 @@ def test_body_cda_forms_read_as_moordyn_reads_them(tmp_path, cda, translational,
     """One value is all six CdA, two are translational|rotational (MoorDyn 2.7's reading)."""
     text = HAND_WRITTEN.replace('2.0 1.5|1.5|2.0 0.6', f'2.0 {cda} 0.6')
     params, notes = moordyn.read_moordyn(write(tmp_path, text))
-    buoy = config.from_params(params).buoy
+    buoy = parameters.from_params(params).buoy
     assert np.array_equal(buoy.drag_coefficient * buoy.drag_area, translational)
     assert math.isclose(buoy.rotational_drag_coefficient * buoy.surface_area
                         * buoy.radius**3, rotational, rel_tol=1e-12)   # module RTOL's reason

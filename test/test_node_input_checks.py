@@ -12,7 +12,7 @@ import threading
 import numpy as np
 import pytest
 
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros.interface import limits
 from buoy_mooring_ros.ros import inputs
 from buoy_mooring_ros.ros.inputs import InputChecks
 from buoy_mooring_ros.ros.inputs import InputError
@@ -21,7 +21,7 @@ from buoy_mooring_ros.ros.inputs import Rejections
 pytestmark = pytest.mark.node
 
 
-LIMITS = config.LoadLimits(force=2e4, torque=1e4)
+LIMITS = limits.LoadLimits(force=2e4, torque=1e4)
 
 
 def checks():

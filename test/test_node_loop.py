@@ -15,7 +15,8 @@ import numpy as np
 import pytest
 
 from buoy_mooring_ros import parameter_files
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros.interface import limits
+from buoy_mooring_ros.interface import parameters
 from buoy_mooring_ros.ros import winches
 from buoy_mooring_ros.ros.loop import COMMAND
 from buoy_mooring_ros.ros.loop import Inbox
@@ -91,10 +92,10 @@ def count_calls(monkeypatch, sim, name):
 
 # ------------------------------------------------------------------ settings
 def test_node_settings_are_the_front_end_parameters_that_the_validator_checks():
-    # config.from_params checks config.FRONT_END_PARAMETERS with the rest of a file, and
+    # parameters.from_params checks parameters.FRONT_END_PARAMETERS with the rest of a file, and
     # node_settings reads NodeSettings' fields: a setting missing from either list would
     # go unchecked, or unread
-    assert {field.name for field in fields(NodeSettings)} == set(config.FRONT_END_PARAMETERS)
+    assert {field.name for field in fields(NodeSettings)} == set(parameters.FRONT_END_PARAMETERS)
 
 
 # ------------------------------------------------------------------ inbox
@@ -352,9 +353,9 @@ def test_a_divergence_holds_and_a_new_input_goes_on_from_the_last_good_state():
     """A runaway torque (accepted: within the load limits) fails; a wrench of 0 recovers."""
     loop, publisher, errors, diagnostics = make_loop()
     loop.begin()
-    limits = config.load_limits(loop.sim.system.water, loop.sim.system.buoy,
-                                loop.sim.system.lines)
-    loop.latch_wrench((np.zeros(3), np.array([0.0, 0.0, 0.9 * limits.torque]), 'buoy'))
+    largest = limits.load_limits(loop.sim.system.water, loop.sim.system.buoy,
+                                 loop.sim.system.lines)
+    loop.latch_wrench((np.zeros(3), np.array([0.0, 0.0, 0.9 * largest.torque]), 'buoy'))
     for _ in range(2000):
         loop.tick()
         if loop.sim.failure:

@@ -157,7 +157,7 @@ SPEC_OF = {
 
 @pytest.mark.parametrize('name', sorted(SPEC_OF))
 def test_spec_of_maps_section_and_body_names_to_their_specs(name):
-    from buoy_mooring_ros.model import config
+    from buoy_mooring_ros.interface import schema
     from buoy_mooring_ros.ros.parameters import spec_of
 
     if SPEC_OF[name] is None:
@@ -166,7 +166,7 @@ def test_spec_of_maps_section_and_body_names_to_their_specs(name):
     table, key = SPEC_OF[name]
     spec = spec_of(name)
     assert spec is not None and spec.name == key, (name, spec)
-    assert any(spec is other for other in getattr(config, table)), (name, table)
+    assert any(spec is other for other in getattr(schema, table)), (name, table)
 
 
 # ------------------------------------------------------------------ one running node
@@ -214,14 +214,14 @@ def describe(probe, recorder, names):
 
 
 def test_every_schema_parameter_is_declared_with_unit_and_range(node):
-    from buoy_mooring_ros.model import config
+    from buoy_mooring_ros.interface import schema
     from rcl_interfaces.msg import ParameterType
 
     process, probe, recorder = node
-    global_names = [spec.name for spec in config.GLOBAL_PARAMETERS]
-    line_names = [f'line.a1.{spec.name}' for spec in config.LINE_PARAMETERS]
+    global_names = [spec.name for spec in schema.GLOBAL_PARAMETERS]
+    line_names = [f'line.a1.{spec.name}' for spec in schema.LINE_PARAMETERS]
     descriptors = describe(probe, recorder, global_names + line_names)
-    specs = list(config.GLOBAL_PARAMETERS) + list(config.LINE_PARAMETERS)
+    specs = list(schema.GLOBAL_PARAMETERS) + list(schema.LINE_PARAMETERS)
     assert len(descriptors) == len(specs)
     for spec, descriptor in zip(specs, descriptors):
         # Read-only ones are refused by the node, which lets a dump load back (see below).
@@ -434,7 +434,7 @@ def clump_values(clump_node, names):
 
 def test_sections_and_bodies_are_declared_with_the_file_s_values(clump_node):
     from buoy_mooring_ros import parameter_files
-    from buoy_mooring_ros.model import line_parameters
+    from buoy_mooring_ros.interface import line_parameters
     from rcl_interfaces.msg import ParameterType
     from rcl_interfaces.srv import DescribeParameters
 

@@ -7,8 +7,8 @@ import pytest
 
 from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros import simulation
+from buoy_mooring_ros.interface import limits
 from buoy_mooring_ros.model import bounds
-from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import waves
 from buoy_mooring_ros.simulation import FLOOR_LIMIT
 from buoy_mooring_ros.simulation import Simulation
@@ -199,8 +199,8 @@ def spun_up() -> Simulation:
     """
     sim = Simulation(parameter_files.load_system(
         CONFIG / 'paper_10_1_catenary.yaml', {**OVERRIDES, 'initial_state': 'equilibrium'}))
-    limits = config.load_limits(sim.system.water, sim.system.buoy, sim.system.lines)
-    sim.set_external([0.0, 0.0, 0.0], [0.0, 0.0, 0.9 * limits.torque], 'buoy')
+    largest = limits.load_limits(sim.system.water, sim.system.buoy, sim.system.lines)
+    sim.set_external([0.0, 0.0, 0.0], [0.0, 0.0, 0.9 * largest.torque], 'buoy')
     t = sim.t
     with pytest.raises(RuntimeError, match='out of bounds.*surface speed'):
         for _ in range(2000):
@@ -252,7 +252,7 @@ def test_tensions_above_the_breaking_load_are_out_of_bounds():
                                                      OVERRIDES))
     line = default.system.lines[0]
     assert line.breaking_load == pytest.approx(
-        config.BREAKING_STRAIN * np.min(line.youngs_modulus * np.pi / 4 * line.diameter**2))
+        limits.BREAKING_STRAIN * np.min(line.youngs_modulus * np.pi / 4 * line.diameter**2))
 
 
 def test_calls_cut_by_their_deadline_without_progress_are_a_stall(sim, monkeypatch):

@@ -14,8 +14,8 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from buoy_mooring_ros import parameter_files
+from buoy_mooring_ros.interface import parameters
 from buoy_mooring_ros.model import assembly
-from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import integrate
 from buoy_mooring_ros.model import outputs
@@ -30,7 +30,7 @@ def _model(name: str, coordinates: str, overrides: dict) -> assembly.MooringMode
     params = parameter_files.load_parameter_file(CONFIG / name)
     params.update({'orientation_coordinates': coordinates, 'initial_state': 'as_given'})
     params.update(overrides)
-    return assembly.MooringModel(config.from_params(params))
+    return assembly.MooringModel(parameters.from_params(params))
 
 
 def _world_state(model: assembly.MooringModel, y: np.ndarray) -> tuple:

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from buoy_mooring_ros import parameter_files
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros.interface import schema
 
 pytestmark = pytest.mark.simulation
 
@@ -28,7 +28,7 @@ def test_sections_merge_in_file_order_and_numbers_read_as_ros_does(tmp_path):
 
 
 def test_a_value_that_is_not_yaml_names_its_parameter():
-    with pytest.raises(config.ConfigError) as error:
+    with pytest.raises(schema.ConfigError) as error:
         parameter_files.read_yaml_value('[1e4, 2', 'water.depth')
     assert error.value.parameter == 'water.depth' and 'is not YAML' in error.value.reason
 
@@ -46,15 +46,15 @@ def test_rclpy_parameters_are_left_out(tmp_path):
 def test_unreadable_files_name_the_file(tmp_path):
     """A missing file, bad YAML or a file without the node's section: the file is named."""
     missing = tmp_path / 'missing.yaml'
-    with pytest.raises(config.ConfigError, match='cannot read parameter file'):
+    with pytest.raises(schema.ConfigError, match='cannot read parameter file'):
         parameter_files.load_parameter_file(missing)
     broken = tmp_path / 'broken.yaml'
     broken.write_text('a: [1, 2\n')
-    with pytest.raises(config.ConfigError, match='not a valid YAML file'):
+    with pytest.raises(schema.ConfigError, match='not a valid YAML file'):
         parameter_files.load_parameter_file(broken)
     other = tmp_path / 'other.yaml'
     other.write_text('other_node:\n  ros__parameters: {a: 1}\n')
-    with pytest.raises(config.ConfigError, match='no "buoy_mooring: ros__parameters:"'):
+    with pytest.raises(schema.ConfigError, match='no "buoy_mooring: ros__parameters:"'):
         parameter_files.load_parameter_file(other)
 
 
@@ -75,7 +75,7 @@ def write(tmp_path, name: str, body: str, node: str = 'buoy_mooring') -> Path:
 ])
 def test_ros_rules_refuse_what_rcl_refuses(tmp_path, body, parameter, reason):
     path = write(tmp_path, 'p.yaml', body)
-    with pytest.raises(config.ConfigError) as error:
+    with pytest.raises(schema.ConfigError) as error:
         parameter_files.load_parameter_file(path, ros_rules=True)
     assert error.value.parameter == parameter and reason in error.value.reason
 
@@ -85,14 +85,14 @@ def test_without_ros_rules_mixed_lists_are_read_as_yaml(tmp_path):
     path = write(tmp_path, 'p.yaml', 'a: [0.0, 0.0, 16]')
     assert parameter_files.load_parameter_file(path) == {'a': [0.0, 0.0, 16]}
     path = write(tmp_path, 'q.yaml', 'a:')
-    with pytest.raises(config.ConfigError, match='^a: has no value'):
+    with pytest.raises(schema.ConfigError, match='^a: has no value'):
         parameter_files.load_parameter_file(path)
 
 
 def test_anchors_empty_files_and_misspelt_sections_name_the_file(tmp_path):
     anchors = write(tmp_path, 'anchors.yaml', 'a: &x 1.0\nb: *x')
     assert parameter_files.load_parameter_file(anchors) == {'a': 1.0, 'b': 1.0}
-    with pytest.raises(config.ConfigError, match='anchors and aliases'):
+    with pytest.raises(schema.ConfigError, match='anchors and aliases'):
         parameter_files.load_parameter_file(anchors, ros_rules=True)
     empty = tmp_path / 'empty.yaml'
     empty.write_text('# nothing\n')
@@ -103,11 +103,11 @@ def test_anchors_empty_files_and_misspelt_sections_name_the_file(tmp_path):
         parameter_files.load_parameter_file(misspelt)
     hollow = tmp_path / 'hollow.yaml'
     hollow.write_text('buoy_mooring:\n  ros__parameter:\n    a: 1.0\n')
-    with pytest.raises(config.ConfigError, match='section "buoy_mooring" holds no param'):
+    with pytest.raises(schema.ConfigError, match='section "buoy_mooring" holds no param'):
         parameter_files.load_parameter_file(hollow)
     binary = tmp_path / 'binary.yaml'
     binary.write_bytes(b'\xff\xfe\x00')
-    with pytest.raises(config.ConfigError, match='not UTF-8'):
+    with pytest.raises(schema.ConfigError, match='not UTF-8'):
         parameter_files.load_parameter_file(binary)
 
 
@@ -123,7 +123,7 @@ def test_several_files_as_the_node_reads_them(tmp_path):
         parameter_files.load_parameter_files([empty, other])
     broken = tmp_path / 'broken.yaml'
     broken.write_text('a: [1, 2\n')
-    with pytest.raises(config.ConfigError, match='not a valid YAML file'):
+    with pytest.raises(schema.ConfigError, match='not a valid YAML file'):
         parameter_files.load_parameter_files([ours, broken])
 
 
@@ -160,7 +160,7 @@ def test_ros_rules_refuse_all_that_rcl_refuses(tmp_path, case):
     try:
         parameter_files.load_parameter_file(path, ros_rules=True)
         ours = True
-    except config.ConfigError:
+    except schema.ConfigError:
         ours = False
     context = Context()
     try:

@@ -19,9 +19,10 @@ from test_energy import energy
 from test_energy import RTOL
 
 from buoy_mooring_ros import parameter_files
+from buoy_mooring_ros.interface import parameters
+from buoy_mooring_ros.interface import schema
 from buoy_mooring_ros.model import assembly
 from buoy_mooring_ros.model import bounds
-from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import integrate
 from buoy_mooring_ros.model import outputs
@@ -55,7 +56,7 @@ def without_line(params: dict, name: str) -> dict:
 
 def static_snapshot(params: dict) -> outputs.Snapshot:
     """Return the snapshot of the static solve of ``params``."""
-    model = assembly.MooringModel(config.from_params(params))
+    model = assembly.MooringModel(parameters.from_params(params))
     return outputs.snapshot(model, 0.0, equilibrium.solve(model).state)
 
 
@@ -82,7 +83,7 @@ def test_a_mooring_parted_at_the_buoy_comes_to_rest_where_it_would_without_the_l
     params = default_params(**{'line.a1.lumping': 'paper', 'seabed.damping': 50.0,
                                'buoy.drag_coefficient': [20.0, 20.0, 20.0]})
     static = static_snapshot(without_line(params, 'a1'))
-    sim = Simulation(config.from_params(params))
+    sim = Simulation(parameters.from_params(params))
     assert sim.part(0, 0)
     window = []
     for t in np.arange(0.5, 300.01, 0.5):
@@ -122,7 +123,7 @@ def test_settle_hangs_the_buoys_piece_and_lays_the_anchors_on_the_seabed(name, l
     """
     params = parameter_files.load_parameter_file(CONFIG / name)
     params.update(CALM)
-    sim = Simulation(config.from_params(params))
+    sim = Simulation(parameters.from_params(params))
     name_of = sim.line_names[line]
     sim.part(line, segment)
     ok, message = sim.settle()
@@ -236,7 +237,7 @@ def test_with_damping_the_energy_after_the_break_never_rises():
 
 def tension_series(params: dict, duration: float) -> tuple:
     """Return the tick times (s) and a1's tensions (ticks, 11) N, ticks 0.02 s apart."""
-    sim = Simulation(config.from_params(params))
+    sim = Simulation(parameters.from_params(params))
     times = np.arange(1, int(round(duration / 0.02)) + 1) * 0.02
     return times, np.array([sim.advance(t).lines['a1'].tensions for t in times])
 
@@ -259,7 +260,7 @@ def test_the_tension_trigger_fires_at_the_first_check_at_or_above_the_breaking_l
     first = int(np.argmax(tensions.max(axis=1) >= load))
     assert tensions.max(axis=1)[first] >= load > tensions[0].max()
     params['line.a1.breaking_load'] = load
-    sim = Simulation(config.from_params(params))
+    sim = Simulation(parameters.from_params(params))
     detector = EventDetector(sim.line_names, [11, 11, 11])
     events = []
     for t in times[:first + 5]:
@@ -287,9 +288,9 @@ def test_a_failure_time_parts_the_line_exactly_then_and_once():
     ``failure.segment``, and a failure time set in the past parts it at once.
     """
     params = default_params(**{'line.a2.failure.time': 7.345, 'line.a2.failure.segment': 3})
-    whole = Simulation(config.from_params(default_params()))
+    whole = Simulation(parameters.from_params(default_params()))
     reference = whole.advance(7.345).lines['a2'].tensions[3]
-    sim = Simulation(config.from_params(params))
+    sim = Simulation(parameters.from_params(params))
     sim.advance(7.0)
     assert sim.parted == {}
     sim.advance(8.0)
@@ -303,10 +304,10 @@ def test_a_failure_time_parts_the_line_exactly_then_and_once():
     sim.advance(sim.t + 1.0)
     assert sim.parted == {}
     runtime = default_params(**{'line.a3.parted': True, 'line.a3.failure.segment': 10})
-    sim.apply_runtime(config.from_params(runtime), ['line.a3.parted'])
+    sim.apply_runtime(parameters.from_params(runtime), ['line.a3.parted'])
     assert sim.parted['a3'].segment == 10 and sim.parted['a3'].cause == 'command'
     past = default_params(**{'line.a1.failure.time': 1.0})
-    sim.apply_runtime(config.from_params(past), ['line.a1.failure.time'])
+    sim.apply_runtime(parameters.from_params(past), ['line.a1.failure.time'])
     sim.advance(sim.t + run.BREAK_CHECK_PERIOD)
     assert sim.parted['a1'].t == pytest.approx(sim.t - run.BREAK_CHECK_PERIOD, abs=1e-12)
     assert sim.parted['a1'].cause == 'time'
@@ -320,7 +321,7 @@ def test_hold_and_lines_without_a_breaking_load_of_their_own_stop_with_error():
     weakest segment (the divergence bound), which never parts them.
     """
     params = parameter_files.load_parameter_file(CONFIG / 'default.yaml')
-    system = config.from_params(params)
+    system = parameters.from_params(params)
     assert not system.lines[0].rated.any()
     model = assembly.MooringModel(system)
     snap = outputs.snapshot(model, 0.0, model.initial_state())
@@ -332,7 +333,7 @@ def test_hold_and_lines_without_a_breaking_load_of_their_own_stop_with_error():
     assert 'line.a1.breaking_load' in bounds.out_of_bounds(over, system, np.zeros((0, 4)))
     params.update({'line.a1.breaking_load': 1000.0, 'line.a1.on_break': 'hold',
                    'waves.components': [0.6, 6.0, 0.0, 0.0]})
-    sim = Simulation(config.from_params(params))
+    sim = Simulation(parameters.from_params(params))
     with pytest.raises(RuntimeError, match='above its breaking load 1000 N'):
         for t in np.arange(0.1, 20.0, 0.1):
             sim.advance(t)
@@ -349,8 +350,8 @@ def test_hold_and_lines_without_a_breaking_load_of_their_own_stop_with_error():
 ])
 def test_bad_failure_parameters_are_refused_naming_them(key, value, message):
     params = default_params(**{key: value})
-    with pytest.raises(config.ConfigError, match=message.replace('(', r'\(')):
-        config.from_params(params)
+    with pytest.raises(schema.ConfigError, match=message.replace('(', r'\(')):
+        parameters.from_params(params)
 
 
 def test_the_detector_reports_a_break_once_and_no_slack_of_the_parted_segment():

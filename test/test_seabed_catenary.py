@@ -36,7 +36,7 @@ import numpy as np
 import pytest
 from scipy import optimize
 
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros.interface import parameters
 from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.model import seabed_catenary
@@ -125,7 +125,7 @@ def held_forces(model: MooringModel) -> np.ndarray:
 @pytest.fixture(scope='module')
 def chain() -> seabed_catenary.Line:
     """Return the standard case's line as the static solve sees it (w, EA from the model)."""
-    return equilibrium.catenary_line(MooringModel(config.from_params(chain_params(10))), 0)
+    return equilibrium.catenary_line(MooringModel(parameters.from_params(chain_params(10))), 0)
 
 
 def test_the_standard_chain_has_the_catalogue_weight_and_stiffness(chain):
@@ -175,7 +175,7 @@ def test_lumped_solve_converges_to_the_closed_form_as_one_over_n_squared(chain, 
                             np.array([SPAN, DEPTH]), (8e5, 5e5))
     errors = []
     for n in MASSES:
-        model = MooringModel(config.from_params(chain_params(n, friction)))
+        model = MooringModel(parameters.from_params(chain_params(n, friction)))
         got = held_forces(model)
         errors.append((got - (h, v)) / (h, v))
     errors = np.array(errors)
@@ -252,7 +252,7 @@ def piecewise_span(forces, line: seabed_catenary.Line) -> np.ndarray:
 @pytest.fixture(scope='module')
 def pieces() -> seabed_catenary.Line:
     """Return the pieced line as the static solve sees it (without friction)."""
-    return equilibrium.catenary_line(MooringModel(config.from_params(pieces_params(1))), 0)
+    return equilibrium.catenary_line(MooringModel(parameters.from_params(pieces_params(1))), 0)
 
 
 def test_the_pieced_line_is_chain_polyester_chain_with_the_clump(pieces):
@@ -297,7 +297,7 @@ def test_lumped_pieced_solve_converges_to_the_piecewise_closed_form(pieces, fric
     (h, v), _ = closed_form(lambda f: piecewise_span(f, line),
                             np.array([PIECE_SPAN, PIECE_HEIGHT]), (2.5e5, 1.2e5))
     for refine in REFINE:
-        model = MooringModel(config.from_params(pieces_params(refine, friction)))
+        model = MooringModel(parameters.from_params(pieces_params(refine, friction)))
         n = model.config.lines[0].masses
         error = (held_forces(model) - (h, v)) / (h, v)
         assert abs(error[0]) * n**2 <= PIECES_C_H, (refine, n, error)
@@ -341,7 +341,7 @@ def test_lumped_segments_at_the_clump_meet_at_the_catenaries_angles(pieces, refi
     horizontal tensions differ by at most the solve's force residual), and their vertical
     tensions by the clump's net weight and the chain lumped at it, w l.
     """
-    model = MooringModel(config.from_params(pieces_params(refine)))
+    model = MooringModel(parameters.from_params(pieces_params(refine)))
     state = equilibrium.solve(model, hold_buoy=True)
     line = outputs.snapshot(model, 0.0, state.state).lines['m1']
     clump = 13 * refine                            # P_13r: 230 m from the buoy
@@ -379,7 +379,7 @@ def test_grounded_masses_start_at_their_rest_depth_in_the_seabed(pieces):
     trust-region solve took tens of seconds (as it did for the chain with k_E = 1e10 N/m
     at n = 11, 12, 14, ...).  The bottom chain's masses weigh w l, l = 10 m / 4.
     """
-    model = MooringModel(config.from_params(pieces_params(4)))
+    model = MooringModel(parameters.from_params(pieces_params(4)))
     y = model.initial_state()
     c = model.rotation_matrix(y)
     points = equilibrium.catenary_guess(model, c @ model.split(y)[1], c)

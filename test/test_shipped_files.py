@@ -24,7 +24,7 @@ import pytest
 
 from buoy_mooring_ros import motion_files
 from buoy_mooring_ros import parameter_files
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros.model.system import MotionTable
 
 pytestmark = pytest.mark.simulation
 
@@ -79,4 +79,4 @@ def test_the_other_shipped_files_are_motion_tables(path):
     flat.update({'buoy.motion': 'prescribed', motion_files.PARAMETER: str(path)})
     system = motion_files.system_from_params(flat)
     assert system.prescribed.motion == 'prescribed'
-    assert isinstance(system.prescribed.table, config.MotionTable)
+    assert isinstance(system.prescribed.table, MotionTable)

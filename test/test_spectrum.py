@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from buoy_mooring_ros import parameter_files
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros.interface import schema
 from buoy_mooring_ros.model import spectrum
 from buoy_mooring_ros.model import waves
 from buoy_mooring_ros.offline import series
@@ -242,7 +242,7 @@ BAD = [('waves.spectrum.hs', -1.0, 'must be >= 0'),
 
 @pytest.mark.parametrize('name, value, reason', BAD, ids=[f'{n}={v}' for n, v, _ in BAD])
 def test_bad_spectrum_parameters_are_refused_by_name(name, value, reason):
-    with pytest.raises(config.ConfigError) as error:
+    with pytest.raises(schema.ConfigError) as error:
         parameter_files.load_system(SPECTRAL, {name: value})
     assert error.value.parameter == name and reason in error.value.reason, str(error.value)
 

@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 from buoy_mooring_ros import parameter_files
+from buoy_mooring_ros.interface import schema
 from buoy_mooring_ros.model import catenary
-from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import integrate
 from buoy_mooring_ros.model import outputs
@@ -169,9 +169,9 @@ def test_winch_target_in_the_parameter_file():
     assert model.line_lengths(1.0)[0] == pytest.approx(13.5, rel=1e-12)
     assert model.line_lengths(10.0)[0] == pytest.approx(14.0, rel=1e-12)
     assert build().line_lengths(10.0)[0] == 13.0
-    with pytest.raises(config.ConfigError, match=r'line\.a1\.winch_target: must be within'):
+    with pytest.raises(schema.ConfigError, match=r'line\.a1\.winch_target: must be within'):
         build(**{'line.a1.winch_target': 30.0})
-    with pytest.raises(config.ConfigError, match=r'line\.a1\.winch_min_length'):
+    with pytest.raises(schema.ConfigError, match=r'line\.a1\.winch_min_length'):
         build(**{'line.a1.winch_min_length': 14.0})
-    with pytest.raises(config.ConfigError, match=r'line\.a1\.winch_max_length'):
+    with pytest.raises(schema.ConfigError, match=r'line\.a1\.winch_max_length'):
         build(**{'line.a1.winch_max_length': 12.0})

@@ -39,10 +39,11 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from buoy_mooring_ros import parameter_files
+from buoy_mooring_ros.interface import parameters
 from buoy_mooring_ros.model import assembly
-from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import trajectory
 from buoy_mooring_ros.model import waves
+from buoy_mooring_ros.model.system import LineConfig, SystemConfig
 
 pytestmark = pytest.mark.model
 
@@ -65,7 +66,7 @@ def _cross_matrix(w: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
 
 
-def _lumping_weights(line: config.LineConfig) -> tuple:
+def _lumping_weights(line: LineConfig) -> tuple:
     """Return weights (n + 1,) of each segment onto its upper and lower end point."""
     upper = np.full(line.masses + 1, 0.5)
     lower = np.full(line.masses + 1, 0.5)
@@ -75,7 +76,7 @@ def _lumping_weights(line: config.LineConfig) -> tuple:
     return upper, lower
 
 
-def world_accelerations(cfg: config.SystemConfig, fluid, t: float, state: dict,
+def world_accelerations(cfg: SystemConfig, fluid, t: float, state: dict,
                         external: tuple) -> dict:
     """
     Return world-frame accelerations of the buoy and the lumped masses, and force scales.
@@ -238,7 +239,7 @@ def world_accelerations(cfg: config.SystemConfig, fluid, t: float, state: dict,
 
 # ------------------------------------------------------------------ states and cases
 def _case(name: str, rng: np.random.Generator, drag_model: str, coordinates: str,
-          swap_lumping: bool) -> config.SystemConfig:
+          swap_lumping: bool) -> SystemConfig:
     """
     Return the system of parameter file ``name`` with random overrides.
 
@@ -246,7 +247,7 @@ def _case(name: str, rng: np.random.Generator, drag_model: str, coordinates: str
     offset attachments, an anisotropic buoy, waves, current and an external wrench.
     """
     params = parameter_files.load_parameter_file(CONFIG / name)
-    base = config.from_params(params)
+    base = parameters.from_params(params)
     if base.prescribed.motion == 'prescribed':
         # A vessel's file: its buoy set free (the free buoy's equations are compared),
         # G moved into the water column, below its surface by its radius.
@@ -291,10 +292,10 @@ def _case(name: str, rng: np.random.Generator, drag_model: str, coordinates: str
         if index == 0:
             diameter = float(np.mean(base.lines[index].diameter))
             params[prefix + 'diameter'] = list(diameter * rng.uniform(0.8, 1.2, masses + 1))
-    return config.from_params(params)
+    return parameters.from_params(params)
 
 
-def _random_state(cfg: config.SystemConfig, rng: np.random.Generator) -> dict:
+def _random_state(cfg: SystemConfig, rng: np.random.Generator) -> dict:
     """
     Return a random world-frame state near the configured pose with straight lines.
 
@@ -340,7 +341,7 @@ def _pack(model: assembly.MooringModel, state: dict) -> np.ndarray:
                            np.concatenate(u_lines).ravel()])
 
 
-def _model(cfg: config.SystemConfig, state: dict, t: float) -> assembly.MooringModel:
+def _model(cfg: SystemConfig, state: dict, t: float) -> assembly.MooringModel:
     """Return the model of ``cfg`` with end points moving through ``state``'s at ``t``."""
     model = assembly.MooringModel(cfg)
     for i, (position, velocity) in enumerate(zip(state['end'], state['end_v'])):
@@ -351,7 +352,7 @@ def _model(cfg: config.SystemConfig, state: dict, t: float) -> assembly.MooringM
     return model
 
 
-def _fluid(cfg: config.SystemConfig) -> waves.FluidField:
+def _fluid(cfg: SystemConfig) -> waves.FluidField:
     return cfg.sea.field(cfg.water)
 
 
@@ -380,7 +381,7 @@ def _check(quantity: str, expected: np.ndarray, computed: np.ndarray, scale: np.
         pytest.fail(f'{context}: {quantity} differs from the world-frame formulation\n{rows}')
 
 
-def _compare(cfg: config.SystemConfig, state: dict, t: float, context: str) -> float:
+def _compare(cfg: SystemConfig, state: dict, t: float, context: str) -> float:
     """Compare model and world formulation at one state; return the worst relative error."""
     model = _model(cfg, state, t)
     y = _pack(model, state)
@@ -402,7 +403,7 @@ def _compare(cfg: config.SystemConfig, state: dict, t: float, context: str) -> f
     return max(errors)
 
 
-def _regimes(cfg: config.SystemConfig, state: dict) -> dict:
+def _regimes(cfg: SystemConfig, state: dict) -> dict:
     """Count slack and taut segments and masses in the seabed of a world state."""
     slack = taut = seabed = 0
     for line, points, end in zip(cfg.lines, state['r'], state['end']):
@@ -449,7 +450,7 @@ def test_still_water_and_current_alone_are_the_same_for_both_formulations(curren
                    'line.a1.attachment': [0.5, 0.0, 0.0],
                    'line.a2.attachment': [0.0, 0.5, 0.2], 'line.a2.lumping': 'paper',
                    'line.a3.masses': 3})
-    cfg = config.from_params(params)
+    cfg = parameters.from_params(params)
     state = _random_state(cfg, rng)
     _compare(cfg, state, t=1.0, context=f'§11 without waves, current {current}')
 

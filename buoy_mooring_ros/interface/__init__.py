@@ -1,10 +1,19 @@
 """
-The node's outgoing contract as plain values, ROS-free (docs/interface.md, "Published topics").
+The contract of both front ends as plain values, ROS-free (docs/interface.md).
 
-:mod:`~buoy_mooring_ros.interface.topics` declares every published topic (name, type,
-QoS, rate and the function from a state to the message's fields as nested dicts, lists,
-numbers and strings); :mod:`~buoy_mooring_ros.interface.fields` and
-:mod:`~buoy_mooring_ros.interface.markers` make those fields.  The node renders them
-with rclpy (:mod:`buoy_mooring_ros.ros.render`), the offline bag with rosbags
-(:mod:`buoy_mooring_ros.offline.bag`).  Imports numpy and the model only.
+The parameters ("Parameters"): :mod:`~buoy_mooring_ros.interface.schema` declares every
+parameter once (type, default, unit, range, meaning; the error ``ConfigError``),
+:mod:`~buoy_mooring_ros.interface.limits` the physical limits of the inputs and their
+validators, :mod:`~buoy_mooring_ros.interface.parameters` turns flat parameters into the
+model's validated :class:`~buoy_mooring_ros.model.system.SystemConfig` (``from_params``,
+a line's with :mod:`~buoy_mooring_ros.interface.line_parameters`).
+
+The published topics ("Published topics"): :mod:`~buoy_mooring_ros.interface.topics`
+declares every one (name, type, QoS, rate and the function from a state to the
+message's fields as nested dicts, lists, numbers and strings);
+:mod:`~buoy_mooring_ros.interface.fields` and :mod:`~buoy_mooring_ros.interface.markers`
+make those fields.  The node renders them with rclpy (:mod:`buoy_mooring_ros.ros.render`),
+the offline bag with rosbags (:mod:`buoy_mooring_ros.offline.bag`).
+
+Imports numpy, scipy and the model only.
 """

@@ -18,9 +18,10 @@ from buoy_mooring_ros.model import parting
 from buoy_mooring_ros.model.system import SystemConfig
 
 MAX_SPEED = 100.0
-"""m/s: no moored buoy moves this fast (currents are at most :data:`config.MAX_CURRENT`,
-12 m/s, and the orbital speeds of the waves that config admits are of that order): the
-buoy's speed, or the speed of its surface |omega| R_B, beyond it is a runaway."""
+"""m/s: no moored buoy moves this fast (currents are at most
+:data:`buoy_mooring_ros.interface.limits.MAX_CURRENT`, 12 m/s, and the orbital speeds of
+the waves that the parameters admit are of that order): the buoy's speed, or the speed of
+its surface |omega| R_B, beyond it is a runaway."""
 
 IMPACT_SPEED = 20.0
 """m/s: faster than any lumped mass reaches the seabed.  Chain falls through water at its

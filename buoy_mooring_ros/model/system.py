@@ -1,8 +1,9 @@
 """
 The frozen dataclasses that the model is made from (:class:`SystemConfig`).
 
-Built and validated from flat parameters by :func:`buoy_mooring_ros.model.config.from_params`;
-the model (:class:`buoy_mooring_ros.model.assembly.MooringModel`) takes them as they are.
+Built and validated from flat parameters by
+:func:`buoy_mooring_ros.interface.parameters.from_params`; the model
+(:class:`buoy_mooring_ros.model.assembly.MooringModel`) takes them as they are.
 
 Units are SI.  The world frame N has its origin O on the seabed and z up; the still water
 level is at ``z = water.depth``.  The buoy frame B is fixed to the buoy at its centre of
@@ -155,7 +156,7 @@ class LineConfig:
     One mooring line: n lumped masses, n + 1 segments; arrays have shape (n + 1,).
 
     Segment lengths may differ: the joints of the sections of a multi-segment line and
-    the point bodies are lumped masses (model/config.py places them).
+    the point bodies are lumped masses (interface/line_parameters.py places them).
     """
 
     name: str

@@ -16,7 +16,7 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros.interface import schema
 
 SECTIONS = (
     ('line_types', ('LINE TYPES', 'LINE DICTIONARY')),
@@ -141,10 +141,10 @@ class Source:
     def __init__(self, path) -> None:
         self.path = str(path)
 
-    def error(self, number: Optional[int], what: str, reason: str) -> config.ConfigError:
+    def error(self, number: Optional[int], what: str, reason: str) -> schema.ConfigError:
         """Return the one-line error naming the file, the line ``number`` and ``what``."""
         where = f'line {number}: ' if number is not None else ''
-        return config.ConfigError(self.path, f'{where}{what}: {reason}')
+        return schema.ConfigError(self.path, f'{where}{what}: {reason}')
 
     def field(self, row: Row, index: int, columns: Sequence[str], section: str) -> str:
         """Return field ``index`` of ``row``, or raise naming the missing column."""

@@ -12,7 +12,8 @@ from typing import Any, Dict, List, Mapping, Optional, Tuple
 
 import numpy as np
 
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros.interface import parameters
+from buoy_mooring_ros.interface import schema
 from buoy_mooring_ros.moordyn.format import (
     CDA_NOTE, DEFAULTS, Line, parse, Point, REFUSED_SECTIONS, Source, VESSEL_RADIUS)
 from buoy_mooring_ros.moordyn.tables import (
@@ -180,12 +181,12 @@ def read_moordyn(path, ignore_bending: bool = False) -> Tuple[Dict[str, Any], Li
     """
     Read the MoorDyn v2 input file ``path``; return (flat parameters, notes).
 
-    The parameters are those of :func:`buoy_mooring_ros.model.config.from_params` (the
+    The parameters are those of :func:`buoy_mooring_ros.interface.parameters.from_params` (the
     mapping of the module docstring), with ``initial_state: equilibrium`` (MoorDyn also
     starts from a computed rest state; positions in the file are the solve's guess).
     ``notes``: one line each on what was not used or was converted with a stated choice.
     ``ignore_bending``: drop a line type's EI instead of refusing it.  Raises
-    :class:`config.ConfigError` naming the file, the line and the field (module
+    :class:`schema.ConfigError` naming the file, the line and the field (module
     docstring), also when the parameters it gives are refused by ``from_params``.
     """
     source = Source(path)
@@ -256,6 +257,6 @@ def _note_seabed_area(chains, types: LineTypes, d_l: float, notes: List[str],
 
 def _check(source: Source, flat: Mapping[str, Any]) -> None:
     try:
-        config.from_params(flat)
-    except config.ConfigError as error:
+        parameters.from_params(flat)
+    except schema.ConfigError as error:
         raise source.error(None, 'imported parameters', str(error)) from None

@@ -12,7 +12,8 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from buoy_mooring_ros import motion_files
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros.interface import schema
+from buoy_mooring_ros.model.system import BuoyConfig, LineConfig, SystemConfig
 from buoy_mooring_ros.moordyn.format import (
     BODY_COLUMNS, CDA_NOTE, LINE_COLUMNS, LINE_TYPE_COLUMNS, POINT_COLUMNS)
 
@@ -20,8 +21,8 @@ ROD_LENGTH = 0.2     # m, the buoy's volume-carrying Rods of buoy_rods (short: l
 ROD_SEGMENTS = 1
 
 
-def _system(system: Union[config.SystemConfig, Mapping[str, Any]]) -> config.SystemConfig:
-    if isinstance(system, config.SystemConfig):
+def _system(system: Union[SystemConfig, Mapping[str, Any]]) -> SystemConfig:
+    if isinstance(system, SystemConfig):
         return system
     return motion_files.system_from_params(system)
 
@@ -31,7 +32,7 @@ PROPERTY_NAMES = ('segment_length', 'diameter', 'youngs_modulus', 'mass_per_leng
                   'added_mass_tangential')
 
 
-def pieces(line: config.LineConfig) -> List[Tuple[int, int]]:
+def pieces(line: LineConfig) -> List[Tuple[int, int]]:
     """
     Return the MoorDyn lines of our ``line``: [(first segment, segment count)], buoy first.
 
@@ -54,7 +55,7 @@ def _vector(values) -> str:
     return '|'.join(repr(float(v)) for v in values)
 
 
-def export_notes(system: config.SystemConfig) -> List[str]:
+def export_notes(system: SystemConfig) -> List[str]:
     """Return one line on each part of ``system`` that a MoorDyn file does not carry."""
     notes = []
     if system.sea.rows.size:
@@ -81,7 +82,7 @@ def export_notes(system: config.SystemConfig) -> List[str]:
     return notes
 
 
-def write_moordyn(system: Union[config.SystemConfig, Mapping[str, Any]],
+def write_moordyn(system: Union[SystemConfig, Mapping[str, Any]],
                   position: Optional[np.ndarray] = None, title: str = '',
                   options: Sequence[Tuple[str, Any]] = (), buoy_rods: bool = False) -> str:
     """
@@ -97,7 +98,7 @@ def write_moordyn(system: Union[config.SystemConfig, Mapping[str, Any]],
     tScheme, ...).  ``buoy_rods``: carry the buoy's volume and added mass on three
     massless Rods along the body axes, each of volume V0 / 2 and Ca = A / (rho V0), with
     a body Volume of -V0 / 2 (bench/moordyn_cases.py: MoorDyn's Body has no fluid
-    inertia; a file with rods is not read back).  Raises :class:`config.ConfigError`
+    inertia; a file with rods is not read back).  Raises :class:`schema.ConfigError`
     naming the parameter that MoorDyn cannot take: a rotated initial buoy, isotropic
     buoy drag.
     """
@@ -106,10 +107,10 @@ def write_moordyn(system: Union[config.SystemConfig, Mapping[str, Any]],
     rho, depth = water.density, water.depth
     shift = np.array([0.0, 0.0, depth])
     if np.any(np.asarray(buoy.orientation)[:3] != 0.0):
-        raise config.ConfigError('buoy.orientation', 'MoorDyn input is written for an '
+        raise schema.ConfigError('buoy.orientation', 'MoorDyn input is written for an '
                                                      'unrotated initial buoy only')
     if buoy.drag_model != 'axes':
-        raise config.ConfigError('buoy.drag_model', 'only axes is written (a MoorDyn Body has '
+        raise schema.ConfigError('buoy.drag_model', 'only axes is written (a MoorDyn Body has '
                                                     'drag per axis)')
     types: Dict[tuple, str] = {}
     type_rows, points, lines = [], [], []
@@ -201,13 +202,13 @@ def write_moordyn(system: Union[config.SystemConfig, Mapping[str, Any]],
     return '\n'.join(parts)
 
 
-def _buoy_drag(buoy: config.BuoyConfig) -> Tuple[np.ndarray, float]:
+def _buoy_drag(buoy: BuoyConfig) -> Tuple[np.ndarray, float]:
     """Return the buoy's CdA per body axis (m^2, shape (3,)) and rotational CdA (m^5)."""
     cda = np.asarray(buoy.drag_coefficient, float) * np.asarray(buoy.drag_area, float)
     return cda, float(buoy.rotational_drag_coefficient * buoy.surface_area * buoy.radius**3)
 
 
-def _body_cda(buoy: config.BuoyConfig) -> str:
+def _body_cda(buoy: BuoyConfig) -> str:
     """
     Return the Body CdA* field of ``buoy``: one value, two, or six.
 
@@ -222,8 +223,8 @@ def _body_cda(buoy: config.BuoyConfig) -> str:
     return _vector([*cda, rot, rot, rot])
 
 
-def _place_joints(points: list, line: config.LineConfig, pieces_of, anchor: np.ndarray,
-                  buoy: config.BuoyConfig, shift: np.ndarray, position) -> None:
+def _place_joints(points: list, line: LineConfig, pieces_of, anchor: np.ndarray,
+                  buoy: BuoyConfig, shift: np.ndarray, position) -> None:
     """Put the Free joint points of ``line`` on the chord from its anchor to its fairlead."""
     g = np.asarray(buoy.position if position is None else position, float) - shift
     fairlead = g + np.asarray(line.attachment, float)
@@ -235,7 +236,7 @@ def _place_joints(points: list, line: config.LineConfig, pieces_of, anchor: np.n
         row[2:5] = map(repr, where.tolist())
 
 
-def _rod_sections(buoy: config.BuoyConfig, rho: float) -> List[str]:
+def _rod_sections(buoy: BuoyConfig, rho: float) -> List[str]:
     """Return the ROD TYPES and RODS sections of ``buoy_rods`` (write_moordyn)."""
     ca = float(np.mean(buoy.added_mass)) / (rho * buoy.volume)
     diameter = math.sqrt(4.0 * 0.5 * buoy.volume / (math.pi * ROD_LENGTH))

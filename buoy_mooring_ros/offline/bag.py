@@ -40,11 +40,12 @@ import numpy as np
 
 from buoy_mooring_ros.interface import fields
 from buoy_mooring_ros.interface import markers
+from buoy_mooring_ros.interface import parameters
 from buoy_mooring_ros.interface import topics
-from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.model.events import Event
 from buoy_mooring_ros.model.events import EventDetector
+from buoy_mooring_ros.model.system import SystemConfig
 
 STORAGES = ('mcap', 'sqlite3')
 """Storage formats of ``--bag-storage``, as ``ros2 bag record -s`` names them."""
@@ -146,7 +147,7 @@ class BagWriter:
 
     """
 
-    def __init__(self, path, system: config.SystemConfig,
+    def __init__(self, path, system: SystemConfig,
                  line_lengths: Callable[[float], Sequence[float]], storage: str = 'mcap',
                  events: Optional[EventDetector] = None) -> None:
         if storage not in STORAGES:
@@ -157,8 +158,8 @@ class BagWriter:
         interfaces, plugins, writer_class, self.store = _rosbags()
         self.system, self.line_lengths = system, line_lengths
         self.lines = [line.name for line in system.lines]
-        self.world_frame = config.parameter(system.params, 'world_frame')
-        self.buoy_frame = config.parameter(system.params, 'buoy_frame')
+        self.world_frame = parameters.parameter(system.params, 'world_frame')
+        self.buoy_frame = parameters.parameter(system.params, 'buoy_frame')
         plugin = plugins.MCAP if storage == 'mcap' else plugins.SQLITE3
         self.writer = writer_class(self.path, version=FORMAT_VERSION, storage_plugin=plugin)
         never = interfaces.QosTime(0, 0)   # the rmw default: no deadline, lifespan, lease
@@ -176,7 +177,7 @@ class BagWriter:
         on = {'publish_clock': True}   # the stamps are those of publish_clock: true
         self.topics = [topic for topic in topics.TOPICS if topic.rate in RECORDED and (
             topic.setting is None or on.get(topic.setting)
-            or config.parameter(system.params, topic.setting))]
+            or parameters.parameter(system.params, topic.setting))]
         self.events, self._received = events, 0
         if events is not None:
             self.topics.append(topics.BY_KEY['mooring_events'])

@@ -52,10 +52,12 @@ import numpy as np
 from buoy_mooring_ros import moordyn
 from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros import simulation
+from buoy_mooring_ros.interface import parameters
+from buoy_mooring_ros.interface import schema
 from buoy_mooring_ros.model import assembly
-from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import outputs
+from buoy_mooring_ros.model.system import SystemConfig
 from buoy_mooring_ros.offline import bag as bags
 from buoy_mooring_ros.offline import compare as comparison
 from buoy_mooring_ros.offline import plots
@@ -83,20 +85,20 @@ def parse_overrides(items: Optional[Sequence[str]]) -> dict:
     """
     Return the ``--set key=value`` items as a flat parameter dict.
 
-    Raises :class:`config.ConfigError` for an item without ``=`` or a value that is not
-    YAML; unknown keys are rejected later by :func:`config.from_params`.
+    Raises :class:`schema.ConfigError` for an item without ``=`` or a value that is not
+    YAML; unknown keys are rejected later by :func:`parameters.from_params`.
     """
     overrides = {}
     for item in items or ():
         key, equals, text = item.partition('=')
         key = key.strip()
         if not equals or not key:
-            raise config.ConfigError('--set', f'expected key=value (got {item!r})')
+            raise schema.ConfigError('--set', f'expected key=value (got {item!r})')
         overrides[key] = parameter_files.read_yaml_value(text, key)
     return overrides
 
 
-def _system(args) -> config.SystemConfig:
+def _system(args) -> SystemConfig:
     """
     Return the system of the parameter file and ``--set`` overrides of ``args``.
 
@@ -136,27 +138,27 @@ def _check_run_options(args) -> None:
     """Raise ConfigError for a bad duration, output step or output file of ``run``."""
     for name, value in (('--duration', args.duration), ('--output-step', args.output_step)):
         if value is not None and not (math.isfinite(value) and value > 0.0):
-            raise config.ConfigError(name, f'must be a positive number of seconds (got '
+            raise schema.ConfigError(name, f'must be a positive number of seconds (got '
                                            f'{value:g})')
     for option in ('csv', 'json', 'plot', 'events'):
         path = getattr(args, option)
         if path is not None and not Path(path).resolve().parent.is_dir():
-            raise config.ConfigError(f'--{option}', f'directory of {path} does not exist')
+            raise schema.ConfigError(f'--{option}', f'directory of {path} does not exist')
     if args.plot is not None and importlib.util.find_spec('matplotlib') is None:
-        raise config.ConfigError('--plot', 'needs matplotlib (pip install matplotlib)')
+        raise schema.ConfigError('--plot', 'needs matplotlib (pip install matplotlib)')
     if args.bag is not None:
         if Path(args.bag).exists():
-            raise config.ConfigError('--bag', f'{args.bag} exists already (a bag is written '
+            raise schema.ConfigError('--bag', f'{args.bag} exists already (a bag is written '
                                               f'to a new directory)')
         if not Path(args.bag).resolve().parent.is_dir():
-            raise config.ConfigError('--bag', f'directory of {args.bag} does not exist')
+            raise schema.ConfigError('--bag', f'directory of {args.bag} does not exist')
         if importlib.util.find_spec('rosbags') is None:
-            raise config.ConfigError('--bag', 'needs rosbags (pip install rosbags)')
+            raise schema.ConfigError('--bag', 'needs rosbags (pip install rosbags)')
     if args.profile_times and args.plot is None:
-        raise config.ConfigError('--profile-times', 'only with --plot')
+        raise schema.ConfigError('--profile-times', 'only with --plot')
     for t in args.profile_times or ():
         if not 0.0 <= t <= args.duration:
-            raise config.ConfigError('--profile-times', f'{t:g} s is outside the run '
+            raise schema.ConfigError('--profile-times', f'{t:g} s is outside the run '
                                                         f'(0 to {args.duration:g} s)')
 
 
@@ -215,7 +217,7 @@ def cmd_run(args) -> int:
     writer = series.CsvWriter(args.csv) if args.csv else None
     bag, bag_times = None, np.empty(0)
     if args.bag:
-        bag_times = output_times(args.duration, args.output_step or 1.0 / config.parameter(
+        bag_times = output_times(args.duration, args.output_step or 1.0 / parameters.parameter(
             run.system.params, 'publish_rate'))
         bag = bags.BagWriter(args.bag, run.system, run.model.line_lengths, args.bag_storage,
                              series.event_detector(run.model))
@@ -280,9 +282,9 @@ def _read_table(path: str) -> tuple:
     try:
         return series.read_csv(Path(path))
     except OSError as error:
-        raise config.ConfigError(path, f'cannot read CSV file ({error.strerror})')
+        raise schema.ConfigError(path, f'cannot read CSV file ({error.strerror})')
     except (ValueError, UnicodeDecodeError) as error:
-        raise config.ConfigError(path, f'not a CSV table of numbers ({error})')
+        raise schema.ConfigError(path, f'not a CSV table of numbers ({error})')
 
 
 def cmd_compare(args) -> int:
@@ -293,7 +295,7 @@ def cmd_compare(args) -> int:
         result = comparison.compare(run_names, run, reference_names, reference,
                                     args.columns)
     except ValueError as error:
-        raise config.ConfigError(args.reference, str(error))
+        raise schema.ConfigError(args.reference, str(error))
     if args.json:
         print(json.dumps(result.to_dict()))
     else:
@@ -341,7 +343,7 @@ def cmd_sweep(args) -> int:
     missing = [name for name in ('distributed', 'pyarrow')
                if importlib.util.find_spec(name) is None]
     if missing:
-        raise config.ConfigError('sweep', f'needs {" and ".join(missing)} (pip install '
+        raise schema.ConfigError('sweep', f'needs {" and ".join(missing)} (pip install '
                                           f'"dask[distributed]" pyarrow, or the extra '
                                           f'buoy_mooring_ros[sweep])')
     from buoy_mooring_ros.offline import sweep
@@ -463,7 +465,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     try:
         args = build_parser().parse_args(argv)
         return args.handler(args)
-    except (UsageError, config.ConfigError) as error:
+    except (UsageError, schema.ConfigError) as error:
         print(str(error), file=sys.stderr)
         return EXIT_USAGE
     except OSError as error:

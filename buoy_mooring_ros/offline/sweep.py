@@ -46,7 +46,7 @@ from distributed import LocalCluster
 from distributed import WorkerPlugin
 
 from buoy_mooring_ros import motion_files
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros.interface import schema
 from buoy_mooring_ros.offline import cli
 from buoy_mooring_ros.offline import sweep_runs
 from buoy_mooring_ros.offline import sweep_table
@@ -89,27 +89,27 @@ def check_options(args) -> None:
     """Raise ConfigError naming the first bad option of ``sweep`` (before anything runs)."""
     for name, value in (('--duration', args.duration), ('--output-step', args.output_step)):
         if not (math.isfinite(value) and value > 0.0):
-            raise config.ConfigError(name, f'must be a positive number of seconds (got '
+            raise schema.ConfigError(name, f'must be a positive number of seconds (got '
                                            f'{value:g})')
     for name, value in (('--seeds', args.seeds), ('--workers', args.workers)):
         if value is not None and value < 1:
-            raise config.ConfigError(name, f'must be at least 1 (got {value})')
+            raise schema.ConfigError(name, f'must be at least 1 (got {value})')
     if args.scheduler is not None and args.workers is not None:
-        raise config.ConfigError('--workers', 'only for the local cluster (not with '
+        raise schema.ConfigError('--workers', 'only for the local cluster (not with '
                                               '--scheduler)')
     out = Path(args.out)
     if out.exists() and not out.is_dir():
-        raise config.ConfigError('--out', f'{out} is not a directory')
+        raise schema.ConfigError('--out', f'{out} is not a directory')
     if not out.resolve().parent.is_dir():
-        raise config.ConfigError('--out', f'directory of {out} does not exist')
+        raise schema.ConfigError('--out', f'directory of {out} does not exist')
     if args.plot:
         if importlib.util.find_spec('matplotlib') is None:
-            raise config.ConfigError('--plot', 'needs matplotlib (pip install matplotlib)')
+            raise schema.ConfigError('--plot', 'needs matplotlib (pip install matplotlib)')
         if 'waves.spectrum.hs' not in args.grid_names:
-            raise config.ConfigError('--plot', 'needs --grid waves.spectrum.hs=... (the '
+            raise schema.ConfigError('--plot', 'needs --grid waves.spectrum.hs=... (the '
                                                'abscissa of the figure)')
     if args.bags and importlib.util.find_spec('rosbags') is None:
-        raise config.ConfigError('--bags', 'needs rosbags (pip install rosbags)')
+        raise schema.ConfigError('--bags', 'needs rosbags (pip install rosbags)')
 
 
 def stored_results(out: Path, specs: Sequence[sweep_runs.RunSpec]) -> Dict[str, dict]:
@@ -122,7 +122,7 @@ def stored_results(out: Path, specs: Sequence[sweep_runs.RunSpec]) -> Dict[str, 
     stored = {row['run_id']: row for row in sweep_table.read_runs(out)}
     foreign = set(stored) - {spec.run_id for spec in specs}
     if foreign:
-        raise config.ConfigError('--out', f'{out} holds {len(foreign)} runs that are not in '
+        raise schema.ConfigError('--out', f'{out} holds {len(foreign)} runs that are not in '
                                           f'this sweep (another grid, file, duration or '
                                           f'output step): give another directory')
     return {key: row for key, row in stored.items() if row['status'] != LOST}
@@ -147,7 +147,7 @@ def connect(args, specs: Sequence[sweep_runs.RunSpec]):
             client = Client(args.scheduler, timeout=CONNECT_TIMEOUT)
         except (OSError, TimeoutError, ValueError, TypeError) as error:
             text = ' '.join(str(error).split()) or type(error).__name__
-            raise config.ConfigError('--scheduler', f'cannot reach {args.scheduler} '
+            raise schema.ConfigError('--scheduler', f'cannot reach {args.scheduler} '
                                                     f'({text})') from None
     if specs:
         client.register_plugin(WarmUp(dict(specs[0].params), local=cluster is not None),

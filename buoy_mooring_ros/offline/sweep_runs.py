@@ -41,7 +41,8 @@ import numpy as np
 from buoy_mooring_ros import motion_files
 from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros import simulation
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros.interface import parameters
+from buoy_mooring_ros.interface import schema
 from buoy_mooring_ros.offline import bag as bags
 from buoy_mooring_ros.offline import series
 
@@ -114,13 +115,13 @@ def parse_grid(items: Optional[Sequence[str]]) -> Grid:
         key, equals, text = item.partition('=')
         key = key.strip()
         if not equals or not key:
-            raise config.ConfigError('--grid', f'expected KEY=V1,V2,... (got {item!r})')
+            raise schema.ConfigError('--grid', f'expected KEY=V1,V2,... (got {item!r})')
         texts = split_values(text)
         if any(not value for value in texts):
-            raise config.ConfigError('--grid', f'{key}: empty value in {text!r} (expected '
+            raise schema.ConfigError('--grid', f'{key}: empty value in {text!r} (expected '
                                                f'KEY=V1,V2,...)')
         if key in (name for name, _ in grid):
-            raise config.ConfigError('--grid', f'{key} given twice (give its values in '
+            raise schema.ConfigError('--grid', f'{key} given twice (give its values in '
                                                f'one --grid)')
         grid.append((key, [parameter_files.read_yaml_value(v, key) for v in texts]))
     return grid
@@ -149,7 +150,7 @@ def plan(params_file: Path, overrides: Mapping[str, Any], grid: Grid, seeds: int
                  for name, value in overrides.items()})
     names = [name for name, _ in grid]
     if SEED in names and seeds != 1:
-        raise config.ConfigError('--seeds', f'{SEED} is a --grid key already')
+        raise schema.ConfigError('--seeds', f'{SEED} is a --grid key already')
     first = base.get(SEED, 0)
     runs = []
     for point, values in enumerate(itertools.product(*(v for _, v in grid))):
@@ -177,7 +178,7 @@ def warm_up(params: Mapping[str, Any]) -> float:
         with np.errstate(all='ignore'):
             simulation.Simulation(motion_files.system_from_params(params)).advance(
                 WARM_UP_TICK)
-    except (config.ConfigError, RuntimeError):
+    except (schema.ConfigError, RuntimeError):
         return 0.0
     return time.perf_counter() - start
 
@@ -210,7 +211,7 @@ def execute(spec: RunSpec, csv_dir: Optional[str] = None,
                     sink(snapshot)
         events += detector.finish()
         status, message = OK, ''
-    except (config.ConfigError, RuntimeError) as error:
+    except (schema.ConfigError, RuntimeError) as error:
         status, message = FAILED, ' '.join(str(error).split())
     except Exception as error:  # a sweep records any failure of one run and goes on
         status = FAILED
@@ -263,8 +264,8 @@ def _sinks(run: simulation.Simulation, name: str, csv_dir: Optional[str],
         params = run.system.params
         shutil.rmtree(Path(bag_dir) / name, ignore_errors=True)   # of an interrupted run
         bag = bags.BagWriter(str(Path(bag_dir) / name), [line.name for line in run.system.lines],
-                             config.parameter(params, 'world_frame'),
-                             config.parameter(params, 'buoy_frame'), 'mcap',
+                             parameters.parameter(params, 'world_frame'),
+                             parameters.parameter(params, 'buoy_frame'), 'mcap',
                              series.event_detector(run.model))
         sinks.append(lambda s: bag.close() if s is None else bag.write(s))
     return sinks

@@ -26,7 +26,8 @@ import numpy as np
 from std_msgs.msg import Float64MultiArray
 from std_msgs.msg import Header
 
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros.interface import limits
+from buoy_mooring_ros.interface import schema
 from buoy_mooring_ros.model import waves
 
 WARNING_THROTTLE = 2.0
@@ -64,7 +65,7 @@ def _checked(validator: Callable, *args):
     """Return ``validator(*args)`` (a config check), its ConfigError as an InputError."""
     try:
         return validator(*args)
-    except config.ConfigError as error:
+    except schema.ConfigError as error:
         raise InputError(str(error)) from None
 
 
@@ -83,7 +84,7 @@ def wave_rows(message: Float64MultiArray, depth: Optional[float] = None,
 
     ``layout.dim`` must be [component (k), field (4)] with ``data`` holding exactly
     k * 4 values after ``layout.data_offset``; the rows are checked like the parameter
-    ``waves.components`` (:func:`config.wave_table`: finite, H >= 0 m, T within the
+    ``waves.components`` (:func:`limits.wave_table`: finite, H >= 0 m, T within the
     periods of sea waves, and given the ``depth`` m, H within the breaking limit).
     """
     dims = message.layout.dim
@@ -96,8 +97,8 @@ def wave_rows(message: Float64MultiArray, depth: Optional[float] = None,
         raise InputError(f'{rows} components need {rows * WAVE_FIELDS} values after '
                          f'data_offset (got {data.size})')
     try:
-        return config.wave_table('waves', data, depth, gravity, theory)
-    except config.ConfigError as error:
+        return limits.wave_table('waves', data, depth, gravity, theory)
+    except schema.ConfigError as error:
         raise InputError(str(error)) from None
 
 
@@ -123,17 +124,18 @@ class InputChecks:
     theory : str
         Present ``waves.theory``; changed with :meth:`set_theory`.
     limits : LoadLimits, optional
-        Largest wrench (:func:`config.load_limits`); None checks finiteness only.
+        Largest wrench (:func:`limits.load_limits`); None checks finiteness only.
 
     Notes
     -----
-    Each input is checked by the validator of its kind in :mod:`config`, the one that the
-    parameter file and run-time parameter updates go through (docs/interface.md).
+    Each input is checked by the validator of its kind in
+    :mod:`~buoy_mooring_ros.interface.limits`, the one that the parameter file and run-time
+    parameter updates go through (docs/interface.md).
 
     """
 
     def __init__(self, world_frame: str, buoy_frame: str, depth: float, gravity: float,
-                 theory: str, limits: Optional[config.LoadLimits] = None) -> None:
+                 theory: str, limits: Optional[limits.LoadLimits] = None) -> None:
         self.world_frame, self.buoy_frame = world_frame, buoy_frame
         self._depth, self._gravity = float(depth), float(gravity)
         self._limits = limits
@@ -180,7 +182,7 @@ class InputChecks:
     def current(self, message) -> np.ndarray:
         """Return the velocity (3,) m/s of a ``current`` message (Vector3Stamped)."""
         check_frame(message.header.frame_id, [self.world_frame])
-        return _checked(config.check_current, 'vector', vector(message.vector, 'vector'))
+        return _checked(limits.check_current, 'vector', vector(message.vector, 'vector'))
 
     def wrench(self, message) -> Tuple[np.ndarray, np.ndarray, str]:
         """Return (force (3,) N, torque (3,) N m, 'world' or 'buoy') of a ``buoy/wrench``."""
@@ -188,14 +190,14 @@ class InputChecks:
         force = vector(message.wrench.force, 'wrench.force')
         torque = vector(message.wrench.torque, 'wrench.torque')
         if self._limits is not None:
-            force, torque = _checked(config.check_external_load, force, torque,
+            force, torque = _checked(limits.check_external_load, force, torque,
                                      self._limits, ('wrench.force', 'wrench.torque'))
         return force, torque, 'world' if frame == self.world_frame else 'buoy'
 
     def end_point(self, message) -> Tuple[np.ndarray, Optional[float]]:
         """Return (position (3,) m, stamp s or None) of a ``lines/<line>/end_point``."""
         check_frame(message.header.frame_id, [self.world_frame])
-        position = _checked(config.check_end_point, 'point', point(message.point, 'point'),
+        position = _checked(limits.check_end_point, 'point', point(message.point, 'point'),
                             self._depth)
         return position, header_seconds(message.header)
 

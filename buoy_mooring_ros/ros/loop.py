@@ -46,7 +46,7 @@ from typing import Any, Callable, Dict, Hashable, Optional, Sequence, Tuple
 
 import numpy as np
 
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros.model.system import SystemConfig
 from buoy_mooring_ros.ros.events import EventLog
 from buoy_mooring_ros.ros.inbox import COMMAND
 from buoy_mooring_ros.ros.inbox import Inbox
@@ -198,7 +198,7 @@ class SimulationLoop:
         """Take ``value`` as input ``part`` of a registered ``kind`` at the next tick."""
         self.inbox.latch((kind, part), value)
 
-    def set_parameters(self, system: config.SystemConfig, names: Sequence[str]) -> None:
+    def set_parameters(self, system: SystemConfig, names: Sequence[str]) -> None:
         """Apply the run-time parameters ``names`` of ``system`` (validated) between ticks."""
         self.inbox.submit(lambda: self._apply_parameters(system, names))
 
@@ -378,7 +378,7 @@ class SimulationLoop:
                 self._moved = moved
                 self._publisher.fixed_markers(sim.system, moved, sim.t, delete_first=True)
 
-    def _apply_parameters(self, system: config.SystemConfig, names: Sequence[str]) -> None:
+    def _apply_parameters(self, system: SystemConfig, names: Sequence[str]) -> None:
         sim = self.sim
         if 'real_time_factor' in names:
             rtf = node_settings(system).real_time_factor

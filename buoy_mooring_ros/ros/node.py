@@ -56,9 +56,11 @@ from std_srvs.srv import Trigger
 from buoy_mooring_ros import motion_files
 from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros import warm_up
+from buoy_mooring_ros.interface import limits
+from buoy_mooring_ros.interface import schema
 from buoy_mooring_ros.interface import topics
 from buoy_mooring_ros.model import assembly
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros.model.system import SystemConfig
 from buoy_mooring_ros.ros import events
 from buoy_mooring_ros.ros import host
 from buoy_mooring_ros.ros import parameters
@@ -97,7 +99,7 @@ class MooringNode(Node):
     """
     The buoy and mooring simulation node; see the module docstring.
 
-    Raises :class:`~buoy_mooring_ros.model.config.ConfigError` (after destroying itself)
+    Raises :class:`~buoy_mooring_ros.interface.schema.ConfigError` (after destroying itself)
     when the parameters are bad or the initial state cannot be built.
     """
 
@@ -116,7 +118,7 @@ class MooringNode(Node):
             self.get_logger().info(f'model ready in {time.monotonic() - ready:.1f} s')
             settings = node_settings(system)
             sim.set_pacing(settings.real_time_factor)
-        except config.ConfigError:
+        except schema.ConfigError:
             self.destroy_node()
             raise
         self._parameters_lock = threading.Lock()
@@ -124,12 +126,12 @@ class MooringNode(Node):
         """Every parameter (flat names); the parameter callbacks' own, behind the lock."""
         self._motion = system.prescribed.table
         """The motion file's samples, read once: ``buoy.prescribed.file`` is read-only."""
-        self._parted_parameters = {line.name: config.line_parameter_name(line.name, 'parted')
+        self._parted_parameters = {line.name: schema.line_parameter_name(line.name, 'parted')
                                    for line in system.lines}
         self.rejections = Rejections(self.get_logger().warning, self.resolve_topic_name)
         self.checks = InputChecks(settings.world_frame, settings.buoy_frame, system.water.depth,
                                   system.water.gravity, system.waves.theory,
-                                  config.load_limits(system.water, system.buoy, system.lines))
+                                  limits.load_limits(system.water, system.buoy, system.lines))
         created = self._create_publishers(system, settings)
         self.state_publisher = StatePublisher(
             self._state_publishers(created), settings.world_frame,
@@ -156,7 +158,7 @@ class MooringNode(Node):
         self.loop.start()
 
     # ---------------------------------------------------------------- set-up
-    def _create_publishers(self, system: config.SystemConfig,
+    def _create_publishers(self, system: SystemConfig,
                            settings: NodeSettings) -> Dict[str, list]:
         """
         Return {key: [publisher per name]} of the declared topics (interface/topics.py).
@@ -200,7 +202,7 @@ class MooringNode(Node):
                           diagnostics=one('diagnostics'), clock=one('clock'), tf=one('tf'),
                           tf_static=one('tf_static'))
 
-    def _create_inputs(self, system: config.SystemConfig) -> None:
+    def _create_inputs(self, system: SystemConfig) -> None:
         """Subscriptions (checked, then latched in the loop's inbox) and services."""
         def subscription(kind, topic, check, accept):
             return self.create_subscription(
@@ -229,7 +231,7 @@ class MooringNode(Node):
         self.create_service(SetBool, '~/pause', self._on_pause)
         self.create_service(Trigger, '~/settle', self._on_settle)
 
-    def _log_startup(self, system: config.SystemConfig, settings: NodeSettings,
+    def _log_startup(self, system: SystemConfig, settings: NodeSettings,
                      sim: Simulation) -> None:
         lines = ', '.join(f'{line.name}: {line.masses} masses, {line.segment_length.sum():g} m'
                           for line in system.lines)
@@ -272,7 +274,7 @@ class MooringNode(Node):
             with self._parameters_lock:
                 flat = parameters.updated(self._flat, changed)
             motion_files.system_from_params(flat, self._motion)
-        except config.ConfigError as error:
+        except schema.ConfigError as error:
             return SetParametersResult(successful=False, reason=str(error))
         return SetParametersResult(successful=True)
 
@@ -362,7 +364,7 @@ def main(args=None) -> int:
     files = _parameter_files(argv)
     try:
         _check_parameter_files(files, _node_name(argv))
-    except config.ConfigError as error:
+    except schema.ConfigError as error:
         print(f'[ERROR] [{NODE_NAME}]: {error}', file=sys.stderr)
         return EXIT_BAD_PARAMETERS
     try:
@@ -372,7 +374,7 @@ def main(args=None) -> int:
         return EXIT_BAD_PARAMETERS
     try:
         node = MooringNode(files)
-    except config.ConfigError as error:
+    except schema.ConfigError as error:
         rclpy.logging.get_logger(NODE_NAME).error(str(error))
         rclpy.try_shutdown()
         return EXIT_BAD_PARAMETERS

@@ -1,11 +1,12 @@
 """
-ROS parameters of the node, built from the model's schema (``config.*_PARAMETERS``).
+ROS parameters of the node, built from the parameter schema (``interface.schema.*_PARAMETERS``).
 
 The node and the offline command must accept and reject exactly the same files, so the
-node validates with :func:`config.from_params` on the flat dictionary of everything it
-was given (``--params-file`` and ``-p`` overrides), before it declares anything.  It then
+node validates with :func:`~buoy_mooring_ros.interface.parameters.from_params` on the
+flat dictionary of everything it was given (``--params-file`` and ``-p`` overrides),
+before it declares anything.  It then
 declares each parameter of the schema, with a descriptor made from its
-:class:`~buoy_mooring_ros.model.config.ParameterSpec` (unit, meaning, range, choices),
+:class:`~buoy_mooring_ros.interface.schema.ParameterSpec` (unit, meaning, range, choices),
 holding the given value or the default.  Parameters marked ``runtime`` in the schema may be
 set while the node runs; all others are read-only.
 
@@ -31,8 +32,10 @@ from rcl_interfaces.msg import ParameterType
 from rclpy.parameter import Parameter
 
 from buoy_mooring_ros import parameter_files
-from buoy_mooring_ros.model import config
-from buoy_mooring_ros.model import line_parameters
+from buoy_mooring_ros.interface import line_parameters
+from buoy_mooring_ros.interface.schema import (
+    body_parameter_name, BODY_PARAMETERS, ConfigError, GLOBAL_PARAMETERS, line_parameter_name,
+    LINE_PARAMETERS, ParameterSpec, section_parameter_name, SECTION_PARAMETERS)
 
 INT64_MAX = 2**63 - 1
 
@@ -53,7 +56,7 @@ EMPTY_ARRAYS = {'double[]': Parameter.Type.DOUBLE_ARRAY, 'names': Parameter.Type
 
 
 def schema(flat: Mapping[str, Any],
-           lines: Iterable[str]) -> List[Tuple[str, config.ParameterSpec]]:
+           lines: Iterable[str]) -> List[Tuple[str, ParameterSpec]]:
     """
     Return (flat name, spec) of every parameter for the line names ``lines``.
 
@@ -61,14 +64,14 @@ def schema(flat: Mapping[str, Any],
     (``line_parameters.flat_names``): a line in sections has the sections' parameters
     instead of its own length, masses and properties.
     """
-    entries = [(spec.name, spec) for spec in config.GLOBAL_PARAMETERS]
+    entries = [(spec.name, spec) for spec in GLOBAL_PARAMETERS]
     for line in lines:
         entries += [(name, spec_of(name))
                     for name in line_parameters.flat_names(flat, line)]
     return entries
 
 
-def _range_text(spec: config.ParameterSpec) -> str:
+def _range_text(spec: ParameterSpec) -> str:
     parts = []
     if spec.minimum is not None:
         parts.append(f'{">" if spec.exclusive_minimum else ">="} {spec.minimum:g}')
@@ -83,7 +86,7 @@ def _range_text(spec: config.ParameterSpec) -> str:
     return '; '.join(parts)
 
 
-def descriptor(name: str, spec: config.ParameterSpec) -> ParameterDescriptor:
+def descriptor(name: str, spec: ParameterSpec) -> ParameterDescriptor:
     """Return the ParameterDescriptor of parameter ``name`` described by ``spec``."""
     unit = f' [{spec.unit}]' if spec.unit else ''
     constraints = _range_text(spec)
@@ -118,18 +121,18 @@ ARRAY_TYPES = (Parameter.Type.BYTE_ARRAY, Parameter.Type.BOOL_ARRAY,
 
 def spec_of(name: str) -> Any:
     """Return the ParameterSpec of the flat parameter ``name``, or None if it has none."""
-    for spec in config.GLOBAL_PARAMETERS:
+    for spec in GLOBAL_PARAMETERS:
         if spec.name == name:
             return spec
     parts = name.split('.')
     if parts[0] != 'line' or len(parts) < 3:
         return None
     if len(parts) == 5 and parts[2] == 'section':
-        specs, key = config.SECTION_PARAMETERS, parts[-1]
+        specs, key = SECTION_PARAMETERS, parts[-1]
     elif len(parts) == 5 and parts[2] == 'body':
-        specs, key = config.BODY_PARAMETERS, parts[-1]
+        specs, key = BODY_PARAMETERS, parts[-1]
     else:
-        specs, key = config.LINE_PARAMETERS, '.'.join(parts[2:])   # failure.time
+        specs, key = LINE_PARAMETERS, '.'.join(parts[2:])   # failure.time
     for spec in specs:
         if spec.name == key:
             return spec
@@ -148,7 +151,7 @@ def double_array(name: str, parameter: Parameter) -> Any:
         return []
     if kind in (Parameter.Type.INTEGER_ARRAY, Parameter.Type.DOUBLE_ARRAY):
         return [float(v) for v in parameter.value]
-    raise config.ConfigError(name, f'expected a list of numbers (got a {kind.name.lower()})')
+    raise ConfigError(name, f'expected a list of numbers (got a {kind.name.lower()})')
 
 
 def _empty(parameter: Parameter) -> bool:
@@ -206,7 +209,7 @@ def from_files(paths: Sequence[str], node_name: str) -> Dict[str, Any]:
     the offline command's reader (:func:`parameter_files.load_parameter_files`, ROS 2's
     rules).  What rcl gives the node (:func:`given`) takes precedence.  Files without a
     section for the node (parameters of other nodes) give nothing, but when no file has
-    one, or a file is bad, the reader's :class:`~buoy_mooring_ros.model.config.ConfigError`
+    one, or a file is bad, the reader's :class:`~buoy_mooring_ros.interface.schema.ConfigError`
     is raised: the line that the offline command prints for the same file.
     """
     return parameter_files.load_parameter_files(paths, node_name, ros_rules=True)
@@ -258,7 +261,7 @@ def merged(from_files: Mapping[str, Any], given: Mapping[str, Any],
     return flat
 
 
-def ros_value(spec: config.ParameterSpec, value: Any) -> Any:
+def ros_value(spec: ParameterSpec, value: Any) -> Any:
     """Return ``value`` (already validated for ``spec``) in its declared ROS type."""
     kind = spec.kind
     if kind == 'double':
@@ -280,7 +283,8 @@ def declare(node, flat: Mapping[str, Any], lines: Iterable[str]) -> None:
     """
     Declare every schema parameter on ``node`` with the value from ``flat`` or default.
 
-    ``flat`` must have passed :func:`config.from_params`.  Overrides are not read again
+    ``flat`` must have passed
+    :func:`~buoy_mooring_ros.interface.parameters.from_params`.  Overrides are not read again
     (``ignore_override``): ``flat`` already holds them, converted to the declared type
     (a YAML ``1`` for a double becomes ``1.0``).  A property that a line's catalogue type
     gives (``diameter``, ``mass_per_length``, ...; no default of its own) holds the
@@ -321,7 +325,7 @@ def updated(flat: Mapping[str, Any], parameters: Iterable[Parameter]) -> Dict[st
     return result
 
 
-def _default_text(spec: config.ParameterSpec) -> str:
+def _default_text(spec: ParameterSpec) -> str:
     if spec.default is None:
         return 'required'
     if isinstance(spec.default, bool):
@@ -348,12 +352,12 @@ def markdown_table() -> str:
     rows = ['| parameter | type | default | unit | range | run time | meaning |',
             '|---|---|---|---|---|---|---|']
     entries = (schema({}, [])
-               + [(config.line_parameter_name('<name>', spec.name), spec)
-                  for spec in config.LINE_PARAMETERS]
-               + [(config.section_parameter_name('<name>', '<section>', spec.name), spec)
-                  for spec in config.SECTION_PARAMETERS]
-               + [(config.body_parameter_name('<name>', '<body>', spec.name), spec)
-                  for spec in config.BODY_PARAMETERS])
+               + [(line_parameter_name('<name>', spec.name), spec)
+                  for spec in LINE_PARAMETERS]
+               + [(section_parameter_name('<name>', '<section>', spec.name), spec)
+                  for spec in SECTION_PARAMETERS]
+               + [(body_parameter_name('<name>', '<body>', spec.name), spec)
+                  for spec in BODY_PARAMETERS])
     for name, spec in entries:
         cells = [f'`{name}`', kinds[spec.kind].format(size=spec.size), _default_text(spec),
                  spec.unit, _range_text(spec), 'yes' if spec.runtime else '',

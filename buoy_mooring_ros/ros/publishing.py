@@ -26,8 +26,8 @@ from std_msgs.msg import Header
 
 from buoy_mooring_ros.interface import markers
 from buoy_mooring_ros.interface import topics
-from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import outputs
+from buoy_mooring_ros.model.system import SystemConfig
 from buoy_mooring_ros.ros import messages
 from buoy_mooring_ros.ros.render import plain_header
 from buoy_mooring_ros.ros.render import to_message
@@ -96,7 +96,7 @@ class StatePublisher:
         """Return the header of the messages of simulated time ``t`` (s)."""
         return Header(stamp=messages.stamp(self.stamp_seconds(t)), frame_id=self.world_frame)
 
-    def start(self, snap: outputs.Snapshot, system: config.SystemConfig) -> None:
+    def start(self, snap: outputs.Snapshot, system: SystemConfig) -> None:
         """Set the colour scale from the first state ``snap``; publish the fixed markers and it."""
         self.tension_reference = markers.tension_reference(snap)
         self.fixed_markers(system, (), snap.t, delete_first=False)
@@ -129,7 +129,7 @@ class StatePublisher:
         return topics.Tick(snap, plain_header(header), self.buoy_frame, self.buoy_radius,
                            self.tension_reference, tuple(moved), dict(lengths or {}))
 
-    def fixed_markers(self, system: config.SystemConfig, moved: Iterable[str], t: float,
+    def fixed_markers(self, system: SystemConfig, moved: Iterable[str], t: float,
                       delete_first: bool) -> None:
         """
         Publish the seabed, the surface and the anchors of the lines not in ``moved``.
@@ -144,7 +144,7 @@ class StatePublisher:
         if self.publishers.tf_static is not None:   # the whole set again, as tf2 wants
             self.publishers.tf_static.publish(render(topics.BY_KEY['tf_static'], fixed))
 
-    def clear_markers(self, system: config.SystemConfig, t: float) -> None:
+    def clear_markers(self, system: SystemConfig, t: float) -> None:
         """Clear every marker (a reset): ``DELETEALL`` on both, then the fixed ones again."""
         self.publishers.markers.publish(messages.delete_all(self.header(t)))
         self.fixed_markers(system, (), t, delete_first=True)

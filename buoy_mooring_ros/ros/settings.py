@@ -2,14 +2,15 @@
 The node's own settings: pacing, publishing and frame ids (docs/interface.md, "Parameters").
 
 They are parameters of the same file as the system and are checked with it
-(:func:`buoy_mooring_ros.model.config.from_params`), but they are not part of the system
-that the model simulates, so the model's :class:`~buoy_mooring_ros.model.config.SystemConfig`
+(:func:`buoy_mooring_ros.interface.parameters.from_params`), but they are not part of the system
+that the model simulates, so the model's :class:`~buoy_mooring_ros.model.system.SystemConfig`
 does not carry them: :func:`node_settings` reads them from its flat parameters.
 """
 
 from dataclasses import dataclass, fields
 
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros.interface import parameters
+from buoy_mooring_ros.model.system import SystemConfig
 
 
 @dataclass(frozen=True)
@@ -25,7 +26,7 @@ class NodeSettings:
     buoy_frame: str            # frame id of the buoy frame B
 
 
-def node_settings(system: config.SystemConfig) -> NodeSettings:
+def node_settings(system: SystemConfig) -> NodeSettings:
     """Return the node's settings among ``system``'s parameters (defaults where unset)."""
-    return NodeSettings(**{field.name: config.parameter(system.params, field.name)
+    return NodeSettings(**{field.name: parameters.parameter(system.params, field.name)
                            for field in fields(NodeSettings)})

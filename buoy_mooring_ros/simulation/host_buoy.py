@@ -14,8 +14,8 @@ from typing import Optional, Tuple
 
 import numpy as np
 
-from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import prescribed
+from buoy_mooring_ros.model.system import MotionTable, PrescribedConfig
 
 MOTION_SAMPLE_PERIOD = 0.02
 """s: a motion from the parameters (the harmonic one of ``buoy.prescribed.amplitude``, the
@@ -30,7 +30,7 @@ class HostBuoy:
     ``table`` is the motion file's samples (``buoy.prescribed.file``, read once), or None.
     """
 
-    def __init__(self, table: Optional[config.MotionTable]) -> None:
+    def __init__(self, table: Optional[MotionTable]) -> None:
         self.tracker: Optional[prescribed.BuoyTracker] = None
         self._recorded = (None if table is None else
                           prescribed.SampledMotion(table.times, table.positions, table.angles))
@@ -49,7 +49,7 @@ class HostBuoy:
         return prescribed.on_motion(motion, float(t), y, angles).copy()
 
     def start(self, t: float, present: prescribed.Pose,
-              settings: config.PrescribedConfig):
+              settings: PrescribedConfig):
         """
         Prescribe the buoy from ``present`` at ``t`` (s); return the model's buoy motion.
 
@@ -76,7 +76,7 @@ class HostBuoy:
         self.source = None
         return self.tracker.motion if self.tracker.update(t, sample, stamp) else None
 
-    def _motion_source(self, present: prescribed.Pose, settings: config.PrescribedConfig
+    def _motion_source(self, present: prescribed.Pose, settings: PrescribedConfig
                        ) -> Optional[prescribed.MotionSource]:
         """Return the motion of the parameters (a harmonic one starts at ``present``), or None."""
         if self._recorded is not None:

@@ -48,9 +48,9 @@ from typing import Dict, Optional, Sequence, Tuple
 
 import numpy as np
 
+from buoy_mooring_ros.interface import schema
 from buoy_mooring_ros.model import assembly
 from buoy_mooring_ros.model import bounds
-from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import integrate
 from buoy_mooring_ros.model import outputs
@@ -59,6 +59,7 @@ from buoy_mooring_ros.model import prescribed
 from buoy_mooring_ros.model import trajectory
 from buoy_mooring_ros.model import waves
 from buoy_mooring_ros.model import winch
+from buoy_mooring_ros.model.system import SystemConfig
 from buoy_mooring_ros.simulation.host_buoy import HostBuoy
 from buoy_mooring_ros.simulation.host_buoy import MOTION_SAMPLE_PERIOD
 from buoy_mooring_ros.simulation.start import start_state
@@ -101,7 +102,7 @@ class Simulation:
     Parameters
     ----------
     system : SystemConfig
-        The validated configuration (``config.from_params``).
+        The validated configuration (:func:`~buoy_mooring_ros.interface.parameters.from_params`).
 
     Raises
     ------
@@ -110,7 +111,7 @@ class Simulation:
 
     """
 
-    def __init__(self, system: config.SystemConfig) -> None:
+    def __init__(self, system: SystemConfig) -> None:
         self.system = system
         self.model = assembly.MooringModel(system)
         self._limits = bounds.seabed_limits(system)   # of parameters fixed at start-up
@@ -129,7 +130,7 @@ class Simulation:
         self.set_buoy_motion(system.prescribed.motion)
         self._failure_times: Dict[int, float] = {}
         """Armed ``failure.time`` of the lines: {line index: s}; each fires once."""
-        self._failure_parameters(system, [config.line_parameter_name(line.name, key)
+        self._failure_parameters(system, [schema.line_parameter_name(line.name, key)
                                           for line in system.lines
                                           for key in ('failure.time', 'parted')])
 
@@ -386,7 +387,7 @@ class Simulation:
         return used
 
     @_input
-    def apply_runtime(self, system: config.SystemConfig, names: Sequence[str]) -> None:
+    def apply_runtime(self, system: SystemConfig, names: Sequence[str]) -> None:
         """Apply the run-time parameters ``names`` that changed, from ``system``."""
         self.system = system
         self.floor.settings = system.integrator
@@ -432,19 +433,19 @@ class Simulation:
         """Return the lines parted so far: {line name: their break}."""
         return {self.line_names[index]: part for index, part in self.model.parts.items()}
 
-    def _failure_parameters(self, system: config.SystemConfig, names: Sequence[str]) -> None:
+    def _failure_parameters(self, system: SystemConfig, names: Sequence[str]) -> None:
         """Arm the changed ``failure.time`` of the lines; part those with ``parted`` set."""
         for index, line in enumerate(system.lines):
-            if config.line_parameter_name(line.name, 'failure.time') in names:
+            if schema.line_parameter_name(line.name, 'failure.time') in names:
                 if line.failure.time >= 0.0 and index not in self.model.parts:
                     self._failure_times[index] = line.failure.time
                 else:
                     self._failure_times.pop(index, None)
-            if config.line_parameter_name(line.name, 'parted') in names and line.failure.parted:
+            if schema.line_parameter_name(line.name, 'parted') in names and line.failure.parted:
                 self.part(index)
 
     # -------------------------------------------------------------- winches
-    def _start_winches(self, system: config.SystemConfig, t: float = 0.0) -> list:
+    def _start_winches(self, system: SystemConfig, t: float = 0.0) -> list:
         """Return the lines' winches at their initial lengths, heading for winch_target."""
         winches = winch.start(system.lines, t)
         for index, unit in enumerate(winches):
@@ -471,14 +472,14 @@ class Simulation:
         """Return the unstretched lengths (nu,) m of the lines at the present time."""
         return self.model.line_lengths(self.t)
 
-    def _winch_parameters(self, system: config.SystemConfig, names: Sequence[str]) -> None:
+    def _winch_parameters(self, system: SystemConfig, names: Sequence[str]) -> None:
         """Apply changed ``line.<line>.winch_target`` parameters."""
         for index, line in enumerate(system.lines):
-            if config.line_parameter_name(line.name, 'winch_target') in names:
+            if schema.line_parameter_name(line.name, 'winch_target') in names:
                 self.set_length_target(index, line.winch_target)
 
     # ------------------------------------------------------------- services
-    def reset(self, system: Optional[config.SystemConfig] = None) -> None:
+    def reset(self, system: Optional[SystemConfig] = None) -> None:
         """
         Go back to the initial state; inputs back to the parameters' values.
 

@@ -12,12 +12,12 @@ import warnings
 
 import numpy as np
 
+from buoy_mooring_ros.interface import schema
 from buoy_mooring_ros.model import assembly
-from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import equilibrium
 
 
-class StartupError(config.ConfigError):
+class StartupError(schema.ConfigError):
     """The initial state cannot be built (the static solve failed)."""
 
 

@@ -12,7 +12,7 @@ slows down rather than blowing up); steps above the floor are the adaptive ones,
 their accuracy (docs/model.md, "Real time").  Units s.
 """
 
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros.model.system import IntegratorConfig
 
 FLOOR_LIMIT = 0.05
 """s: the step floor of the bounded-cost mode is never set above this."""
@@ -41,7 +41,7 @@ class StepFloor:
 
     """
 
-    def __init__(self, settings: config.IntegratorConfig, rhs_cost: float) -> None:
+    def __init__(self, settings: IntegratorConfig, rhs_cost: float) -> None:
         self.settings = settings
         self.real_time_factor = 0.0
         self.step_cost = STEP_EVALUATIONS * rhs_cost

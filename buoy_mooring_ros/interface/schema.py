@@ -8,7 +8,7 @@ one table: every parameter in one place is what makes it the schema.)  Nested YA
 flatten to the dotted names (``water.depth``); a line's parameters are
 ``line.<line>.<key>`` (:func:`line_parameter_name`).  :func:`check_value` checks one
 value against its entry (type, shape, range); the limits that need more than one value
-are in :mod:`buoy_mooring_ros.model.limits`.
+are in :mod:`buoy_mooring_ros.interface.limits`.
 
 Units are SI, frames as in :mod:`buoy_mooring_ros.model.system`.  Line properties are
 given per line as a scalar (all segments) or as a list of ``masses + 1`` values, one per

@@ -1,13 +1,13 @@
 """
 Physical limits of the inputs, each with its reason, and one validator per input kind.
 
-The validators take plain values and raise :class:`~buoy_mooring_ros.model.schema.ConfigError`
+The validators take plain values and raise :class:`~buoy_mooring_ros.interface.schema.ConfigError`
 naming the input: :func:`line_names`, :func:`check_buoy_position`, :func:`check_end_point`,
 :func:`wave_table`, :func:`check_current`, :func:`check_external_load`
 (:func:`load_limits`).  The parameter file and run-time parameter updates reach them
-through :func:`buoy_mooring_ros.model.config.from_params`; the node's topics call the
+through :func:`buoy_mooring_ros.interface.parameters.from_params`; the node's topics call the
 same ones (:mod:`buoy_mooring_ros.ros.inputs`).  The parameter descriptions of the schema
-(:mod:`buoy_mooring_ros.model.schema`) quote these limits.  Units SI, world frame.
+(:mod:`buoy_mooring_ros.interface.schema`) quote these limits.  Units SI, world frame.
 """
 
 from dataclasses import dataclass
@@ -17,7 +17,7 @@ from typing import Optional, Sequence
 
 import numpy as np
 
-from buoy_mooring_ros.model.schema import ConfigError
+from buoy_mooring_ros.interface.schema import ConfigError
 from buoy_mooring_ros.model.system import BuoyConfig, LineConfig, WaterConfig
 from buoy_mooring_ros.model.waves import wave_number
 

@@ -9,12 +9,13 @@ A line is given in one of two ways (docs/interface.md, "Parameters"):
   buoy to the end point, and each section ``line.<line>.section.<section>.*`` has its
   length, its number of segments and its properties; the joints are lumped masses.
 
-Either way a catalogue type (``type`` with ``nominal_diameter``, :mod:`catalogue`) gives
-the properties that are not given explicitly.  Point bodies (``line.<line>.bodies``,
-clump weights and floats, ``line.<line>.body.<body>.*``) each get a lumped mass of their
-own at their arclength: the line's segments are shared out over the stretches between
-the section joints and the bodies, in proportion to their lengths (at least one each),
-so that a node sits exactly on each.  A line without sections or bodies has the equal
+Either way a catalogue type (``type`` with ``nominal_diameter``,
+:mod:`buoy_mooring_ros.model.catalogue`) gives the properties that are not given
+explicitly.  Point bodies (``line.<line>.bodies``, clump weights and floats,
+``line.<line>.body.<body>.*``) each get a lumped mass of their own at their arclength:
+the line's segments are shared out over the stretches between the section joints and the
+bodies, in proportion to their lengths (at least one each), so that a node sits exactly
+on each.  A line without sections or bodies has the equal
 segments of the paper.  Units SI; arclength from P_0 (the attachment), as the segments
 S_1..S_{n+1} are numbered.
 """
@@ -25,12 +26,12 @@ from typing import Any, Dict, List, Mapping, Sequence, Tuple
 
 import numpy as np
 
-from buoy_mooring_ros.model import catalogue
-from buoy_mooring_ros.model import rotation
-from buoy_mooring_ros.model.limits import BREAKING_STRAIN, check_end_point, LINE_NAME
-from buoy_mooring_ros.model.schema import (
+from buoy_mooring_ros.interface.limits import BREAKING_STRAIN, check_end_point, LINE_NAME
+from buoy_mooring_ros.interface.schema import (
     body_parameter_name, BODY_PARAMETERS, check_value, ConfigError, line_parameter_name,
     LINE_PARAMETERS, MAX_MASSES, SECTION_KEYS, section_parameter_name, SECTION_PARAMETERS)
+from buoy_mooring_ros.model import catalogue
+from buoy_mooring_ros.model import rotation
 from buoy_mooring_ros.model.system import BuoyConfig, LineConfig, LineFailure
 from buoy_mooring_ros.model.system import PointBodyConfig
 from buoy_mooring_ros.model.system import WaterConfig

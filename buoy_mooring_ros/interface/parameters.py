@@ -1,18 +1,16 @@
 """
-Flat parameters to the validated system (:func:`from_params`), and the configuration's names.
+Flat parameters to the validated system (:func:`from_params`) and the front ends' settings.
 
 ``from_params`` takes the flat dictionary of a parameter file (read by
 :mod:`buoy_mooring_ros.parameter_files`), of ``--set`` overrides or of the node's
 parameters after a run-time update, checks every value against the schema
-(:mod:`buoy_mooring_ros.model.schema`) and the physical limits
-(:mod:`buoy_mooring_ros.model.limits`), fills in the documented defaults (a solid sphere
+(:mod:`buoy_mooring_ros.interface.schema`) and the physical limits
+(:mod:`buoy_mooring_ros.interface.limits`), fills in the documented defaults (a solid sphere
 for the buoy's unset properties) and returns the frozen
 :class:`~buoy_mooring_ros.model.system.SystemConfig`.  A bad value raises
-:class:`ConfigError` ``"<parameter>: <reason>"``, the one line that both front ends print.
-
-The names that the front ends and the model use from those modules are importable from
-here too (``config.ConfigError``, ``config.SystemConfig``, ``config.GLOBAL_PARAMETERS``,
-``config.wave_table``, ...), so that a caller needs one import for the configuration.
+:class:`~buoy_mooring_ros.interface.schema.ConfigError` ``"<parameter>: <reason>"``, the
+one line that both front ends print.  A line's parameters become its ``LineConfig`` in
+:mod:`buoy_mooring_ros.interface.line_parameters`.
 """
 
 from dataclasses import replace
@@ -22,26 +20,22 @@ from typing import Any, Mapping, Optional, Sequence
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from buoy_mooring_ros.interface import line_parameters
+from buoy_mooring_ros.interface.limits import _check_wave_height as check_wave_height
+from buoy_mooring_ros.interface.limits import (
+    BUOY_DENSITY_RANGE, check_buoy_position, check_current, check_external_load, check_seabed,
+    line_names, load_limits, wave_table)
+from buoy_mooring_ros.interface.line_parameters import flat_names
+from buoy_mooring_ros.interface.schema import (
+    check_value, ConfigError, format_values, GLOBAL_PARAMETERS, line_parameter_name,
+    LINE_PARAMETERS, ParameterSpec)
 from buoy_mooring_ros.model import layout
-from buoy_mooring_ros.model import line_parameters
 from buoy_mooring_ros.model import rotation
 from buoy_mooring_ros.model import spectrum as spectra
 from buoy_mooring_ros.model.events import EventThresholds
-from buoy_mooring_ros.model.limits import _check_wave_height as check_wave_height
-from buoy_mooring_ros.model.limits import (  # noqa: F401 (the configuration's names)
-    BREAKING_STRAIN, BUOY_DENSITY_RANGE, check_buoy_position, check_current, check_end_point,
-    check_external_load, check_seabed, LINE_NAME, line_names, load_limits, LoadLimits,
-    MAX_CURRENT, MAX_FREEBOARD, MAX_LINE_NAME, MAX_LINES, MCCOWAN_RATIO, MICHE_STEEPNESS,
-    SEABED_PENETRATION, URSELL_LIMIT, WAVE_PERIOD_RANGE, wave_table)
-from buoy_mooring_ros.model.line_parameters import flat_names
-from buoy_mooring_ros.model.schema import (  # noqa: F401
-    body_parameter_name, BODY_PARAMETERS, check_value, ConfigError, format_values,
-    GLOBAL_PARAMETERS, line_parameter_name, LINE_PARAMETERS, MAX_DEPTH, MAX_GRAVITY,
-    MAX_MASSES, ParameterSpec, section_parameter_name, SECTION_PARAMETERS)
-from buoy_mooring_ros.model.system import (  # noqa: F401
-    BuoyConfig, ExternalLoadConfig, IntegratorConfig, LineConfig, MotionTable,
-    PointBodyConfig, PrescribedConfig, SeabedFrictionConfig, SystemConfig, WaterConfig,
-    WavesConfig)
+from buoy_mooring_ros.model.system import (
+    BuoyConfig, ExternalLoadConfig, IntegratorConfig, MotionTable, PrescribedConfig,
+    SeabedFrictionConfig, SystemConfig, WaterConfig, WavesConfig)
 
 _GLOBAL = {spec.name: spec for spec in GLOBAL_PARAMETERS}
 FRONT_END_PARAMETERS = ('real_time_factor', 'publish_rate', 'publish_clock', 'publish_tf',

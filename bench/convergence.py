@@ -49,7 +49,7 @@ import numpy as np  # noqa: E402
 import report  # noqa: E402
 import tension_events  # noqa: E402
 
-from buoy_mooring_ros import parameter_files  # noqa: E402
+from buoy_mooring_ros.interface import parameter_files  # noqa: E402
 from buoy_mooring_ros.model import integrate  # noqa: E402
 from buoy_mooring_ros.model import outputs  # noqa: E402
 from buoy_mooring_ros.model.assembly import MooringModel  # noqa: E402

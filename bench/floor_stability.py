@@ -26,7 +26,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 import numpy as np  # noqa: E402
 
-from buoy_mooring_ros import parameter_files  # noqa: E402
+from buoy_mooring_ros.interface import parameter_files  # noqa: E402
 from buoy_mooring_ros.simulation import Simulation  # noqa: E402
 
 OUTPUT_STEP = 0.1

@@ -27,7 +27,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 import report  # noqa: E402
 
-from buoy_mooring_ros import parameter_files  # noqa: E402
+from buoy_mooring_ros.interface import parameter_files  # noqa: E402
 from buoy_mooring_ros.interface import parameters  # noqa: E402
 from buoy_mooring_ros.model import equilibrium  # noqa: E402
 from buoy_mooring_ros.simulation import Simulation  # noqa: E402

@@ -65,7 +65,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from buoy_mooring_ros import parameter_files  # noqa: E402
+from buoy_mooring_ros.interface import parameter_files  # noqa: E402
 from buoy_mooring_ros.model import equilibrium  # noqa: E402
 from buoy_mooring_ros.model.assembly import MooringModel  # noqa: E402
 from buoy_mooring_ros.moordyn import write_moordyn  # noqa: E402

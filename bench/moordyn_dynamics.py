@@ -46,7 +46,8 @@ import report
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from buoy_mooring_ros import parameter_files, simulation  # noqa: E402
+from buoy_mooring_ros import simulation  # noqa: E402
+from buoy_mooring_ros.interface import parameter_files  # noqa: E402
 from buoy_mooring_ros.interface import parameters  # noqa: E402
 from buoy_mooring_ros.model import equilibrium, outputs, prescribed  # noqa: E402
 from buoy_mooring_ros.model.assembly import MooringModel  # noqa: E402

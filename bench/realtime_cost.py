@@ -42,7 +42,7 @@ import numpy as np  # noqa: E402
 import report  # noqa: E402
 import tension_events  # noqa: E402
 
-from buoy_mooring_ros import parameter_files  # noqa: E402
+from buoy_mooring_ros.interface import parameter_files  # noqa: E402
 from buoy_mooring_ros.simulation import Simulation  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -32,7 +32,7 @@ from scipy import optimize
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from buoy_mooring_ros import parameter_files  # noqa: E402
+from buoy_mooring_ros.interface import parameter_files  # noqa: E402
 from buoy_mooring_ros.model import catalogue  # noqa: E402
 from buoy_mooring_ros.model import equilibrium  # noqa: E402
 from buoy_mooring_ros.model import seabed_catenary  # noqa: E402

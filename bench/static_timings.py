@@ -25,7 +25,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from many_masses import newton_outcomes  # noqa: E402 (bench/, the script's folder)
 
-from buoy_mooring_ros import parameter_files  # noqa: E402
+from buoy_mooring_ros.interface import parameter_files  # noqa: E402
 from buoy_mooring_ros.interface import parameters  # noqa: E402
 from buoy_mooring_ros.model import equilibrium  # noqa: E402
 from buoy_mooring_ros.model.assembly import MooringModel  # noqa: E402

@@ -36,7 +36,7 @@ import scipy
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from buoy_mooring_ros import parameter_files  # noqa: E402
+from buoy_mooring_ros.interface import parameter_files  # noqa: E402
 from buoy_mooring_ros.interface import parameters  # noqa: E402
 from buoy_mooring_ros.interface import schema  # noqa: E402
 from buoy_mooring_ros.model import equilibrium  # noqa: E402

@@ -175,7 +175,7 @@ def write_params(directory, base, changes: Optional[Mapping[str, Any]] = None,
     """
     import yaml
 
-    from buoy_mooring_ros import parameter_files
+    from buoy_mooring_ros.interface import parameter_files
 
     base = Path(base)
     params = parameter_files.load_parameter_file(

@@ -26,7 +26,7 @@ import time
 from typing import Optional, Sequence
 
 from buoy_mooring_ros import model
-from buoy_mooring_ros import parameter_files
+from buoy_mooring_ros.interface import parameter_files
 from buoy_mooring_ros.interface import schema
 from buoy_mooring_ros.simulation import Simulation
 

@@ -30,8 +30,8 @@ import subprocess
 
 import pytest
 
-from buoy_mooring_ros import motion_files
-from buoy_mooring_ros import parameter_files
+from buoy_mooring_ros.interface import motion_files
+from buoy_mooring_ros.interface import parameter_files
 from buoy_mooring_ros.interface import schema
 from buoy_mooring_ros.simulation import Simulation
 from buoy_mooring_ros.testing import clean_env

@@ -22,7 +22,7 @@ import time
 import numpy as np
 import pytest
 
-from buoy_mooring_ros import parameter_files
+from buoy_mooring_ros.interface import parameter_files
 from buoy_mooring_ros.model import catenary
 from buoy_mooring_ros.offline import plots
 from buoy_mooring_ros.offline import progress

@@ -33,7 +33,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from buoy_mooring_ros import parameter_files
+from buoy_mooring_ros.interface import parameter_files
 from buoy_mooring_ros.interface import parameters
 from buoy_mooring_ros.model import assembly
 from buoy_mooring_ros.model import equilibrium

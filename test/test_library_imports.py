@@ -7,12 +7,12 @@ No arrow back:
   numpy, scipy and numba only, never rclpy, matplotlib or yaml (no file IO), and nothing
   of the package outside model/;
 - ``buoy_mooring_ros.interface``: the contract of both front ends, ROS-free, above the
-  model only: the parameters (schema, limits, ``from_params``) and the published topics
-  declared once (both front ends render them);
+  model only: the parameters (schema, limits, ``from_params``, the parameter-file reader
+  and the motion files) and the published topics declared once (both front ends render
+  them);
 - the simulation layer, ROS-free: ``buoy_mooring_ros.simulation`` (the run above the
-  model), ``buoy_mooring_ros.parameter_files`` (the parameter files of both front ends),
-  ``buoy_mooring_ros.motion_files``, ``buoy_mooring_ros.moordyn`` (MoorDyn input files)
-  and ``buoy_mooring_ros.warm_up`` (which compiles the model by running it);
+  model), ``buoy_mooring_ros.moordyn`` (MoorDyn input files) and
+  ``buoy_mooring_ros.warm_up`` (which compiles the model by running it);
 - the front ends, side by side and blind to each other: ``buoy_mooring_ros.ros`` (the
   node) and the offline command (``buoy_mooring_ros.offline``, entry point
   ``buoy_mooring_ros.offline.cli``, which imports no ROS);
@@ -58,9 +58,7 @@ def layer(module: str) -> str:
     if parts == [PACKAGE]:
         return 'package'
     first = parts[1]
-    return {'parameter_files': 'simulation', 'motion_files': 'simulation',
-            'moordyn': 'simulation',
-            'warm_up': 'simulation'}.get(first, first)
+    return {'moordyn': 'simulation', 'warm_up': 'simulation'}.get(first, first)
 
 
 def package_modules():
@@ -88,7 +86,7 @@ def imports_of(module: str, path: Path):
                     package = package[:-1]
                 base = '.'.join(package[:len(package) - node.level + 1] + [base])
             base = base.rstrip('.')
-            if base == PACKAGE:    # from buoy_mooring_ros import parameter_files
+            if base == PACKAGE:    # from buoy_mooring_ros import simulation
                 found.update(f'{base}.{alias.name}' for alias in node.names)
             else:
                 found.add(base)
@@ -161,7 +159,7 @@ def test_model_modules_import_no_ros_and_no_plotting():
 
 def test_the_simulation_the_interface_and_the_offline_command_import_no_ros():
     """The simulation, the interface and the offline command load no rclpy (nor matplotlib)."""
-    names = ['buoy_mooring_ros.simulation', 'buoy_mooring_ros.parameter_files'] + [
+    names = ['buoy_mooring_ros.simulation'] + [
         name for name in package_modules() if layer(name) in ('offline', 'interface')]
     plotting = {'buoy_mooring_ros.offline.plots', 'buoy_mooring_ros.offline.sweep_plot'}
     assert loaded_after_import(set(names) - plotting - {DASK_MODULE}) == '[]'

@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 
 from buoy_mooring_ros import moordyn
-from buoy_mooring_ros import motion_files
-from buoy_mooring_ros import parameter_files
+from buoy_mooring_ros.interface import motion_files
+from buoy_mooring_ros.interface import parameter_files
 from buoy_mooring_ros.interface import parameters
 from buoy_mooring_ros.interface import schema
 from buoy_mooring_ros.model.system import SystemConfig

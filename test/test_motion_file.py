@@ -1,5 +1,7 @@
 """
-Prescribed buoy motion from a file: ``buoy.prescribed.file`` (motion_files.py, prescribed.py).
+Prescribed buoy motion from a file: ``buoy.prescribed.file``.
+
+Read by interface/motion_files.py, followed by model/prescribed.py.
 
 Checks: the angles are roll, pitch and yaw about the world axes; the splines reproduce an
 analytic motion (a surge sine and a yaw sine sampled at 10 Hz) within the cubic spline's
@@ -23,9 +25,9 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from buoy_mooring_ros import motion_files
-from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros import simulation
+from buoy_mooring_ros.interface import motion_files
+from buoy_mooring_ros.interface import parameter_files
 from buoy_mooring_ros.model import prescribed
 from buoy_mooring_ros.offline import series
 from buoy_mooring_ros.testing import offline_command

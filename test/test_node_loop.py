@@ -14,8 +14,8 @@ import time
 import numpy as np
 import pytest
 
-from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.interface import limits
+from buoy_mooring_ros.interface import parameter_files
 from buoy_mooring_ros.interface import parameters
 from buoy_mooring_ros.ros import winches
 from buoy_mooring_ros.ros.loop import COMMAND

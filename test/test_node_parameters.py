@@ -433,7 +433,7 @@ def clump_values(clump_node, names):
 
 
 def test_sections_and_bodies_are_declared_with_the_file_s_values(clump_node):
-    from buoy_mooring_ros import parameter_files
+    from buoy_mooring_ros.interface import parameter_files
     from buoy_mooring_ros.interface import line_parameters
     from rcl_interfaces.msg import ParameterType
     from rcl_interfaces.srv import DescribeParameters
@@ -500,7 +500,7 @@ def test_the_clump_s_lumped_mass_is_published_among_the_line_s_nodes(clump_node)
     paced at real-time factor 1 the first message comes within START_TIMEOUT (60 s) of the
     start; 1e-3 m is that bound with room.
     """
-    from buoy_mooring_ros import parameter_files
+    from buoy_mooring_ros.interface import parameter_files
     from buoy_mooring_ros.simulation import Simulation
 
     process, probe, recorder = clump_node

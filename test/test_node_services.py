@@ -124,7 +124,7 @@ def test_reset_goes_back_to_the_initial_state_and_time_goes_on(node):
 
 
 def test_settle_jumps_to_the_static_equilibrium_under_the_present_loads(node):
-    from buoy_mooring_ros import parameter_files
+    from buoy_mooring_ros.interface import parameter_files
     from buoy_mooring_ros.model import assembly
     from buoy_mooring_ros.model import equilibrium
     from buoy_mooring_ros.model import outputs
@@ -167,7 +167,7 @@ def test_settle_of_a_vessel_reports_the_offline_equilibrium_s_mooring_force(tmp_
     lines' net weight, here); the forces are 1.66e6 N down and 1.9e3 N towards c1 (the
     current's drag).
     """
-    from buoy_mooring_ros import parameter_files
+    from buoy_mooring_ros.interface import parameter_files
     from buoy_mooring_ros.model import equilibrium
     from buoy_mooring_ros.model.assembly import MooringModel
     from geometry_msgs.msg import PoseStamped

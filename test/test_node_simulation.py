@@ -5,9 +5,9 @@ import time
 import numpy as np
 import pytest
 
-from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros import simulation
 from buoy_mooring_ros.interface import limits
+from buoy_mooring_ros.interface import parameter_files
 from buoy_mooring_ros.model import bounds
 from buoy_mooring_ros.model import waves
 from buoy_mooring_ros.simulation import FLOOR_LIMIT

@@ -80,7 +80,7 @@ def run():
 
 
 def offline_model():
-    from buoy_mooring_ros import parameter_files
+    from buoy_mooring_ros.interface import parameter_files
     from buoy_mooring_ros.model import assembly
 
     system = parameter_files.load_system(CONFIG / BASE, overrides=OVERRIDES)

@@ -20,7 +20,7 @@ pytestmark = [pytest.mark.simulation, pytest.mark.usefixtures('compiled_model')]
 
 rosbags = pytest.importorskip('rosbags', reason='the bag writer needs rosbags (requirements)')
 
-from buoy_mooring_ros import parameter_files  # noqa: E402
+from buoy_mooring_ros.interface import parameter_files  # noqa: E402
 from buoy_mooring_ros.offline import series  # noqa: E402
 from buoy_mooring_ros.offline.bag import BagError  # noqa: E402
 from buoy_mooring_ros.offline.bag import BagWriter  # noqa: E402

@@ -11,7 +11,7 @@ import numpy as np
 
 import pytest
 
-from buoy_mooring_ros import parameter_files
+from buoy_mooring_ros.interface import parameter_files
 from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.model import rotation
 from buoy_mooring_ros.model.assembly import MooringModel

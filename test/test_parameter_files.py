@@ -1,5 +1,5 @@
 """
-The parameter-file reader of both front ends (buoy_mooring_ros/parameter_files.py).
+The parameter-file reader of both front ends (buoy_mooring_ros/interface/parameter_files.py).
 
 Files are read as rcl reads them (sections, numbers, merging in order); with ROS 2's
 rules, what rcl refuses is refused in one line naming the file or the parameter.
@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from buoy_mooring_ros import parameter_files
+from buoy_mooring_ros.interface import parameter_files
 from buoy_mooring_ros.interface import schema
 
 pytestmark = pytest.mark.simulation

@@ -18,7 +18,7 @@ from test_energy import DRIFT
 from test_energy import energy
 from test_energy import RTOL
 
-from buoy_mooring_ros import parameter_files
+from buoy_mooring_ros.interface import parameter_files
 from buoy_mooring_ros.interface import parameters
 from buoy_mooring_ros.interface import schema
 from buoy_mooring_ros.model import assembly

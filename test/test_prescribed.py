@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 from scipy import optimize
 
-from buoy_mooring_ros import parameter_files
+from buoy_mooring_ros.interface import parameter_files
 from buoy_mooring_ros.model import catenary
 from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import jacobian

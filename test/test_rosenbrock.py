@@ -13,7 +13,7 @@ import pytest
 from scipy import sparse
 from scipy.sparse.linalg import splu
 
-from buoy_mooring_ros import parameter_files
+from buoy_mooring_ros.interface import parameter_files
 from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import integrate
 from buoy_mooring_ros.model import jacobian

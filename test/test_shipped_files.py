@@ -22,8 +22,8 @@ from pathlib import Path
 
 import pytest
 
-from buoy_mooring_ros import motion_files
-from buoy_mooring_ros import parameter_files
+from buoy_mooring_ros.interface import motion_files
+from buoy_mooring_ros.interface import parameter_files
 from buoy_mooring_ros.model.system import MotionTable
 
 pytestmark = pytest.mark.simulation

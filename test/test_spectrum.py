@@ -12,7 +12,7 @@ import subprocess
 import numpy as np
 import pytest
 
-from buoy_mooring_ros import parameter_files
+from buoy_mooring_ros.interface import parameter_files
 from buoy_mooring_ros.interface import schema
 from buoy_mooring_ros.model import spectrum
 from buoy_mooring_ros.model import waves

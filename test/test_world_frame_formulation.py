@@ -38,7 +38,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from buoy_mooring_ros import parameter_files
+from buoy_mooring_ros.interface import parameter_files
 from buoy_mooring_ros.interface import parameters
 from buoy_mooring_ros.model import assembly
 from buoy_mooring_ros.model import trajectory

@@ -2,7 +2,7 @@
 Flat parameters to the validated system (:func:`from_params`) and the front ends' settings.
 
 ``from_params`` takes the flat dictionary of a parameter file (read by
-:mod:`buoy_mooring_ros.parameter_files`), of ``--set`` overrides or of the node's
+:mod:`buoy_mooring_ros.interface.parameter_files`), of ``--set`` overrides or of the node's
 parameters after a run-time update, checks every value against the schema
 (:mod:`buoy_mooring_ros.interface.schema`) and the physical limits
 (:mod:`buoy_mooring_ros.interface.limits`), fills in the documented defaults (a solid sphere

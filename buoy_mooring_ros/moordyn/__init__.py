@@ -53,8 +53,8 @@ point (e.g. between two free points), nonlinear EA or damping tables, VIV, point
 negative UnstrLen, EI != 0 unless ``ignore_bending``.  Options that only tune MoorDyn's
 solver (:data:`SOLVER_OPTIONS`) and the outputs are reported once as not used.
 
-It sits in the simulation layer with :mod:`buoy_mooring_ros.parameter_files`: the model
-reads no files.
+It sits in the simulation layer, above the interface's parameter files
+(:mod:`buoy_mooring_ros.interface.parameter_files`): the model reads no files.
 
 The modules: :mod:`~buoy_mooring_ros.moordyn.format` (the file model: sections, rows,
 the errors with file and line, the shared tables), :mod:`~buoy_mooring_ros.moordyn.tables`

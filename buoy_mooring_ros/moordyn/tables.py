@@ -13,7 +13,7 @@ from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
-from buoy_mooring_ros import motion_files
+from buoy_mooring_ros.interface import motion_files
 from buoy_mooring_ros.moordyn.format import (
     BODY_COLUMNS, Line, LINE_COLUMNS, LINE_TYPE_COLUMNS, OPTION_NAMES, Parsed, Point,
     POINT_COLUMNS, POINT_FORCE_COLUMNS, POINT_KINDS, Row, SOLVER_OPTIONS, Source)

@@ -11,7 +11,7 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from buoy_mooring_ros import motion_files
+from buoy_mooring_ros.interface import motion_files
 from buoy_mooring_ros.interface import schema
 from buoy_mooring_ros.model.system import BuoyConfig, LineConfig, SystemConfig
 from buoy_mooring_ros.moordyn.format import (

@@ -2,7 +2,7 @@
 The offline command ``buoy-mooring-sim``: the node's model without ROS.
 
 Reads the node's parameter files (``buoy_mooring: ros__parameters:``) with the node's
-reader (:mod:`buoy_mooring_ros.parameter_files`, ROS 2's rules), runs them on the node's
+reader (:mod:`buoy_mooring_ros.interface.parameter_files`, ROS 2's rules), runs them on the node's
 simulation layer (:class:`buoy_mooring_ros.simulation.Simulation`: the same start state)
 and imports no ROS package::
 
@@ -50,8 +50,8 @@ from typing import List, Optional, Sequence
 import numpy as np
 
 from buoy_mooring_ros import moordyn
-from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros import simulation
+from buoy_mooring_ros.interface import parameter_files
 from buoy_mooring_ros.interface import parameters
 from buoy_mooring_ros.interface import schema
 from buoy_mooring_ros.model import assembly

@@ -45,7 +45,7 @@ from distributed import Client
 from distributed import LocalCluster
 from distributed import WorkerPlugin
 
-from buoy_mooring_ros import motion_files
+from buoy_mooring_ros.interface import motion_files
 from buoy_mooring_ros.interface import schema
 from buoy_mooring_ros.offline import cli
 from buoy_mooring_ros.offline import sweep_runs

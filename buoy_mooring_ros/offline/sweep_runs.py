@@ -38,9 +38,9 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
-from buoy_mooring_ros import motion_files
-from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros import simulation
+from buoy_mooring_ros.interface import motion_files
+from buoy_mooring_ros.interface import parameter_files
 from buoy_mooring_ros.interface import parameters
 from buoy_mooring_ros.interface import schema
 from buoy_mooring_ros.offline import bag as bags

@@ -53,10 +53,10 @@ from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import SetBool
 from std_srvs.srv import Trigger
 
-from buoy_mooring_ros import motion_files
-from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros import warm_up
 from buoy_mooring_ros.interface import limits
+from buoy_mooring_ros.interface import motion_files
+from buoy_mooring_ros.interface import parameter_files
 from buoy_mooring_ros.interface import schema
 from buoy_mooring_ros.interface import topics
 from buoy_mooring_ros.model import assembly
@@ -350,7 +350,7 @@ def _check_parameter_files(paths, node_name: str = NODE_NAME) -> None:
     Raise ConfigError for ``--params-file`` files that the node cannot take.
 
     The offline command's reader with ROS 2's rules
-    (:func:`buoy_mooring_ros.parameter_files.load_parameter_files`), before rcl parses
+    (:func:`buoy_mooring_ros.interface.parameter_files.load_parameter_files`), before rcl parses
     the files: what rcl refuses (YAML errors, aliases, mixed lists, keys without values)
     and files without the node's section (empty, misspelt node name) are one line naming
     the file or the parameter, the offline command's line, instead of rcl's own.

@@ -31,8 +31,8 @@ from rcl_interfaces.msg import ParameterDescriptor
 from rcl_interfaces.msg import ParameterType
 from rclpy.parameter import Parameter
 
-from buoy_mooring_ros import parameter_files
 from buoy_mooring_ros.interface import line_parameters
+from buoy_mooring_ros.interface import parameter_files
 from buoy_mooring_ros.interface.schema import (
     body_parameter_name, BODY_PARAMETERS, ConfigError, GLOBAL_PARAMETERS, line_parameter_name,
     LINE_PARAMETERS, ParameterSpec, section_parameter_name, SECTION_PARAMETERS)

@@ -23,8 +23,8 @@ Nested keys flatten to the dotted parameter names of the schema (``water.depth``
 * a parameter that names a file (:data:`PATH_PARAMETERS`) is relative to the directory
   of the parameter file that sets it: made so as the file is read (:func:`resolve_path`).
 
-It sits in the simulation layer (model -> simulation -> (ros | offline)): the model does
-no file IO and never imports yaml.
+It sits in the interface layer (model -> interface -> simulation -> (ros | offline)): the
+model does no file IO and never imports yaml.
 """
 
 from pathlib import Path
@@ -34,7 +34,7 @@ from typing import Any, Mapping, Optional, Sequence
 import numpy as np
 import yaml
 
-from buoy_mooring_ros import motion_files
+from buoy_mooring_ros.interface import motion_files
 from buoy_mooring_ros.interface.schema import ConfigError
 from buoy_mooring_ros.model.system import SystemConfig
 

@@ -19,8 +19,8 @@ file and the line.  :func:`system_from_params` is the one way from flat paramete
 system for both front ends: the model reads no files, so the table is read here and
 handed to :func:`~buoy_mooring_ros.interface.parameters.from_params`.
 
-It sits in the simulation layer with :mod:`buoy_mooring_ros.parameter_files` (which makes
-a relative path relative to the parameter file that sets it).
+It sits in the interface layer with :mod:`buoy_mooring_ros.interface.parameter_files`
+(which makes a relative path relative to the parameter file that sets it).
 """
 
 import math

@@ -12,8 +12,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from buoy_mooring_ros import parameter_files
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros.interface import parameter_files
+from buoy_mooring_ros.interface import parameters
 from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.model.assembly import MooringModel
@@ -133,14 +133,14 @@ def test_a_heap_starts_slack_up_to_its_hanging_part():
     touchdown in the line's plane, so that no segment of the start is stretched (the
     zigzag once took the arclengths in the masses' order, from the buoy, and stretched the
     two segments at the touchdown by 29 % and 33 %: a start 2800 times the loads off,
-    from which the solve failed with 15 masses a line); and the solve converges.  The hanging part is stretched by
-    its weight, at most V / (E A) with V the catenary's vertical force at the top; 1e-9:
-    rounding of lengths of 2 m.
+    from which the solve failed with 15 masses a line); and the solve converges.  The
+    hanging part is stretched by its weight, at most V / (E A) with V the catenary's
+    vertical force at the top; 1e-9: rounding of lengths of 2 m.
     """
     params = parameter_files.load_parameter_file(CONFIG / 'seabed_friction.yaml')
     params.update({'waves.components': [], 'current': [0.0, 0.0, 0.0],
                    'external.force': [-3000.0, 0.0, 0.0]})
-    model = MooringModel(config.from_params(params))
+    model = MooringModel(parameters.from_params(params))
     y = model.initial_state()
     c = model.rotation_matrix(y)
     position, c = equilibrium.catenary_pose(model, c @ model.split(y)[1], c,

@@ -12,15 +12,16 @@ from typing import Dict, List, Optional, Tuple
 
 import numpy as np
 
-from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import layout
 from buoy_mooring_ros.model import outputs
 from buoy_mooring_ros.model import parting
+from buoy_mooring_ros.model.system import SystemConfig
 
 MAX_SPEED = 100.0
-"""m/s: no moored buoy moves this fast (currents are at most :data:`config.MAX_CURRENT`,
-12 m/s, and the orbital speeds of the waves that config admits are of that order): the
-buoy's speed, or the speed of its surface |omega| R_B, beyond it is a runaway."""
+"""m/s: no moored buoy moves this fast (currents are at most
+:data:`buoy_mooring_ros.interface.limits.MAX_CURRENT`, 12 m/s, and the orbital speeds of
+the waves that the parameters admit are of that order): the buoy's speed, or the speed of
+its surface |omega| R_B, beyond it is a runaway."""
 
 IMPACT_SPEED = 20.0
 """m/s: faster than any lumped mass reaches the seabed.  Chain falls through water at its
@@ -35,7 +36,7 @@ back from the state's arithmetic at z = -1.8e-15 m (config/chain_polyester_chain
 stays far below this bound, and a run away would pass it at once."""
 
 
-def seabed_limits(system: config.SystemConfig) -> List[np.ndarray]:
+def seabed_limits(system: SystemConfig) -> List[np.ndarray]:
     """
     Return, per line, the lowest heights (n + 2,) m that its points P_0..P_{n+1} may reach.
 
@@ -62,7 +63,7 @@ def seabed_limits(system: config.SystemConfig) -> List[np.ndarray]:
     return limits
 
 
-def out_of_bounds(snap: outputs.Snapshot, system: config.SystemConfig, sea: np.ndarray,
+def out_of_bounds(snap: outputs.Snapshot, system: SystemConfig, sea: np.ndarray,
                   limits: Optional[List[np.ndarray]] = None) -> Optional[str]:
     """
     Return why ``snap`` is outside the physical bounds, or None (docs/interface.md).
@@ -110,7 +111,7 @@ def out_of_bounds(snap: outputs.Snapshot, system: config.SystemConfig, sea: np.n
     return None
 
 
-def breaks(snap: outputs.Snapshot, system: config.SystemConfig) -> Dict[int, Tuple[int, float]]:
+def breaks(snap: outputs.Snapshot, system: SystemConfig) -> Dict[int, Tuple[int, float]]:
     """
     Return the lines of ``snap`` that part at their breaking load: {line index: (segment, N)}.
 

@@ -13,7 +13,8 @@ of simulated time on which the tensions are checked against the breaking loads
 import math
 from typing import Collection, Dict, List, Sequence, Tuple
 
-from buoy_mooring_ros.model import config
+from buoy_mooring_ros.interface.schema import line_parameter_name
+from buoy_mooring_ros.model.system import SystemConfig
 
 BREAK_CHECK_PERIOD = 0.02
 """s (simulated): tensions are checked against the breaking loads of the lines that part
@@ -31,7 +32,7 @@ class FailureSchedule:
         self.times: Dict[int, float] = {}
         """Armed ``failure.time`` of the lines: {line index: s}."""
 
-    def update(self, system: config.SystemConfig, names: Sequence[str],
+    def update(self, system: SystemConfig, names: Sequence[str],
                parted: Collection[int]) -> List[int]:
         """
         Arm or disarm the lines whose ``failure.time`` is among the parameter ``names``.
@@ -41,12 +42,12 @@ class FailureSchedule:
         """
         commanded = []
         for index, line in enumerate(system.lines):
-            if config.line_parameter_name(line.name, 'failure.time') in names:
+            if line_parameter_name(line.name, 'failure.time') in names:
                 if line.failure.time >= 0.0 and index not in parted:
                     self.times[index] = line.failure.time
                 else:
                     self.times.pop(index, None)
-            if config.line_parameter_name(line.name, 'parted') in names and line.failure.parted:
+            if line_parameter_name(line.name, 'parted') in names and line.failure.parted:
                 commanded.append(index)
         return commanded
 
@@ -60,7 +61,7 @@ class FailureSchedule:
         return min(due) if due else (math.inf, -1)
 
 
-def next_check(now: float, t: float, system: config.SystemConfig,
+def next_check(now: float, t: float, system: SystemConfig,
                parted: Collection[int]) -> float:
     """
     Return the next break check after ``now``, at most ``t`` (s).
@@ -77,7 +78,7 @@ def next_check(now: float, t: float, system: config.SystemConfig,
     return min(t, check)
 
 
-def all_failure_parameters(system: config.SystemConfig) -> List[str]:
+def all_failure_parameters(system: SystemConfig) -> List[str]:
     """Return the names of every line's ``failure.time`` and ``parted`` (at start-up)."""
-    return [config.line_parameter_name(line.name, key) for line in system.lines
+    return [line_parameter_name(line.name, key) for line in system.lines
             for key in ('failure.time', 'parted')]

@@ -48,9 +48,9 @@ from typing import Dict, Optional, Sequence, Tuple
 
 import numpy as np
 
+from buoy_mooring_ros.interface import schema
 from buoy_mooring_ros.model import assembly
 from buoy_mooring_ros.model import bounds
-from buoy_mooring_ros.model import config
 from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import integrate
 from buoy_mooring_ros.model import outputs
@@ -59,6 +59,7 @@ from buoy_mooring_ros.model import prescribed
 from buoy_mooring_ros.model import trajectory
 from buoy_mooring_ros.model import waves
 from buoy_mooring_ros.model import winch
+from buoy_mooring_ros.model.system import SystemConfig
 from buoy_mooring_ros.simulation.failures import all_failure_parameters
 from buoy_mooring_ros.simulation.failures import FailureSchedule
 from buoy_mooring_ros.simulation.failures import next_check
@@ -96,7 +97,7 @@ class Simulation:
     Parameters
     ----------
     system : SystemConfig
-        The validated configuration (``config.from_params``).
+        The validated configuration (:func:`~buoy_mooring_ros.interface.parameters.from_params`).
 
     Raises
     ------
@@ -105,7 +106,7 @@ class Simulation:
 
     """
 
-    def __init__(self, system: config.SystemConfig) -> None:
+    def __init__(self, system: SystemConfig) -> None:
         self.system = system
         self.model = assembly.MooringModel(system)
         self._limits = bounds.seabed_limits(system)   # of parameters fixed at start-up
@@ -362,7 +363,7 @@ class Simulation:
         return used
 
     @_input
-    def apply_runtime(self, system: config.SystemConfig, names: Sequence[str]) -> None:
+    def apply_runtime(self, system: SystemConfig, names: Sequence[str]) -> None:
         """Apply the run-time parameters ``names`` that changed, from ``system``."""
         self.system = system
         self.floor.settings = system.integrator
@@ -408,13 +409,13 @@ class Simulation:
         """Return the lines parted so far: {line name: their break}."""
         return {self.line_names[index]: part for index, part in self.model.parts.items()}
 
-    def _failure_parameters(self, system: config.SystemConfig, names: Sequence[str]) -> None:
+    def _failure_parameters(self, system: SystemConfig, names: Sequence[str]) -> None:
         """Arm the changed ``failure.time`` of the lines; part those with ``parted`` set."""
         for index in self.failures.update(system, names, self.model.parts):
             self.part(index)
 
     # -------------------------------------------------------------- winches
-    def _start_winches(self, system: config.SystemConfig, t: float = 0.0) -> list:
+    def _start_winches(self, system: SystemConfig, t: float = 0.0) -> list:
         """Return the lines' winches at their initial lengths, heading for winch_target."""
         winches = winch.start(system.lines, t)
         for index, unit in enumerate(winches):
@@ -441,14 +442,14 @@ class Simulation:
         """Return the unstretched lengths (nu,) m of the lines at the present time."""
         return self.model.line_lengths(self.t)
 
-    def _winch_parameters(self, system: config.SystemConfig, names: Sequence[str]) -> None:
+    def _winch_parameters(self, system: SystemConfig, names: Sequence[str]) -> None:
         """Apply changed ``line.<line>.winch_target`` parameters."""
         for index, line in enumerate(system.lines):
-            if config.line_parameter_name(line.name, 'winch_target') in names:
+            if schema.line_parameter_name(line.name, 'winch_target') in names:
                 self.set_length_target(index, line.winch_target)
 
     # ------------------------------------------------------------- services
-    def reset(self, system: Optional[config.SystemConfig] = None) -> None:
+    def reset(self, system: Optional[SystemConfig] = None) -> None:
         """
         Go back to the initial state; inputs back to the parameters' values.
 

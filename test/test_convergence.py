@@ -177,14 +177,13 @@ def test_stepper_ticks_give_the_states_of_simulate(method, tolerance):
     §10.3 in waves from equilibrium, 1 s: Stepper.advance_to at 0.02 s = simulate(t_eval).
 
     Both drive the same solver from the same state, so they take the same steps and read
-    the ticks off the same dense output: identical states up to the start of solve_ivp's
-    last step, which it shortens to end at t_end; ticks inside that step may differ by
-    the tolerance.  ROS2 at rtol = atol = 1e-4 (15 steps), DOP853 at 1e-6.
-    Checked: at every tick the RMS over the state of |difference| / (rtol |y| + atol) is
-    at most 3 (the solvers control the local error in that RMS norm, so one component
-    alone may reach sqrt(n) times it; measured: at most 0.85, DOP853, last tick), and the
-    ticks that agree to 1e-12 are a prefix of more than half of the run (measured: all
-    but the last one or two ticks).
+    the ticks off the same dense output: identical states, to 1e-12 (round-off of the
+    two paths' arithmetic).  simulate runs 0.5 s past the last tick, so that the step
+    that solve_ivp shortens to end at t_end is not one that holds a tick (a tick inside a
+    shortened step differs by that step's own error and the dense output's, not
+    controlled by the solver: 7.9 tolerances at 1.0 s for DOP853, measured against a
+    reference at rtol 1e-11, where simulate's step end was off by 0.0025).  ROS2 at
+    rtol = atol = 1e-4, DOP853 at 1e-6.
     """
     cfg = _system(10, 'half', 0.0)
     params = dict(cfg.params)
@@ -193,26 +192,18 @@ def test_stepper_ticks_give_the_states_of_simulate(method, tolerance):
     y0 = equilibrium.solve(model).state
     rtol = atol = tolerance
     ticks = np.arange(1, 51) * 0.02
-    result = integrate.simulate(model, ticks[-1], y0, t_eval=ticks, method=method,
+    result = integrate.simulate(model, ticks[-1] + 0.5, y0, t_eval=ticks, method=method,
                                 rtol=rtol, atol=atol)
     assert result.success, result.message
     stepper = integrate.Stepper(model, y0, method=method, rtol=rtol, atol=atol)
-    identical = []
     for i, t in enumerate(ticks):
         y = stepper.advance_to(t)
         expected = result.y[:, i]
         error = np.abs(y - expected)
-        scaled = error / (rtol * np.abs(expected) + atol)
-        worst = int(np.argmax(scaled))
-        rms = float(np.sqrt(np.mean(scaled**2)))
-        assert rms <= 3.0, (
-            f'{method}, t = {t:.2f} s: RMS scaled difference {rms:.3g} > 3; worst '
-            f'state[{worst}] expected (simulate) {expected[worst]:.12g}, computed (Stepper) '
-            f'{y[worst]:.12g}')
-        identical.append(bool(np.all(error <= 1e-12 * (np.abs(expected) + 1.0))))
-    prefix = identical.index(False) if False in identical else len(identical)
-    assert prefix > len(ticks) // 2 and not any(identical[prefix:]), (
-        f'{method}: ticks identical to simulate: {identical}; expected all but the last few')
+        worst = int(np.argmax(error / (np.abs(expected) + 1.0)))
+        assert np.all(error <= 1e-12 * (np.abs(expected) + 1.0)), (
+            f'{method}, t = {t:.2f} s: state[{worst}] expected (simulate) '
+            f'{expected[worst]:.15g}, computed (Stepper) {y[worst]:.15g}')
     assert stepper.t == ticks[-1]
     assert stepper.n_steps > 0 and stepper.nfev > 0
 

@@ -16,7 +16,11 @@ For each parameter file (default: the five of config/) it measures:
     number;
   - the last values of ``real-time factor measured`` (the node's own measure over its
     last 1 s diagnostics window, and its range over all statuses after the first) and
-    of ``publishing wall time per tick (ms)``, and the last simulated time.
+    of ``publishing wall time per tick (ms)``, and the last simulated time;
+  - what the bounded-cost mode cost in accuracy (docs/model.md, "Real time"): the steps
+    at the floor and below it among all the integrator's steps (the last status's
+    totals) and the largest error estimate accepted at the floor over all statuses
+    (x the tolerance).
 
   Then it sends SIGINT and checks that the node exits with status 0.  The node runs with
   ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` and ``ROS_DOMAIN_ID`` ``--domain`` (87), as
@@ -64,6 +68,10 @@ STATUS_NAME = f'/{NODE_NAME}: simulation'
 RTF_KEY = 'real-time factor measured'
 PUBLISHING_KEY = 'publishing wall time per tick (ms)'
 SIM_TIME_KEY = 'simulated time (s)'
+STEPS_KEY = 'integrator steps'
+FLOOR_STEPS_KEY = 'steps at the floor'
+SUB_FLOOR_STEPS_KEY = 'steps below the floor'
+FLOOR_ERROR_KEY = 'largest error at the floor in window (x tolerance)'
 STATUS_MARGIN = 1.5     # s of statuses recorded past --seconds (they come at about 1 Hz)
 # Environment of the node, as buoy_mooring_ros.testing.clean_env builds it (this script
 # does not import the plugin, which needs pytest).
@@ -128,7 +136,9 @@ def measure_node(path: Path, probe, args: argparse.Namespace) -> dict:
     Keys: ``rtf``, ``publishing`` and ``sim_time`` (strings as the node sends them, or
     None without diagnostics), ``sim_first`` (simulated time of the first message),
     ``rtf_range`` (min, max of the measured factor after the
-    first message), ``messages``, ``exit`` (exit status) and ``note`` (what went wrong).
+    first message), ``messages``, ``exit`` (exit status) and ``note`` (what went wrong);
+    ``floor`` (steps at the floor, below it, all steps; the largest error at the floor)
+    or None.
     """
     from diagnostic_msgs.msg import DiagnosticArray
     from rclpy.executors import SingleThreadedExecutor
@@ -150,7 +160,8 @@ def measure_node(path: Path, probe, args: argparse.Namespace) -> dict:
         command += ['-p', assignment]
     tow = towing_publisher(probe, args.tow)
     result = {'rtf': None, 'publishing': None, 'sim_time': None, 'sim_first': None,
-              'rtf_range': None, 'windows': [], 'messages': 0, 'exit': None, 'note': ''}
+              'rtf_range': None, 'windows': [], 'messages': 0, 'exit': None, 'note': '',
+              'floor': None}
     with tempfile.TemporaryDirectory(prefix='node_speed_') as tmp:
         log_path = Path(tmp) / 'output.log'
         with open(log_path, 'w') as log:
@@ -192,7 +203,21 @@ def measure_node(path: Path, probe, args: argparse.Namespace) -> dict:
         if factors:
             result['rtf_range'] = (min(factors), max(factors))
         result['windows'] = window_factors(received, args.window)
+        errors = [float(values[FLOOR_ERROR_KEY]) for _, values in received
+                  if FLOOR_ERROR_KEY in values]
+        if STEPS_KEY in last and errors:
+            result['floor'] = (int(last[FLOOR_STEPS_KEY]), int(last[SUB_FLOOR_STEPS_KEY]),
+                               int(last[STEPS_KEY]), max(errors))
     return result
+
+
+def floor_summary(floor: Optional[tuple]) -> str:
+    """Return the accuracy cost of the bounded-cost mode as a phrase (:func:`measure_node`)."""
+    if floor is None:
+        return 'no floor counts'
+    at, below, steps, error = floor
+    return (f'{at} of {steps} steps at the floor ({100.0 * at / max(steps, 1):.3g} %), '
+            f'{below} below it, largest error there {error:.3g} x the tolerance')
 
 
 TOW_PERIOD = 0.05
@@ -370,7 +395,8 @@ def main(argv=None) -> int:
                   f'{window_summary(node["windows"])}, r = {node["rtf"]}{spread} over '
                   f'{node["messages"]} diagnostics, publishing {node["publishing"]} ms/tick, '
                   f'simulated time '
-                  f'{node["sim_first"]} -> {node["sim_time"]} s, exit status {node["exit"]}'
+                  f'{node["sim_first"]} -> {node["sim_time"]} s, exit status {node["exit"]}; '
+                  f'{floor_summary(node["floor"])}'
                   + (f' ({node["note"]})' if node['note'] else ''), flush=True)
             stepper = measure_stepper(path, args)
             print(f'{path.name}: Stepper {stepper["method"]} {stepper["rate"]:.3g} sim s/wall '

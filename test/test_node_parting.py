@@ -29,6 +29,7 @@ import numpy as np
 import pytest
 
 from buoy_mooring_ros.model.events import Event
+from buoy_mooring_ros.simulation import failures
 from buoy_mooring_ros.testing import all_finite
 from buoy_mooring_ros.testing import call
 from buoy_mooring_ros.testing import clean_env
@@ -522,10 +523,14 @@ def test_a_line_parts_at_its_breaking_load(node):
     assert part.tension >= BREAKING_LOAD
     a1 = tensions(node, 'a1')
     assert all(values.max() < BREAKING_LOAD for t, values in a1 if t < part.t - 1e-9)
-    # Checked at the ticks (and on the 0.02 s grid, which they are on): a tick's time,
-    # whose state is published parted.
-    assert min(abs(t - part.t) for t, _ in a1) <= 1e-9, part
-    assert at(a1, part.t)[part.segment] == 0.0
+    # Checked on the 0.02 s grid and at each tick's end (simulation/failures.py): the break
+    # is at one of those times (a tick's message may be lost on a loaded machine: it
+    # missed the one at the break once, so the time is not looked up among those received).
+    grid = part.t / failures.BREAK_CHECK_PERIOD
+    assert (abs(grid - round(grid)) <= 1e-6
+            or min(abs(t - part.t) for t, _ in a1) <= 1e-9), part
+    published = [values for t, values in a1 if t >= part.t - 1e-9]
+    assert published and all(values[part.segment] == 0.0 for values in published)
     recorder.wait(lambda: get_parameter(probe, recorder, 'line.a1.parted') is True, WAIT,
                   node.process, 'line.a1.parted true by itself')
     status, values = simulation_status(node, part.t)

@@ -27,7 +27,9 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from test_node_events import received_events  # test/ is on pytest's path
 
+from buoy_mooring_ros.interface.topics import EVENTS_DEPTH
 from buoy_mooring_ros.model.events import Event
 from buoy_mooring_ros.simulation import failures
 from buoy_mooring_ros.testing import all_finite
@@ -56,9 +58,6 @@ TICK = 0.02
 DRAIN = 0.3
 """s (wall): paused, the node publishes no state; once nothing came in for this long,
 what was on its way has arrived (the wait repeats until a quiet one)."""
-EVENTS_DEPTH = 1000
-"""Queue depth of the test's ``mooring_events`` subscriptions: the node's history depth
-(model/events.py, HISTORY_DEPTH), more messages than a run here publishes."""
 
 # ---------------------------------------------------------------- §11, failure at 20 s
 FAILURE_TIME = 20.0
@@ -154,17 +153,6 @@ def events_qos():
 
     return QoSProfile(depth=EVENTS_DEPTH, reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.TRANSIENT_LOCAL)
-
-
-def received_events(messages):
-    """Return the events of ``mooring_events`` messages, in the order received."""
-    found = []
-    for message in messages:
-        for status in message.status:
-            values = {value.key: value.value for value in status.values}
-            found.append(Event(float(values['t']), values['line'], int(values['segment']),
-                               values['kind'], float(values['tension'])))
-    return found
 
 
 def offline_events(tmp_path, output_step):

@@ -108,7 +108,8 @@ def line_names(name: str, names: Sequence[str]) -> list:
     return list(names)
 
 
-def _vector(name: str, values, size: int = 3) -> np.ndarray:
+def check_vector(name: str, values, size: int = 3) -> np.ndarray:
+    """Return parameter ``name`` as a finite float vector of ``size`` values."""
     array = np.asarray(values, dtype=float)
     if array.shape != (size,):
         raise ConfigError(name, f'must have {size} values (got shape {array.shape})')
@@ -124,7 +125,7 @@ def check_end_point(name: str, point, depth: float) -> np.ndarray:
     0 <= z <= ``depth``: on the seabed (an anchor) up to the still water level (a towing
     point at the surface); |x|, |y| <= :data:`MAX_HORIZONTAL`.
     """
-    point = _vector(name, point)
+    point = check_vector(name, point)
     reach = float(np.max(np.abs(point[:2])))
     if reach > MAX_HORIZONTAL:
         raise ConfigError(name, f'{reach:.3g} m from the origin is beyond any mooring '
@@ -137,23 +138,29 @@ def check_end_point(name: str, point, depth: float) -> np.ndarray:
     return point
 
 
-def check_buoy_position(name: str, position, depth: float, prescribed: bool = False
-                        ) -> np.ndarray:
+def check_buoy_position(name: str, position, depth: float, prescribed: bool = False,
+                        below: float = 0.0) -> np.ndarray:
     """
-    Return the buoy's centre G (3,) m, world frame, checked: 0 < z < ``depth``.
+    Return the buoy's centre G (3,) m, world frame, checked: above the seabed, in the water.
 
-    A ``prescribed`` buoy stands for a vessel: 0 < z <= ``depth`` + :data:`MAX_FREEBOARD`.
+    A free buoy: z > 0, and its lowest point, ``below`` (m) under G, below the still water
+    level ``depth`` (above it, the buoy floats).  A ``prescribed`` buoy stands for a
+    vessel: 0 < z <= ``depth`` + :data:`MAX_FREEBOARD`.
     """
-    position = _vector(name, position)
+    position = check_vector(name, position)
     if prescribed:
         if not 0.0 < position[2] <= depth + MAX_FREEBOARD:
             raise ConfigError(name, f'G of a prescribed buoy must be above the seabed (z = 0) '
                                     f'and at most {MAX_FREEBOARD:g} m above the still water '
                                     f'level (z = {depth:g} m), got z = {position[2]:g} m')
         return position
-    if not 0.0 < position[2] < depth:
-        raise ConfigError(name, f'G must be between the seabed (z = 0) and the still water '
-                                f'level (z = {depth:g} m), got z = {position[2]:g} m')
+    if not position[2] > 0.0:
+        raise ConfigError(name, f'G must be above the seabed (z = 0), got z = '
+                                f'{position[2]:g} m')
+    if not position[2] - below < depth:
+        raise ConfigError(name, f'the buoy is out of the water: its lowest point, z = '
+                                f'{position[2] - below:g} m, is above the still water level '
+                                f'(z = {depth:g} m)')
     return position
 
 
@@ -192,7 +199,7 @@ def check_seabed(stiffness: float, depth: float, lines: Sequence[LineConfig],
 
 def check_current(name: str, current) -> np.ndarray:
     """Return a uniform current (3,) m/s, checked: finite, speed <= :data:`MAX_CURRENT`."""
-    current = _vector(name, current)
+    current = check_vector(name, current)
     speed = math.hypot(*current)
     if speed > MAX_CURRENT:
         raise ConfigError(name, f'speed {speed:.3g} m/s is above any current at sea (at most '
@@ -296,7 +303,7 @@ def check_external_load(force, torque, limits: LoadLimits,
 
     ``names`` name the force and the torque in the messages.
     """
-    force, torque = _vector(names[0], force), _vector(names[1], torque)
+    force, torque = check_vector(names[0], force), check_vector(names[1], torque)
     for name, value, limit, unit, what in (
             (names[0], force, limits.force, 'N', 'what the lines hold at their max_strain '
                                                  'plus the net buoyancy'),

@@ -24,7 +24,7 @@ from buoy_mooring_ros.interface import line_parameters
 from buoy_mooring_ros.interface.limits import _check_wave_height as check_wave_height
 from buoy_mooring_ros.interface.limits import (
     BUOY_DENSITY_RANGE, check_buoy_position, check_current, check_external_load, check_seabed,
-    line_names, load_limits, wave_table)
+    check_vector, line_names, load_limits, wave_table)
 from buoy_mooring_ros.interface.line_parameters import flat_names
 from buoy_mooring_ros.interface.schema import (
     check_value, ConfigError, format_values, GLOBAL_PARAMETERS, line_parameter_name,
@@ -89,11 +89,22 @@ def _check_names(params: Mapping[str, Any], lines: Sequence[str]) -> None:
 def _buoy(params: Mapping[str, Any], water: WaterConfig, prescribed: bool) -> BuoyConfig:
     value = {spec.name[5:]: _get(params, spec, spec.name)
              for spec in GLOBAL_PARAMETERS if spec.name.startswith('buoy.')}
-    radius = value['radius']
+    radius, shape, height = value['radius'], value['shape'], value['height']
     if radius > 0.5 * water.depth:
         raise ConfigError('buoy.radius', f'{radius:g} m does not fit in {water.depth:g} m of '
                                          f'water (at most half the depth)')
-    volume = value['volume'] if value['volume'] != -1.0 else 4.0 / 3.0 * math.pi * radius**3
+    cylinder = shape == 'cylinder'
+    if cylinder and height <= 0.0:
+        raise ConfigError('buoy.height', f'a cylinder needs a height > 0 (got {height:g})')
+    if not cylinder and height != -1.0:
+        raise ConfigError('buoy.height', f'is for a cylinder; buoy.shape is {shape} '
+                                         f'(got {height:g}, leave it -1)')
+    if height > water.depth:
+        raise ConfigError('buoy.height', f'{height:g} m does not fit in {water.depth:g} m of '
+                                         f'water')
+    height = max(height, 0.0)
+    geometric = math.pi * radius**2 * height if cylinder else 4.0 / 3.0 * math.pi * radius**3
+    volume = value['volume'] if value['volume'] != -1.0 else geometric
     if volume <= 0.0 or not math.isfinite(volume):
         raise ConfigError('buoy.volume', f'must be > 0 or -1 (got {volume:g})')
     density = value['mass'] / volume
@@ -103,13 +114,23 @@ def _buoy(params: Mapping[str, Any], water: WaterConfig, prescribed: bool) -> Bu
                                        f'(V_0 = {volume:.3g} m^3) is outside {low:g}-{high:g} '
                                        f'kg/m^3, the densities of buoys')
 
-    def defaulted(key: str, default: float) -> np.ndarray:
+    def defaulted(key: str, default) -> np.ndarray:
         array = value[key]
         if np.any((array < 0.0) & (array != -1.0)):
             raise ConfigError(f'buoy.{key}', f'must be >= 0 or -1 (got {format_values(array)})')
         return np.where(array == -1.0, default, array)
 
-    inertia = defaulted('inertia', 0.4 * value['mass'] * radius**2)
+    mass, rho = value['mass'], water.density
+    if cylinder:
+        across = mass * (3.0 * radius**2 + height**2) / 12.0
+        solid = [across, across, 0.5 * mass * radius**2]
+        added = [rho * math.pi * radius**2 * height] * 2 + [8.0 / 3.0 * rho * radius**3]
+        areas = [2.0 * radius * height] * 2 + [math.pi * radius**2]
+        surface_default = 2.0 * math.pi * radius * (radius + height)
+    else:
+        solid, added = 0.4 * mass * radius**2, 0.5 * rho * volume
+        areas, surface_default = math.pi * radius**2, 4.0 * math.pi * radius**2
+    inertia = defaulted('inertia', solid)
     if np.any(inertia <= 0.0):
         raise ConfigError('buoy.inertia', f'must be > 0 (got {format_values(inertia)})')
     orientation = value['orientation']
@@ -117,20 +138,32 @@ def _buoy(params: Mapping[str, Any], water: WaterConfig, prescribed: bool) -> Bu
     if not 0.9 < norm < 1.1:
         raise ConfigError('buoy.orientation', f'must be a unit quaternion [x, y, z, w] '
                                               f'(norm {norm:g})')
-    position = check_buoy_position('buoy.position', value['position'], water.depth,
-                                   prescribed)
     surface = value['surface_area']
     if surface != -1.0 and surface < 0.0:
         raise ConfigError('buoy.surface_area', f'must be >= 0 or -1 (got {surface:g})')
-    return BuoyConfig(
-        mass=value['mass'], volume=volume, radius=radius, inertia=inertia,
-        added_mass=defaulted('added_mass', 0.5 * water.density * volume),
+    buoy = BuoyConfig(
+        mass=mass, volume=volume, radius=radius, inertia=inertia,
+        added_mass=defaulted('added_mass', added),
         drag_coefficient=defaulted('drag_coefficient', 0.5),
-        drag_area=defaulted('drag_area', math.pi * radius**2),
-        surface_area=surface if surface != -1.0 else 4.0 * math.pi * radius**2,
+        drag_area=defaulted('drag_area', areas),
+        surface_area=surface if surface != -1.0 else surface_default,
         rotational_drag_coefficient=value['rotational_drag_coefficient'],
-        drag_model=value['drag_model'], position=position,
-        orientation=orientation / norm)
+        drag_model=value['drag_model'], position=value['position'],
+        orientation=orientation / norm, shape=shape, height=height,
+        shape_offset=check_vector('buoy.shape_offset', value['shape_offset']))
+    check_buoy_position('buoy.position', buoy.position, water.depth, prescribed,
+                        _lowest_point(buoy))
+    return buoy
+
+
+def _lowest_point(buoy: BuoyConfig) -> float:
+    """Return how far (m) the lowest point of ``buoy``'s shape lies below G, at its pose."""
+    x, y, z, w = buoy.orientation
+    c = Rotation.from_quat([x, y, z, w]).as_matrix()
+    vertical = float(c[2, 2])           # N_3 . b_3
+    half = buoy.radius if buoy.shape == 'sphere' else (
+        0.5 * buoy.height * abs(vertical) + buoy.radius * math.sqrt(max(1.0 - vertical**2, 0.0)))
+    return half - float(c[2] @ buoy.shape_offset)
 
 
 def _spectrum(get, water: WaterConfig) -> spectra.Spectrum:

@@ -153,28 +153,47 @@ GLOBAL_PARAMETERS: tuple = (
           'the quasi-static catenary of MAP++ and MoorPy does: the tension falls by mu_A '
           'times the weight on the seabed towards the end point; false: no friction at '
           'rest, the rest state of the dynamics (whose friction vanishes with the speed)'),
+    _spec('buoy.shape', 'string', 'sphere', '',
+          'the shape the free surface cuts (docs/model.md, "Surface buoys"): sphere of '
+          'buoy.radius, or cylinder of buoy.radius and buoy.height about b_3 (a spar or a '
+          'discus buoy); the defaults below are those of the shape',
+          choices=('sphere', 'cylinder')),
     _spec('buoy.radius', 'double', None, 'm',
-          'typical radial dimension R_B (eq. (7.8)); sphere radius for the defaults below; '
-          'at most water.depth / 2, so that the buoy fits in the water column',
+          'typical radial dimension R_B (eq. (7.8)); the radius of buoy.shape; at most '
+          'water.depth / 2, so that the buoy fits in the water column',
           minimum=0.0, exclusive_minimum=True),
+    _spec('buoy.height', 'double', -1.0, 'm',
+          'height H of a cylinder (buoy.shape cylinder; -1 with a sphere), at most '
+          'water.depth', minimum=-1.0),
+    _spec('buoy.shape_offset', 'vector', [0.0, 0.0, 0.0], 'm',
+          "the shape's centre relative to G in the buoy frame: [0, 0, 0.3] puts G 0.3 m "
+          'below it, as ballast does; the buoyancy acts at the centroid of the wetted part',
+          size=3),
     _spec('buoy.mass', 'double', None, 'kg',
           'buoy mass M_0; its average density M_0 / V_0 must lie within 5-20 000 kg/m^3 (the '
           'lightest submerged floats, fabric lift bags, have ~10; tungsten ballast 19 300)',
           minimum=0.0, exclusive_minimum=True),
     _spec('buoy.volume', 'double', -1.0, 'm^3',
-          'displaced volume V_0; -1 means a sphere of buoy.radius', minimum=-1.0),
+          'displaced volume V_0 fully submerged; -1 means that of buoy.shape (a sphere: '
+          '4/3 pi R_B^3, a cylinder: pi R_B^2 H); the wetted part displaces its share of it',
+          minimum=-1.0),
     _spec('buoy.inertia', 'vector', [-1.0, -1.0, -1.0], 'kg m^2',
-          'principal moments of inertia I_1, I_2, I_3 about b_1, b_2, b_3; -1 means a '
-          'solid sphere (2/5 M_0 R_B^2)', size=3),
+          'principal moments of inertia I_1, I_2, I_3 about b_1, b_2, b_3; -1 means the '
+          'solid shape (a sphere: 2/5 M_0 R_B^2; a cylinder: M_0 (3 R_B^2 + H^2) / 12 and '
+          'M_0 R_B^2 / 2 about b_3)', size=3),
     _spec('buoy.added_mass', 'vector', [-1.0, -1.0, -1.0], 'kg',
-          'added masses A_11, A_22, A_33 along b_1, b_2, b_3 (eq. (8.12)); -1 means a '
-          'sphere (half the displaced mass of water)', size=3),
+          'added masses A_11, A_22, A_33 along b_1, b_2, b_3 fully submerged (eq. (8.12)); '
+          "-1 means the shape's: a sphere, half the displaced mass of water; a cylinder, "
+          "rho_f pi R_B^2 H across its axis (a circle's) and 8/3 rho_f R_B^3 along it (a "
+          "disc's); the wetted part has its share of them", size=3),
     _spec('buoy.drag_coefficient', 'vector', [0.5, 0.5, 0.5], '',
           'translational drag coefficients C_D^(i) along b_i (eq. (7.11))', size=3),
     _spec('buoy.drag_area', 'vector', [-1.0, -1.0, -1.0], 'm^2',
-          'projected areas A_B^(i) normal to b_i (eq. (7.11)); -1 means pi R_B^2', size=3),
+          "projected areas A_B^(i) normal to b_i (eq. (7.11)); -1 means the shape's: pi "
+          'R_B^2 for a sphere; 2 R_B H across a cylinder and pi R_B^2 along it', size=3),
     _spec('buoy.surface_area', 'double', -1.0, 'm^2',
-          'surface area A_B of eq. (7.8); -1 means 4 pi R_B^2', minimum=-1.0),
+          "surface area A_B of eq. (7.8); -1 means the shape's: 4 pi R_B^2, or 2 pi R_B "
+          '(R_B + H)', minimum=-1.0),
     _spec('buoy.rotational_drag_coefficient', 'double', 0.0, '',
           'rotational damping coefficient C_omega of eq. (7.8) (paper: not given)',
           minimum=0.0),
@@ -182,8 +201,9 @@ GLOBAL_PARAMETERS: tuple = (
           'translational drag: axes (eq. (7.11) of the paper, axis by axis in B) or '
           'isotropic (|V_R| V_R with C_D^(1) and A_B^(1))', choices=('axes', 'isotropic')),
     _spec('buoy.position', 'vector', None, 'm',
-          'initial position of G in the world frame, in the water column: 0 < z < '
-          'water.depth (above the seabed, below the still water level); a prescribed buoy '
+          'initial position of G in the world frame: above the seabed (z > 0), with the '
+          'buoy reaching into the water (its lowest point below the still water level, '
+          'z = water.depth; above it the buoy floats, docs/model.md); a prescribed buoy '
           '(buoy.motion) stands for a vessel and may lie up to 100 m above the still water '
           'level', size=3),
     _spec('buoy.orientation', 'vector', [0.0, 0.0, 0.0, 1.0], '',

@@ -36,6 +36,7 @@ import numpy as np
 from buoy_mooring_ros.model import drag
 from buoy_mooring_ros.model import fluid_inertia
 from buoy_mooring_ros.model import gravity
+from buoy_mooring_ros.model import hydrostatics
 from buoy_mooring_ros.model import parting
 from buoy_mooring_ros.model import prescribed
 from buoy_mooring_ros.model import rotation
@@ -57,8 +58,17 @@ class BuoyData(NamedTuple):
 
     translational_mass: np.ndarray  # (3,) M_0 + attached line mass + [A] diagonal, kg (8.11)
     inertia: np.ndarray             # (3,) principal moments about G with the attachments, kg m^2
-    net_weight: float               # (M_0 - rho_f V_0) g, N (5.1)
-    fluid_inertia: np.ndarray       # (3,) rho_f V_0 + [A] diagonal, kg (8.10)
+    net_weight: float               # (M_0 - rho_f V_0) g, N (5.1), fully submerged
+    fluid_inertia: np.ndarray       # (3,) rho_f V_0 + [A] diagonal, kg (8.10), fully submerged
+    mass: float                     # M_0, kg
+    displaced_mass: float           # rho_f V_0, kg
+    added_mass: np.ndarray          # (3,) [A] diagonal, kg (8.12), fully submerged
+    gravity: float                  # g, m/s^2
+    still_level: float              # h: the still water level above the seabed, m
+    shape: int                      # hydrostatics.SPHERE or CYLINDER
+    radius: float                   # R of the shape, m
+    half_height: float              # H / 2 of a cylinder, m
+    shape_offset: np.ndarray        # (3,) the shape's centre from G, B, m
     drag_coefficient: np.ndarray    # (3,) 1/2 rho_f A^(i) C_D^(i), kg/m (7.12)
     rotational_drag: float          # 1/2 rho_f A_B C_omega R_B^3, kg m^2 (7.8)
     isotropic_drag: bool            # drag on |V| V instead of axis by axis
@@ -116,8 +126,10 @@ BUOY_TORQUE = 3             # its own torque, N m
 BUOY_FLUID_VELOCITY = 6     # the fluid velocity U_F at G, m/s
 BUOY_FLUID_ACCEL = 9        # the fluid acceleration a_F at G, m/s^2
 BUOY_RELATIVE = 12          # v^G - U_F, m/s
-BUOY_SCRATCH = 15           # (6,) scratch of buoy_loads and prescribed.buoy_rows
-BUOY_SIZE = 21
+BUOY_WET = 15               # (hydrostatics.WET_SIZE,) the wetted part (hydrostatics.py)
+BUOY_LEVEL = 22             # (1,) the free surface's elevation above G's foot, m
+BUOY_SCRATCH = 23           # (9,) scratch of buoy_loads and prescribed.buoy_rows
+BUOY_SIZE = 32
 
 
 @helper
@@ -207,19 +219,27 @@ def line_loads(layout: LineLayout, points: np.ndarray, velocities: np.ndarray,
 
 @kernel
 def buoy_loads(buoy: BuoyData, inputs: Inputs, c: np.ndarray, relative_velocity: np.ndarray,
-               omega: np.ndarray, fluid_accel: np.ndarray, force: np.ndarray,
-               torque: np.ndarray, scratch: np.ndarray) -> None:
+               omega: np.ndarray, fluid_accel: np.ndarray, wet: np.ndarray,
+               force: np.ndarray, torque: np.ndarray, scratch: np.ndarray) -> None:
     """
     Write the buoy's own loads at G, buoy frame: force (3,) N and torque (3,) N m.
 
-    External wrench (8.45)-(8.47), net weight and buoyancy (5.1), drag (7.8)-(7.12) on
+    External wrench (8.45)-(8.47), weight and buoyancy (5.1), drag (7.8)-(7.12) on
     ``relative_velocity`` v^G - U_F (3,) m/s and ``omega`` (3,) rad/s, fluid inertia
     ``(rho_f V_0 + [A]) a_F`` (8.10) of ``fluid_accel`` (3,) m/s^2; all in buoy components,
-    ``c`` (3, 3) = [N C B].  ``scratch`` (6,) is overwritten.
+    ``c`` (3, 3) = [N C B].  Each acts on the wetted part ``wet`` of
+    :func:`hydrostatics.submerged` (f = 1: the paper's loads): the buoyancy f rho_f V_0 g
+    at the centre of buoyancy, the fluid inertia times f, the drag on the wetted areas.
+    ``scratch`` (9,) is overwritten.
     """
-    drag_torque, drag_force = scratch[:3], scratch[3:6]
-    drag.buoy_drag(relative_velocity, omega, buoy.drag_coefficient, buoy.rotational_drag,
+    drag_torque, drag_force, coefficient = scratch[:3], scratch[3:6], scratch[6:9]
+    fraction = wet[0]
+    for d in range(3):
+        coefficient[d] = buoy.drag_coefficient[d] * wet[4 + d]
+    drag.buoy_drag(relative_velocity, omega, coefficient, buoy.rotational_drag * fraction,
                    buoy.isotropic_drag, drag_torque, drag_force)
+    buoyancy = fraction * buoy.displaced_mass
+    net_weight = (buoy.mass - buoyancy) * buoy.gravity
     for d in range(3):
         if inputs.world_load:       # (8.46)-(8.47): world components to buoy ones
             external_force = (inputs.force[0] * c[0, d] + inputs.force[1] * c[1, d]
@@ -228,9 +248,34 @@ def buoy_loads(buoy: BuoyData, inputs: Inputs, c: np.ndarray, relative_velocity:
                                + inputs.torque[2] * c[2, d])
         else:
             external_force, external_torque = inputs.force[d], inputs.torque[d]
-        force[d] = (external_force - buoy.net_weight * c[2, d] + drag_force[d]
-                    + buoy.fluid_inertia[d] * fluid_accel[d])
+        force[d] = (external_force - net_weight * c[2, d] + drag_force[d]
+                    + fraction * buoy.fluid_inertia[d] * fluid_accel[d])
         torque[d] = external_torque + drag_torque[d]
+    arm = wet[1:4]                  # the buoyancy's moment about G: C_B - G x rho_f f V_0 g N_3
+    if arm[0] != 0.0 or arm[1] != 0.0 or arm[2] != 0.0:
+        lift = buoyancy * buoy.gravity
+        torque[0] += lift * (arm[1] * c[2, 2] - arm[2] * c[2, 1])
+        torque[1] += lift * (arm[2] * c[2, 0] - arm[0] * c[2, 2])
+        torque[2] += lift * (arm[0] * c[2, 1] - arm[1] * c[2, 0])
+
+
+@helper
+def wetted_part(buoy: BuoyData, inputs: Inputs, c: np.ndarray, og: np.ndarray, t: float,
+                foot: np.ndarray, elevation: np.ndarray, wet: np.ndarray) -> None:
+    """
+    Write the buoy's wetted part at ``t`` (s) into ``wet``: :func:`hydrostatics.submerged`.
+
+    The free surface is the still water level plus the waves' elevation above G;
+    ``foot`` (1, 3) and ``elevation`` (1,) are scratch (G in N, m; eta, m).
+    """
+    level = buoy.still_level
+    if not inputs.sea.calm:
+        for d in range(3):
+            foot[0, d] = c[d, 0] * og[0] + c[d, 1] * og[1] + c[d, 2] * og[2]
+        waves.elevation(inputs.sea, foot, t, elevation)
+        level += elevation[0]
+    hydrostatics.submerged(buoy.shape, buoy.radius, buoy.half_height, buoy.shape_offset, c,
+                           og, level, wet)
 
 
 @kernel
@@ -325,6 +370,11 @@ def evaluate(t: float, y: np.ndarray, base_layout: LineLayout, base_blocks: Mass
     n_rows = points.shape[0] - 1
     fluid_g = work.buoy[BUOY_FLUID_VELOCITY:BUOY_FLUID_VELOCITY + 3]
     accel_g = work.buoy[BUOY_FLUID_ACCEL:BUOY_FLUID_ACCEL + 3]
+    wet = work.buoy[BUOY_WET:BUOY_WET + hydrostatics.WET_SIZE]
+    wetted_part(buoy, inputs, c, og, t, work.world[n_rows:n_rows + 1],
+                work.buoy[BUOY_LEVEL:BUOY_LEVEL + 1], wet)
+    for d in range(3):              # the added mass of the wetted part only
+        buoy_mass[6 + d] -= (1.0 - wet[0]) * buoy.added_mass[d]
     if inputs.sea.calm:
         work.fluid_velocity[:] = 0.0
         work.fluid_accel[:] = 0.0
@@ -339,8 +389,9 @@ def evaluate(t: float, y: np.ndarray, base_layout: LineLayout, base_blocks: Mass
                     world[r, d] = 0.5 * (c[d, 0] * (points[r, 0] + points[r + 1, 0])
                                          + c[d, 1] * (points[r, 1] + points[r + 1, 1])
                                          + c[d, 2] * (points[r, 2] + points[r + 1, 2]))
-                elif r == n_rows:
-                    world[r, d] = c[d, 0] * og[0] + c[d, 1] * og[1] + c[d, 2] * og[2]
+                elif r == n_rows:   # the centre of buoyancy (G when fully submerged)
+                    world[r, d] = (c[d, 0] * (og[0] + wet[1]) + c[d, 1] * (og[1] + wet[2])
+                                   + c[d, 2] * (og[2] + wet[3]))
                 else:
                     p = layout.body_point[r - n_rows - 1]
                     world[r, d] = (c[d, 0] * points[p, 0] + c[d, 1] * points[p, 1]
@@ -387,7 +438,7 @@ def evaluate(t: float, y: np.ndarray, base_layout: LineLayout, base_blocks: Mass
     scratch = work.buoy[BUOY_SCRATCH:BUOY_SIZE]
     for d in range(3):
         relative[d] = v[d] - fluid_g[d]
-    buoy_loads(buoy, inputs, c, relative, omega, accel_g, force, torque, scratch)
+    buoy_loads(buoy, inputs, c, relative, omega, accel_g, wet, force, torque, scratch)
     gyro = (omega[1] * omega[2], omega[2] * omega[0], omega[0] * omega[1])
     turning = (omega[1] * v[2] - omega[2] * v[1], omega[2] * v[0] - omega[0] * v[2],
                omega[0] * v[1] - omega[1] * v[0])
@@ -460,6 +511,12 @@ class MooringModel:
             inertia=np.asarray(inertia, float),
             net_weight=float((buoy.mass - rho * buoy.volume) * water.gravity),
             fluid_inertia=np.broadcast_to(rho * buoy.volume + buoy.added_mass, 3).astype(float),
+            mass=float(buoy.mass), displaced_mass=float(rho * buoy.volume),
+            added_mass=np.broadcast_to(buoy.added_mass, 3).astype(float),
+            gravity=float(water.gravity), still_level=float(water.depth),
+            shape=hydrostatics.SHAPES[buoy.shape], radius=float(buoy.radius),
+            half_height=0.5 * float(buoy.height),
+            shape_offset=np.asarray(buoy.shape_offset, float).copy(),
             drag_coefficient=np.broadcast_to(
                 0.5 * rho * buoy.drag_area * buoy.drag_coefficient, 3).astype(float),
             rotational_drag=float(0.5 * rho * buoy.surface_area

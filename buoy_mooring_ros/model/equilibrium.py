@@ -41,6 +41,7 @@ from scipy import sparse
 from scipy.sparse import linalg as sparse_linalg
 
 from buoy_mooring_ros.model import assembly
+from buoy_mooring_ros.model import hydrostatics
 from buoy_mooring_ros.model import lumped_catenary
 from buoy_mooring_ros.model import rotation
 from buoy_mooring_ros.model import seabed
@@ -133,13 +134,22 @@ UP = np.array([0.0, 0.0, 1.0])
 """N_3, the world's vertical."""
 
 
-def _buoy_loads(model: MooringModel, c: np.ndarray, t: float) -> tuple:
-    """Return the buoy's own force and torque at rest (3,) each, world frame, N and N m."""
+def _buoy_loads(model: MooringModel, g_pos: np.ndarray, c: np.ndarray, t: float) -> tuple:
+    """
+    Return the buoy's own force and torque at rest (3,) each, world frame, N and N m.
+
+    G at ``g_pos`` (3,) m, world, in still water (the buoy's wetted part below the still
+    water level, :func:`assembly.buoy_loads`).
+    """
     current = model.fluid.current_at(t)     # the present current, set at run time too
-    scratch = np.zeros(12)
-    force, torque = scratch[:3], scratch[3:6]
-    assembly.buoy_loads(model.buoy, model.inputs, c, -current @ c, np.zeros(3), np.zeros(3),
-                        force, torque, scratch[6:])
+    scratch = np.zeros(6 + 9 + hydrostatics.WET_SIZE)
+    force, torque, wet = scratch[:3], scratch[3:6], scratch[15:]
+    buoy = model.buoy
+    c = np.ascontiguousarray(c)
+    hydrostatics.submerged(buoy.shape, buoy.radius, buoy.half_height, buoy.shape_offset, c,
+                           c.T @ g_pos, buoy.still_level, wet)
+    assembly.buoy_loads(buoy, model.inputs, c, -current @ c, np.zeros(3), np.zeros(3), wet,
+                        force, torque, scratch[6:15])
     return c @ force, c @ torque
 
 
@@ -185,7 +195,7 @@ def _residual(model: MooringModel, x: np.ndarray, unknowns: _Unknowns,
     lines = work.forces[layout.mass_index].ravel()
     if unknowns.hold:
         return lines.copy()
-    force, moment = _buoy_loads(model, c, t)
+    force, moment = _buoy_loads(model, g_pos, c, t)
     return np.concatenate([work.wrench[:3] + force,
                            work.wrench[3:] + moment if unknowns.turns else [], lines])
 
@@ -460,7 +470,7 @@ def catenary_pose(model: MooringModel, position: np.ndarray, c: np.ndarray, scal
     def fun(x):
         g_pos = x[:3]
         rot = rotation.rotation_vector_matrix(x[3:]) @ c if turns else c
-        force, moment = _buoy_loads(model, rot, t)
+        force, moment = _buoy_loads(model, g_pos, rot, t)
         for line, arm in enumerate(model.layout.attachment @ rot.T):
             pull = _catenary_force(model, line, g_pos + arm, t, starts)
             force = force + pull
@@ -475,8 +485,15 @@ def catenary_pose(model: MooringModel, position: np.ndarray, c: np.ndarray, scal
 
 
 def _rotates(model: MooringModel) -> bool:
-    """Return False when no line is attached off G: then no load turns the buoy."""
-    return bool(np.any(model.layout.attachment != 0.0))
+    """
+    Return False when no load turns the buoy.
+
+    That is when no line is attached off G and the buoyancy acts at G whatever the pose:
+    a sphere centred at G (:mod:`hydrostatics`).
+    """
+    buoy = model.buoy
+    return bool(np.any(model.layout.attachment != 0.0) or buoy.shape != hydrostatics.SPHERE
+                or np.any(buoy.shape_offset != 0.0))
 
 
 def solve(model: MooringModel, y_guess: np.ndarray = None, t: float = 0.0,
@@ -512,7 +529,7 @@ def solve(model: MooringModel, y_guess: np.ndarray = None, t: float = 0.0,
         x, nfev = newton
         g_pos, c, masses = unknowns.unpack(x)
         residual = float(np.abs(fun(x)).max() * scale)
-        _check_submerged(model, g_pos, hold_buoy)
+        _check_submerged(model, g_pos, c, hold_buoy)
         return Equilibrium(model.pack(c, g_pos, masses), residual, nfev)
     if x0.size <= DENSE_LIMIT:
         options = {'tr_solver': 'exact'}
@@ -527,25 +544,29 @@ def solve(model: MooringModel, y_guess: np.ndarray = None, t: float = 0.0,
         raise EquilibriumError(f'static solve did not converge (largest force residual '
                                f'{residual:.3g} N; {result.message})')
     g_pos, c, masses = unknowns.unpack(result.x)
-    _check_submerged(model, g_pos, hold_buoy)
+    _check_submerged(model, g_pos, c, hold_buoy)
     return Equilibrium(model.pack(c, g_pos, masses), float(residual), int(result.nfev))
 
 
-def _check_submerged(model: MooringModel, position: np.ndarray, held: bool) -> None:
+def _check_submerged(model: MooringModel, position: np.ndarray, c: np.ndarray,
+                     held: bool) -> None:
     """
-    Raise EquilibriumError if a free buoy's G (3,) m rests above the still water level.
+    Raise EquilibriumError if a free buoy with G at ``position`` (3,) m rests out of the water.
 
-    The model's buoy is always submerged (its buoyancy is rho_f V_0 g, (5.1)): a rest state
-    with G above the surface is an equilibrium of the equations but not of the buoy, whose
-    net buoyancy then exceeds what its lines can hold down.
+    With no wetted part (:mod:`hydrostatics`) nothing holds its weight up but its lines, a
+    rest state that is an equilibrium of the equations (a line hanging it from a point
+    above) but not one the solve should start a buoy from.
     """
-    depth = model.config.water.depth
-    if not held and position[2] >= depth:
+    if held:
+        return
+    buoy, wet = model.buoy, np.zeros(hydrostatics.WET_SIZE)
+    c = np.ascontiguousarray(c)
+    hydrostatics.submerged(buoy.shape, buoy.radius, buoy.half_height, buoy.shape_offset, c,
+                           c.T @ position, buoy.still_level, wet)
+    if wet[0] <= 0.0:
         raise EquilibriumError(
-            f'static solve: the buoy rests with G at z = {position[2]:.4g} m, above the still '
-            f'water level (z = {depth:g} m): its net buoyancy '
-            f'{-model.buoy.net_weight:.4g} N is more than its lines hold down below the '
-            f'surface (a heavier buoy, or shorter lines)')
+            f'static solve: the buoy rests out of the water, G at z = {position[2]:.4g} m '
+            f'(still water level z = {buoy.still_level:g} m): only its lines hold it')
 
 
 def column_groups(pattern: sparse.spmatrix) -> list:

@@ -59,7 +59,9 @@ class BuoyConfig:
     """
     Rigid buoy B (eqs. (4.1)-(4.4), (5.1), (7.8)-(7.12), (8.2)-(8.12)).
 
-    Vectors are in the buoy frame unless said otherwise.
+    Vectors are in the buoy frame unless said otherwise.  ``shape``, ``height`` and
+    ``shape_offset`` give the geometry that the free surface cuts (model/hydrostatics.py);
+    ``volume``, ``added_mass`` and the drag areas are those of the fully submerged buoy.
     """
 
     mass: float                      # M_0, kg
@@ -74,6 +76,16 @@ class BuoyConfig:
     drag_model: str                  # 'axes' | 'isotropic'
     position: np.ndarray             # (3,) initial G, world frame, m
     orientation: np.ndarray          # (4,) initial quaternion [x, y, z, w], world frame
+    shape: str = 'sphere'            # 'sphere' | 'cylinder' (about b_3): model/hydrostatics.py
+    height: float = 0.0              # H of the cylinder, m
+    shape_offset: np.ndarray = field(default_factory=lambda: np.zeros(3))  # (3,) centre - G, B
+
+    @property
+    def reach(self) -> float:
+        """Return the largest distance (m) from G to a point of the buoy's shape."""
+        half = math.hypot(self.radius, 0.5 * self.height) if self.shape == 'cylinder' \
+            else self.radius
+        return float(np.linalg.norm(self.shape_offset)) + half
 
 
 @dataclass(frozen=True)

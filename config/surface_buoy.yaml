@@ -35,7 +35,7 @@ buoy_mooring:
         nominal_diameter: 0.034
         attachment: [1.5, 0.0, -0.6]
         end_point: [111.5, 0.0, 0.0]
-        length: 160.0
+        length: 140.0
         masses: 20
         damping: 2.0e3      # N s/m per segment: structural damping of the chain
       c2:
@@ -43,7 +43,7 @@ buoy_mooring:
         nominal_diameter: 0.034
         attachment: [-0.75, 1.299038105676658, -0.6]
         end_point: [-55.75, 96.56183252196492, 0.0]
-        length: 160.0
+        length: 140.0
         masses: 20
         damping: 2.0e3
       c3:
@@ -51,7 +51,7 @@ buoy_mooring:
         nominal_diameter: 0.034
         attachment: [-0.75, -1.299038105676658, -0.6]
         end_point: [-55.75, -96.56183252196492, 0.0]
-        length: 160.0
+        length: 140.0
         masses: 20
         damping: 2.0e3
     waves:

@@ -42,7 +42,7 @@ pytestmark = [pytest.mark.node, pytest.mark.usefixtures('compiled_model')]
 
 CORPUS = Path(__file__).resolve().parent / 'bad_parameter_files'
 FILES = sorted(CORPUS.glob('*.yaml'))
-CATEGORIES = ('water_column', 'waves', 'masses', 'lines', 'loads', 'values', 'file')
+CATEGORIES = ('water_column', 'waves', 'masses', 'lines', 'loads', 'values', 'file', 'shape')
 """File name prefixes: what the corpus covers (issue 11, "Bad parameter files")."""
 HANG_LIMIT = 120.0
 """s: a refusal takes ~2-4 s here (interpreter, imports, numba's cache; a start-up static

@@ -48,6 +48,7 @@ def seabed_limits(system: SystemConfig) -> List[np.ndarray]:
     water depth below z = 0.  P_0 is on the buoy, whose centre may not sink below the
     seabed by more than its radius (the buoy has no seabed contact); the end points are
     prescribed and never below the seabed but by rounding (:data:`END_POINT_ROUNDING`).
+    The buoy's reach is the largest distance from G to a point of its shape.
     """
     stiffness, water = system.seabed_stiffness, system.water
     limits = []
@@ -58,7 +59,7 @@ def seabed_limits(system: SystemConfig) -> List[np.ndarray]:
                      + IMPACT_SPEED * np.sqrt(inertia / stiffness))
         else:
             depth = np.full(weight.size, water.depth)
-        limits.append(np.concatenate([[-system.buoy.radius], -depth,
+        limits.append(np.concatenate([[-system.buoy.reach], -depth,
                                       [-END_POINT_ROUNDING]]))
     return limits
 
@@ -74,8 +75,9 @@ def out_of_bounds(snap: outputs.Snapshot, system: SystemConfig, sea: np.ndarray,
     G and every point of the lines in the water column: above the seabed by the margins of
     :func:`seabed_limits` (``limits``, computed if not given) and up to the highest crest
     of the sea state ``sea`` (k, 4) (the sum of the heights above the still water level)
-    plus the buoy's radius.  A prescribed buoy is where its host puts it, a vessel maybe
-    above the surface: G is not checked, and the lines may reach up to its attachments.
+    plus the buoy's reach (:attr:`BuoyConfig.reach`).  A prescribed buoy is where its host
+    puts it, a vessel maybe above the surface: G is not checked, and the lines may reach
+    up to its attachments.
     """
     limits = seabed_limits(system) if limits is None else limits
     radius = system.buoy.radius
@@ -84,12 +86,13 @@ def out_of_bounds(snap: outputs.Snapshot, system: SystemConfig, sea: np.ndarray,
     if max(speed, spin) > MAX_SPEED:
         what = 'speed' if speed >= spin else 'surface speed |omega| R_B'
         return f'buoy {what} {max(speed, spin):.3g} m/s above {MAX_SPEED:g} m/s'
-    top = system.water.depth + float(np.sum(sea[:, 0])) + radius
+    reach = system.buoy.reach
+    top = system.water.depth + float(np.sum(sea[:, 0])) + reach
     if system.prescribed.motion == 'prescribed':
         top = max([top] + [out.nodes[0, 2] for out in snap.lines.values()])
-    elif not -radius <= snap.position[2] <= top:
+    elif not -reach <= snap.position[2] <= top:
         return (f'buoy at z = {snap.position[2]:.4g} m, outside the water column '
-                f'({-radius:g} to {top:.4g} m)')
+                f'({-reach:g} to {top:.4g} m)')
     for line, lowest in zip(system.lines, limits):
         out = snap.lines[line.name]
         z = out.nodes[:, 2]

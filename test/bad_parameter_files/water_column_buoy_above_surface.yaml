@@ -1,6 +1,6 @@
 # expect: buoy.position
-# reason: still water level
-# The buoy's centre 5 m above the still water level.
+# reason: out of the water
+# The buoy 5 m above the still water level: its lowest point 4.25 m above it.
 buoy_mooring:
   ros__parameters:
     initial_state: equilibrium

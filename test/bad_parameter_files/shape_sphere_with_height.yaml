@@ -1,17 +1,13 @@
-# expect: buoy.position
-# reason: still water level
-# The buoy's centre exactly at the still water level (it must be below).
+# expect: buoy.height
+# reason: is for a cylinder
+# A height given to a sphere (buoy.shape left at its default).
 buoy_mooring:
   ros__parameters:
     initial_state: equilibrium
     water: {density: 1025.0, depth: 25.0, gravity: 9.81}
-    buoy:
-      radius: 0.75
-      mass: 1611.0
-      position: [0.0, 0.0, 25.0]
+    buoy: {radius: 0.75, height: 2.0, mass: 1611.0, position: [0.0, 0.0, 16.5]}
     lines: [a1, a2, a3]
-    waves: {theory: stokes2, components: [0.3, 6.0, 0.0, 0.0]}
-    current: [0.0, 0.1, 0.0]
+    current: [0.0, 0.0, 0.0]
     line:
       a1: {end_point: [12.0, 0.0, 0.0], length: 20.0, masses: 4, diameter: 0.0099975, youngs_modulus: 6.369e8, mass_per_length: 0.08949}
       a2: {end_point: [-6.0, 10.392304845413264, 0.0], length: 20.0, masses: 4, diameter: 0.0099975, youngs_modulus: 6.369e8, mass_per_length: 0.08949}

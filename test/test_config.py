@@ -243,7 +243,8 @@ def test_limits_are_stated_in_the_parameter_descriptions():
         'current': [f'{limits.MAX_CURRENT:g} m/s'],
         'waves.components': ['1-300 s', 'Miche', 'McCowan', '0.142', '0.78', 'Ursell'],
         'buoy.mass': ['5-20 000 kg/m^3'], 'external.force': ['max_strain'],
-        'end_point': ['0 <= z <= water.depth'], 'buoy.position': ['z > 0', 'below the still water level']}
+        'end_point': ['0 <= z <= water.depth'],
+        'buoy.position': ['z > 0', 'below the still water level']}
     for name, words in stated.items():
         for word in words:
             assert word in specs[name].description, f'{name}: "{word}" not in the description'

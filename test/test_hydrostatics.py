@@ -112,7 +112,7 @@ def test_a_submerged_buoy_is_wet_whole_exactly(shape):
 
 
 def test_the_wetted_part_is_continuous_through_the_surface():
-    """f rises monotonically with the level and meets 0 and 1 at the shape's extremes."""
+    """The fraction f rises with the level, from 0 to 1 at the shape's extremes, without jumps."""
     for shape in (hydrostatics.SPHERE, hydrostatics.CYLINDER):
         c = Rotation.from_euler('x', 0.3).as_matrix()
         og = c.T @ np.array([0.0, 0.0, 20.0]) - OFFSET

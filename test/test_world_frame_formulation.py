@@ -14,7 +14,8 @@ the same physics a second, plainer way, in the world frame N (:func:`world_accel
 * tension-only springs ``k max(0, L - l)`` with damping ``C^S (dv . t)`` while taut,
   gravity and buoyancy, the seabed spring, its friction and damping, point bodies
   (clump weights, floats: mass, added mass, net weight, drag, fluid inertia on their
-  masses), Morison drag on the buoy
+  masses), the buoy's loads on its wetted part (a surface buoy: buoyancy at the centre
+  of buoyancy, and its moment about G), Morison drag on the buoy
   (axis by axis in B or isotropic) and on the segments (tangential and normal parts of
   the midpoint velocity relative to the fluid), fluid inertia ``(rho_f V [I] + [A])
   a_F``, the external wrench;
@@ -41,6 +42,7 @@ from scipy.spatial.transform import Rotation
 from buoy_mooring_ros.interface import parameter_files
 from buoy_mooring_ros.interface import parameters
 from buoy_mooring_ros.model import assembly
+from buoy_mooring_ros.model import hydrostatics
 from buoy_mooring_ros.model import trajectory
 from buoy_mooring_ros.model import waves
 from buoy_mooring_ros.model.system import LineConfig, SystemConfig
@@ -209,32 +211,48 @@ def world_accelerations(cfg: SystemConfig, fluid, t: float, state: dict,
         external[2]
     if frame == 'buoy':
         force, torque = c @ force, c @ torque
-    u_g, a_g = (v[0] for v in fluid.kinematics(x_g[None], t))
+    # The wetted part (fraction f, centre of buoyancy, drag shares) below the surface at
+    # the elevation above G: its geometry from hydrostatics.submerged, checked against
+    # quadrature in test_hydrostatics; the loads on it are assembled here in N.
+    fraction, arm, shares = _wetted(cfg, c, x_g, cfg.water.depth
+                                    + fluid.elevation(x_g[None, :2], t)[0])
+    u_g, a_g = (v[0] for v in fluid.kinematics((x_g + arm)[None], t))
     relative = v_g - u_g
-    drag_area = 0.5 * rho * buoy.drag_area * buoy.drag_coefficient
+    drag_area = 0.5 * rho * buoy.drag_area * buoy.drag_coefficient * shares
     if buoy.drag_model == 'isotropic':
         drag = -drag_area[0] * np.linalg.norm(relative) * relative
     else:
         along = c.T @ relative
         drag = c @ (-drag_area * np.abs(along) * along)
-    added_mass = c @ np.diag(buoy.added_mass) @ c.T
-    weight = -(buoy.mass - rho * buoy.volume) * g * UP
-    inertia_force = rho * buoy.volume * a_g + added_mass @ a_g
-    total = force_buoy + force + weight + drag + inertia_force
-    scale_g += sum(np.linalg.norm(f) for f in (force, weight, drag, inertia_force))
+    added_mass = fraction * c @ np.diag(buoy.added_mass) @ c.T
+    weight = -buoy.mass * g * UP
+    buoyancy = fraction * rho * buoy.volume * g * UP
+    inertia_force = fraction * rho * buoy.volume * a_g + added_mass @ a_g
+    total = force_buoy + force + weight + buoyancy + drag + inertia_force
+    scale_g += sum(np.linalg.norm(f) for f in (force, weight, buoyancy, drag, inertia_force))
     a_gravity = np.linalg.solve((buoy.mass + extra_mass) * np.eye(3) + added_mass, total)
     rotational = (0.5 * rho * buoy.surface_area * buoy.rotational_drag_coefficient
-                  * buoy.radius**3)
+                  * buoy.radius**3) * fraction
     torque_drag = -rotational * np.linalg.norm(omega) * omega
+    righting = np.cross(arm, buoyancy)
     inertia = c @ np.diag(buoy.inertia + extra_inertia) @ c.T
     momentum = inertia @ omega
     gyroscopic = np.cross(omega, momentum)
-    torque_total = torque_buoy + torque + torque_drag - gyroscopic
-    scale_torque += sum(np.linalg.norm(f) for f in (torque, torque_drag, gyroscopic))
+    torque_total = torque_buoy + torque + torque_drag + righting - gyroscopic
+    scale_torque += sum(np.linalg.norm(f) for f in (torque, torque_drag, righting, gyroscopic))
     return {'a_g': a_gravity, 'alpha': np.linalg.solve(inertia, torque_total),
             'a': accelerations, 'scale_g': scale_g, 'scale_torque': scale_torque,
             'scale': scales, 'mass': masses, 'mass_g': buoy.mass + extra_mass,
             'inertia_min': float(np.min(buoy.inertia + extra_inertia))}
+
+
+def _wetted(cfg: SystemConfig, c: np.ndarray, x_g: np.ndarray, level: float) -> tuple:
+    """Return f, C_B - G (3,) in N (m) and the drag shares (3,) below ``level`` (m)."""
+    buoy, out = cfg.buoy, np.zeros(hydrostatics.WET_SIZE)
+    hydrostatics.submerged(hydrostatics.SHAPES[buoy.shape], buoy.radius, 0.5 * buoy.height,
+                           np.asarray(buoy.shape_offset, float), np.ascontiguousarray(c),
+                           c.T @ x_g, level, out)
+    return out[0], c @ out[1:4], out[4:]
 
 
 # ------------------------------------------------------------------ states and cases

@@ -78,6 +78,8 @@ def vertex_rgba(tensions: Sequence[np.ndarray], reference: float) -> List[np.nda
     ``tensions``: the segment tensions (n_i + 1,) N of every line; computed for all lines
     together, a few array operations per tick whatever the number of lines.
     """
+    if not tensions:        # a buoy without lines
+        return []
     before, after, splits = _vertex_segments(tuple(len(t) for t in tensions))
     segments = np.concatenate(tensions)
     return np.split(tension_rgba(0.5 * (segments[before] + segments[after]), reference),
@@ -120,7 +122,8 @@ def _vertex_segments(segments: Tuple[int, ...]) -> Tuple[np.ndarray, np.ndarray,
 
 def tension_reference(snap: Snapshot) -> float:
     """Return the tension (N) at the red end of the colour scale: twice the largest of ``snap``."""
-    return max(1.0, 2.0 * max(float(np.max(line.tensions)) for line in snap.lines.values()))
+    return max(1.0, 2.0 * max((float(np.max(line.tensions)) for line in snap.lines.values()),
+                              default=0.0))
 
 
 def marker(stamped: Fields, namespace: str, index: int, kind: int,

@@ -70,7 +70,7 @@ class ParameterSpec:
     """
     Schema entry of one parameter.
 
-    ``kind`` is one of ``double``, ``int``, ``bool``, ``string``, ``string[]``,
+    ``kind`` is one of ``double``, ``int``, ``bool``, ``string``,
     ``vector`` (a list of ``size`` doubles), ``double[]`` (any length, used for flat
     tables such as wave components), ``names`` (a list of names, maybe empty) and
     ``segment`` (a double, or a list of one double per segment).  ``default`` is
@@ -217,8 +217,9 @@ GLOBAL_PARAMETERS: tuple = (
           'the last after its last; started prescribed, the run starts at the first pose. '
           'A relative path is relative to the directory of the parameter file that sets it '
           '(to the working directory for --set and -p). Not with buoy.prescribed.amplitude'),
-    _spec('lines', 'string[]', None, '', 'names of the mooring lines, at most 16 (the '
-          'static solve couples them all through the buoy); each is part of the '
+    _spec('lines', 'names', None, '', 'names of the mooring lines, at most 16 (the '
+          'static solve couples them all through the buoy); [] for none, a drifting buoy; '
+          'each is part of the '
           'topic names lines/<line>/..., so letters, digits and underscores, not starting '
           'with a digit, at most 64 characters'),
     _spec('waves.theory', 'string', 'stokes2', '',
@@ -521,13 +522,6 @@ def check_value(spec: ParameterSpec, name: str, value: Any, segments: int = 0) -
         if not isinstance(value, (list, tuple)) or not all(
                 isinstance(v, str) and v for v in value):
             raise ConfigError(name, f'must be a list of names (got {value!r})')
-        if len(set(value)) != len(value):
-            raise ConfigError(name, 'names must be unique')
-        return list(value)
-    if kind == 'string[]':
-        if (not isinstance(value, (list, tuple)) or not value
-                or not all(isinstance(v, str) and v for v in value)):
-            raise ConfigError(name, 'must be a non-empty list of names')
         if len(set(value)) != len(value):
             raise ConfigError(name, 'names must be unique')
         return list(value)

@@ -85,7 +85,11 @@ class Inputs(NamedTuple):
 
 
 class Workspace(NamedTuple):
-    """Scratch arrays of one model's evaluation (overwritten by every call)."""
+    """
+    Scratch arrays of one model's evaluation (overwritten by every call).
+
+    P points, R = P - 1 rows (none without lines, when P = 0), B point bodies.
+    """
 
     points: np.ndarray          # (P, 3) OP . b_i, m (2.12)
     velocities: np.ndarray      # (P, 3) xi, m/s (7.1)
@@ -98,9 +102,9 @@ class Workspace(NamedTuple):
     relative: np.ndarray        # (P - 1, 3) midpoint velocity relative to the fluid, m/s
     distributed: np.ndarray     # (P - 1, 3) drag and fluid inertia of each row, N
     forces: np.ndarray          # (P, 3) line loads on every point, N
-    world: np.ndarray           # (P + B, 3) row midpoints, G and the bodies, world frame, m
-    world_velocity: np.ndarray  # (P + B, 3) fluid velocity there, m/s
-    world_accel: np.ndarray     # (P + B, 3) fluid acceleration there, m/s^2
+    world: np.ndarray           # (R + 1 + B, 3) the R row midpoints, G and the bodies, world, m
+    world_velocity: np.ndarray  # (R + 1 + B, 3) fluid velocity there, m/s
+    world_accel: np.ndarray     # (R + 1 + B, 3) fluid acceleration there, m/s^2
     body_fluid: np.ndarray      # (B, 6) fluid velocity (m/s) and acceleration (m/s^2) at
     #                             the point bodies, in the frame of the line loads
     ends: np.ndarray            # (nu, 6) end-point positions (m) and velocities (m/s), world
@@ -322,7 +326,7 @@ def evaluate(t: float, y: np.ndarray, base_layout: LineLayout, base_blocks: Mass
     # Fluid velocity and acceleration at the row midpoints, at G and at the point bodies
     # (7.23)-(7.28), (8.9), (8.18): evaluated in the world frame, used in the buoy frame.
     # (Rows that are not segments get them too; their coefficients are zero.)
-    n_rows = points.shape[0] - 1
+    n_rows = layout.length.size
     fluid_g = work.buoy[BUOY_FLUID_VELOCITY:BUOY_FLUID_VELOCITY + 3]
     accel_g = work.buoy[BUOY_FLUID_ACCEL:BUOY_FLUID_ACCEL + 3]
     if inputs.sea.calm:
@@ -413,16 +417,16 @@ def workspace(layout: LineLayout, blocks: MassBlocks) -> Workspace:
     """Return fresh scratch arrays for a model of ``layout`` and mass ``blocks``."""
     n_points, n_lines = layout.n_points, layout.attachment_index.size
     n_bodies = layout.body_point.size
-    rows = n_points - 1
+    rows = layout.length.size
     return Workspace(
         points=np.zeros((n_points, 3)), velocities=np.zeros((n_points, 3)),
         length=np.zeros(rows), tangent=np.zeros((rows, 3)), tension=np.zeros(rows),
         on_start=np.zeros((rows, 3)), fluid_velocity=np.zeros((rows, 3)),
         fluid_accel=np.zeros((rows, 3)), relative=np.zeros((rows, 3)),
         distributed=np.zeros((rows, 3)),
-        forces=np.zeros((n_points, 3)), world=np.zeros((n_points + n_bodies, 3)),
-        world_velocity=np.zeros((n_points + n_bodies, 3)),
-        world_accel=np.zeros((n_points + n_bodies, 3)), body_fluid=np.zeros((n_bodies, 6)),
+        forces=np.zeros((n_points, 3)), world=np.zeros((rows + 1 + n_bodies, 3)),
+        world_velocity=np.zeros((rows + 1 + n_bodies, 3)),
+        world_accel=np.zeros((rows + 1 + n_bodies, 3)), body_fluid=np.zeros((n_bodies, 6)),
         ends=np.zeros((n_lines, 6)), mass_accel=np.zeros((layout.n_masses, 3)),
         wrench=np.zeros(6), buoy=np.zeros(BUOY_SIZE), scaled=winch.scratch(layout, blocks))
 
@@ -476,9 +480,11 @@ class MooringModel:
         self.set_fluid(config.sea.field(water))
         self.set_external_load(config.external.force, config.external.torque,
                                config.external.frame)
-        self._end_positions = np.array([line.end_point for line in config.lines], float)
+        self._end_positions = np.array([line.end_point for line in config.lines],
+                                       float).reshape(-1, 3)
         self._end_motions: list = [None] * len(config.lines)
-        self._winch_ramps = np.array([unit.ramp for unit in winch.start(config.lines)])
+        self._winch_ramps = np.array([unit.ramp for unit in winch.start(config.lines)],
+                                     float).reshape(-1, 4)
         self._motion_scratch = prescribed.free(self.size)
         self._buoy_motion = self._motion_scratch
         self._rigged = {name: getattr(layout, name).copy() for name in parting.PARTED_ROWS}
@@ -564,15 +570,17 @@ class MooringModel:
                    else trajectory.Trajectory.rest(0.0, p)
                    for m, p in zip(self._end_motions, self._end_positions)]
         knots = np.array([m.times.size for m in motions], dtype=np.int64)
-        times = np.zeros((len(motions), knots.max()))
-        velocities = np.zeros((len(motions), knots.max(), 3))
+        size = max(knots, default=1)      # a buoy without lines: (0, 1) and (0, 1, 3)
+        times = np.zeros((len(motions), size))
+        velocities = np.zeros((len(motions), size, 3))
         for i, m in enumerate(motions):
             times[i, :knots[i]] = m.times
             times[i, knots[i]:] = m.times[-1]
             velocities[i, :knots[i]] = m.velocities
         force, torque, frame = self._external
         return Inputs(force=force, torque=torque, world_load=frame == 'world',
-                      end_position=np.array([m.position for m in motions], dtype=float),
+                      end_position=np.array([m.position for m in motions],
+                                            dtype=float).reshape(-1, 3),
                       end_times=times, end_velocities=velocities, end_knots=knots,
                       sea=self.fluid.sea, winches=self._winch_ramps.copy(),
                       buoy_motion=self._buoy_motion)
@@ -630,7 +638,7 @@ class MooringModel:
         buoy = self.config.buoy
         c = rotation.matrix_from_quaternion(np.asarray(buoy.orientation, float))
         ends = self.end_points(0.0)[0]
-        masses = []
+        masses = [np.zeros((0, 3))]
         for i, line in enumerate(self.config.lines):
             start = buoy.position + c @ line.attachment
             fraction = np.cumsum(line.segment_length)[:-1] / line.segment_length.sum()

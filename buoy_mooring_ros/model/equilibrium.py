@@ -223,7 +223,7 @@ def _sparsity(model: MooringModel, unknowns: _Unknowns) -> sparse.csr_matrix:
             if 0 <= k < n and line[k] == line[j]:
                 pattern[rows, b + 3 * k:b + 3 + 3 * k] = 1.0
     if b:
-        first = np.concatenate([[0], np.cumsum(layout.masses_per_line)[:-1]])
+        first = np.cumsum(layout.masses_per_line) - layout.masses_per_line
         for j in first:
             pattern[b + 3 * j:b + 3 * j + 3, :b] = 1.0
             pattern[:b, b + 3 * j:b + 3 + 3 * j] = 1.0
@@ -313,7 +313,7 @@ def catenary_guess(model: MooringModel, position: np.ndarray, c: np.ndarray,
     stiffness = model.buoy.seabed_stiffness
     rest = (-np.maximum(weights, 0.0) / stiffness if stiffness > 0.0
             else np.zeros(weights.size))
-    guesses = []
+    guesses = [np.zeros((0, 3))]      # a buoy without lines has no masses
     for i, line in enumerate(model.config.lines):
         top = position + c @ line.attachment
         if i in model.parts:
@@ -511,7 +511,7 @@ def solve(model: MooringModel, y_guess: np.ndarray = None, t: float = 0.0,
     if newton is not None:
         x, nfev = newton
         g_pos, c, masses = unknowns.unpack(x)
-        residual = float(np.abs(fun(x)).max() * scale)
+        residual = float(np.abs(fun(x)).max(initial=0.0) * scale)
         _check_submerged(model, g_pos, hold_buoy)
         return Equilibrium(model.pack(c, g_pos, masses), residual, nfev)
     if x0.size <= DENSE_LIMIT:
@@ -524,8 +524,11 @@ def solve(model: MooringModel, y_guess: np.ndarray = None, t: float = 0.0,
                                     **options)
     residual = np.abs(result.fun).max() * scale
     if result.status <= 0 or not residual <= 1e-6 * scale:       # NaN fails too
+        alone = '' if model.line_names else (
+            '; a buoy without lines rests only where its own loads cancel: neutrally '
+            'buoyant, in no current, under no external load')
         raise EquilibriumError(f'static solve did not converge (largest force residual '
-                               f'{residual:.3g} N; {result.message})')
+                               f'{residual:.3g} N; {result.message}){alone}')
     g_pos, c, masses = unknowns.unpack(result.x)
     _check_submerged(model, g_pos, hold_buoy)
     return Equilibrium(model.pack(c, g_pos, masses), float(residual), int(result.nfev))
@@ -605,11 +608,11 @@ def _newton(fun, x0: np.ndarray, pattern: sparse.spmatrix):
     evaluations = 1
 
     def reached():
-        return (x, evaluations) if np.abs(f).max() < NEWTON_ACCEPTED else None
+        return (x, evaluations) if np.abs(f).max(initial=0.0) < NEWTON_ACCEPTED else None
 
     for _ in range(NEWTON_ITERATIONS):
         norm = np.linalg.norm(f)
-        if np.abs(f).max() < NEWTON_TARGET:
+        if np.abs(f).max(initial=0.0) < NEWTON_TARGET:    # also no unknowns at all
             return x, evaluations
         jac = _jacobian(fun, x, f, pattern, groups)
         evaluations += len(groups)

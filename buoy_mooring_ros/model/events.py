@@ -123,7 +123,7 @@ class EventDetector:
         Times must increase from call to call.
         """
         limits = self.thresholds
-        values = np.concatenate([np.asarray(v, dtype=float) for v in tensions])
+        values = np.concatenate([np.zeros(0)] + [np.asarray(v, dtype=float) for v in tensions])
         breaks = self._breaks(parted or [None] * len(self.lines))
         slack = (values <= limits.slack_tension) & ~self._cut
         start = slack & ~self._slack if self._started else slack

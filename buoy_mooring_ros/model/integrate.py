@@ -67,8 +67,7 @@ def jacobian_sparsity(model: MooringModel) -> sparse.csr_matrix:
         couple_pairs = zip(mass_cols[j[ok]], mass_cols[neighbour[ok]])
         for r, c in couple_pairs:
             couple(r, c)
-    first = np.concatenate([[0], np.cumsum(layout.masses_per_line)[:-1]])
-    for j in first:
+    for j in np.cumsum(layout.masses_per_line) - layout.masses_per_line:   # first masses
         couple(buoy_cols, mass_cols[j])
     data = np.ones(sum(r.size for r in rows))
     pattern = sparse.coo_matrix((data, (np.concatenate(rows), np.concatenate(cols))),

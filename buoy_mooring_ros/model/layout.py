@@ -142,10 +142,10 @@ def mass_weights(line: LineConfig, density: float, gravity: float) -> tuple:
 def build_layout(config: SystemConfig) -> LineLayout:
     """Pack the lines of ``config`` into one :class:`LineLayout`."""
     rho, g = config.water.density, config.water.gravity
-    counts = np.array([line.masses for line in config.lines])
-    starts = np.concatenate([[0], np.cumsum(counts + 2)[:-1]])
+    counts = np.array([line.masses for line in config.lines], dtype=np.int64)
+    starts = np.cumsum(counts + 2) - (counts + 2)
     n_points = int((counts + 2).sum())
-    rows = n_points - 1
+    rows = max(n_points - 1, 0)      # a buoy without lines: no points and no rows
     per_row = {key: np.zeros(rows) for key in (
         'length', 'stiffness', 'damping', 'volume', 'drag_tangential', 'drag_normal',
         'inertia_normal', 'inertia_tangential', 'to_left', 'to_right', 'mass')}
@@ -155,9 +155,10 @@ def build_layout(config: SystemConfig) -> LineLayout:
         is_segment[span] = True
         for key, value in _line_rows(line, rho).items():
             per_row[key][span] = value
-    point_mass = _lump(per_row['mass'], per_row['to_left'], per_row['to_right'])
-    point_volume = _lump(per_row['volume'], per_row['to_left'], per_row['to_right'])
-    mass_index = np.concatenate([start + 1 + np.arange(n) for start, n in zip(starts, counts)])
+    point_mass = _lump(per_row['mass'], per_row['to_left'], per_row['to_right'])[:n_points]
+    point_volume = _lump(per_row['volume'], per_row['to_left'], per_row['to_right'])[:n_points]
+    mass_index = np.concatenate([np.zeros(0, dtype=np.int64)] + [
+        start + 1 + np.arange(n) for start, n in zip(starts, counts)])
     mass_line = np.repeat(np.arange(counts.size), counts)
     del per_row['mass']
     bodies = [(start + body.node, body) for line, start in zip(config.lines, starts)
@@ -166,7 +167,8 @@ def build_layout(config: SystemConfig) -> LineLayout:
         masses_per_line=counts.astype(np.int64), attachment_index=starts.astype(np.int64),
         end_index=(starts + counts + 1).astype(np.int64), mass_index=mass_index.astype(np.int64),
         mass_line=mass_line.astype(np.int64), is_segment=is_segment,
-        attachment=np.array([line.attachment for line in config.lines], dtype=float),
+        attachment=np.array([line.attachment for line in config.lines],
+                            dtype=float).reshape(-1, 3),
         point_mass=point_mass, point_weight=(point_mass - rho * point_volume) * g,
         line_length=np.array([line.segment_length.sum() for line in config.lines], float),
         body_point=np.array([point for point, _ in bodies], dtype=np.int64),

@@ -96,7 +96,7 @@ class Snapshot:
 def offsets(n_points: int, n_lines: int) -> tuple:
     """Return where nodes, tensions, fairlead forces and moments start, and the size."""
     tensions = NODES + 3 * n_points
-    forces = tensions + n_points - 1
+    forces = tensions + max(n_points - 1, 0)    # no lines: no points, no rows
     moments = forces + 3 * n_lines
     return NODES, tensions, forces, moments, moments + 3 * n_lines
 

@@ -14,7 +14,8 @@ Figure kinds (``--figure``):
     values averaged).  The curve ends at the height where Irvine puts the top, so it
     checks the height of the buoy as well as the shape.  Also drawn: the buoy (a circle
     at G), the seabed and the still-water level.  Colours are times, markers lines.  The
-    paper's Figs. 4 (§10.1) and 6 (§10.2).
+    paper's Figs. 4 (§10.1) and 6 (§10.2).  A buoy without lines (``lines: []``) is
+    drawn at the horizontal distance of G from its first output.
 ``tension``
     The tension at the buoy (segment S_1) of each line against time: the paper's Fig. 8.
 ``normalised-tension``
@@ -228,16 +229,24 @@ def _profiles(axes, series: Series, config: SystemConfig, indices: Sequence[int]
                 axes.plot(cx, cz, '-', linewidth=1.0, color=colour,
                           label=f'{line.name}: Irvine catenary, H = {h:.2f} N, '
                                 f'V = {v:.1f} N')
+    if not config.lines:
+        for order, index in enumerate(indices):
+            drift = np.linalg.norm(series.position[index, :2] - series.position[0, :2])
+            x_all.append(drift)
+            axes.plot([drift], [series.position[index, 2]], marker='o', markersize=14,
+                      markerfacecolor='none', color=f'C{order % 10}', linestyle='none',
+                      label=f'buoy, t = {series.t[index]:g} s')
     axes.axhline(0.0, color='saddlebrown', linewidth=2.0, label='seabed')
     axes.axhline(depth, color='tab:blue', linestyle='--', linewidth=1.0,
                  label='still-water level')
-    axes.set_xlabel('horizontal distance from the end point (m)')
+    axes.set_xlabel('horizontal distance from the end point (m)' if config.lines
+                    else 'horizontal distance of G from its first output (m)')
     axes.set_ylabel('height above the seabed z (m)')
     margin = 0.1 * (max(x_all) - min(x_all)) + config.buoy.radius
     axes.set_xlim(min(x_all) - margin, max(x_all) + margin)
     axes.set_ylim(-0.03 * depth, 1.05 * depth)
     axes.grid(True, linewidth=0.3)
-    axes.legend(fontsize='x-small', loc='upper left')
+    _legend(axes, fontsize='x-small', loc='upper left')
 
 
 def _position(axes, series: Series) -> None:
@@ -250,7 +259,7 @@ def _position(axes, series: Series) -> None:
     axes.set_ylabel('buoy displacement (m)')
     _at_least(axes, MIN_SPAN['displacement'])
     axes.grid(True, linewidth=0.3)
-    axes.legend(fontsize='x-small', loc='best')
+    _legend(axes, fontsize='x-small', loc='best')
 
 
 def _angles(axes, series: Series) -> None:
@@ -262,7 +271,7 @@ def _angles(axes, series: Series) -> None:
     axes.set_ylabel('1-2-3 angles (deg)')
     _at_least(axes, MIN_SPAN['angles'])
     axes.grid(True, linewidth=0.3)
-    axes.legend(fontsize='x-small', loc='best')
+    _legend(axes, fontsize='x-small', loc='best')
 
 
 def _at_least(axes, span: float) -> None:
@@ -287,7 +296,15 @@ def _tension(axes, series: Series, normaliser: Optional[float]) -> None:
         axes.set_ylabel(f'tension at buoy / {normaliser:.1f} N')
     axes.set_xlabel('time t (s)')
     axes.grid(True, linewidth=0.3)
-    axes.legend(fontsize='small', loc='best')
+    if not series.tensions:
+        axes.text(0.5, 0.5, 'no mooring lines', transform=axes.transAxes, ha='center')
+    _legend(axes, fontsize='small', loc='best')
+
+
+def _legend(axes, **options) -> None:
+    """Draw the legend of ``axes`` if it has labelled artists (a buoy without lines may not)."""
+    if axes.get_legend_handles_labels()[0]:
+        axes.legend(**options)
 
 
 def _breaks(axes, series: Series) -> None:

@@ -235,11 +235,13 @@ class MooringNode(Node):
                      sim: Simulation) -> None:
         lines = ', '.join(f'{line.name}: {line.masses} masses, {line.segment_length.sum():g} m'
                           for line in system.lines)
+        moored = (f'on {len(system.lines)} line(s) ({lines})' if system.lines
+                  else 'without lines (drifting)')
         integrator = system.integrator
         rtf = settings.real_time_factor
         self.get_logger().info(
-            f'simulating a buoy of {system.buoy.mass:g} kg on {len(system.lines)} line(s) '
-            f'({lines}): {assembly.degrees_of_freedom(sim.model)} degrees of freedom, '
+            f'simulating a buoy of {system.buoy.mass:g} kg {moored}: '
+            f'{assembly.degrees_of_freedom(sim.model)} degrees of freedom, '
             f'{system.orientation_coordinates} orientation, integrator '
             f'{sim.stepper.method} (rtol {integrator.rtol:g}, atol {integrator.atol:g}), '
             f'initial state {system.initial_state}; real-time factor '

@@ -44,7 +44,6 @@ ROS_TYPES = {
     'int': ParameterType.PARAMETER_INTEGER,
     'bool': ParameterType.PARAMETER_BOOL,
     'string': ParameterType.PARAMETER_STRING,
-    'string[]': ParameterType.PARAMETER_STRING_ARRAY,
     'vector': ParameterType.PARAMETER_DOUBLE_ARRAY,
     'double[]': ParameterType.PARAMETER_DOUBLE_ARRAY,
     'names': ParameterType.PARAMETER_STRING_ARRAY,
@@ -52,7 +51,8 @@ ROS_TYPES = {
 """ROS parameter type of each schema kind; ``segment`` is dynamically typed."""
 
 EMPTY_ARRAYS = {'double[]': Parameter.Type.DOUBLE_ARRAY, 'names': Parameter.Type.STRING_ARRAY}
-"""Array kinds whose empty value is a value (calm water, a line without sections)."""
+"""Array kinds whose empty value is a value (calm water, a line without sections, a buoy
+without lines)."""
 
 
 def schema(flat: Mapping[str, Any],
@@ -274,7 +274,7 @@ def ros_value(spec: ParameterSpec, value: Any) -> Any:
         if isinstance(value, (int, float)):
             return float(value)
         return [float(v) for v in value]
-    if kind in ('string[]', 'names'):
+    if kind == 'names':
         return [str(v) for v in value]
     return value
 
@@ -347,7 +347,7 @@ def markdown_table() -> str:
     ``line.<name>.body.<body>.<key>`` for a point body's.
     """
     kinds = {'double': 'double', 'int': 'integer', 'bool': 'bool', 'string': 'string',
-             'string[]': 'string[]', 'names': 'string[]', 'vector': 'double[{size}]',
+             'names': 'string[]', 'vector': 'double[{size}]',
              'double[]': 'double[]', 'segment': 'double or double[n+1]'}
     rows = ['| parameter | type | default | unit | range | run time | meaning |',
             '|---|---|---|---|---|---|---|']

@@ -173,6 +173,7 @@ class Reporter:
         snap = self.last_snapshot
         tensions = ', '.join(f'{name} {line.tensions[0]:.1f} N'
                              for name, line in snap.lines.items()) if snap else 'none'
+        tensions = tensions or 'no lines'
         return (f't = {state.t:.2f} s, real-time factor {self.measured_rtf:.3g} (target '
                 f'{state.real_time_factor:g}), tension at the buoy: {tensions}')
 

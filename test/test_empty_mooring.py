@@ -8,9 +8,9 @@ without lines have the dtypes and ranks of a moored model's, so the compiled ker
 them without a new signature; a neutrally buoyant free buoy (M_0 = rho_f V_0) stays at rest
 exactly in calm water and drifts with a current as the quadratic drag law says, (M_0 + A)
 dv/dt = c (U - v)|U - v|; a prescribed buoy follows its harmonic motion; the static solve
-and ``~/settle`` keep a neutral buoy where it is and refuse a buoyant one with a message
-that says why; the offline command writes its CSV, JSON, events, bag and figure without
-line columns or line topics.
+and ``~/settle`` keep a neutral buoy where it is, and the solve refuses one in a current
+with a message that says why; the offline command writes its CSV, JSON, events, bag and
+figure without line columns or line topics.
 
 Until the buoy's partial submergence lands, a free buoy without lines and with net
 buoyancy rises out of the water (the model's buoy is always fully submerged, eq. (5.1)):
@@ -221,13 +221,12 @@ def test_a_prescribed_buoy_without_lines_follows_its_harmonic_motion(drifting):
     np.testing.assert_array_equal(sim.buoy_pose().position, pose.position)
 
 
-def test_the_static_solve_keeps_a_neutral_buoy_and_refuses_a_buoyant_one(drifting):
+def test_the_static_solve_keeps_a_neutral_buoy_and_refuses_one_in_a_current(drifting):
     """
     Without lines the buoy rests only where its own loads cancel.
 
     Neutral in calm water: the solve returns the guess itself (residual 0 N), so does
-    ``~/settle``.  Buoyant (300 kg for 536.7 kg displaced: 2340 N up) or in a current
-    (drag), there is no rest state: the solve fails and says why.
+    ``~/settle``.  In a current nothing balances the drag: the solve fails and says why.
     """
     model = MooringModel(system(drifting))
     result = equilibrium.solve(model)
@@ -237,10 +236,9 @@ def test_the_static_solve_keeps_a_neutral_buoy_and_refuses_a_buoyant_one(driftin
     ok, message = sim.settle()
     assert ok, message
     np.testing.assert_array_equal(sim.snapshot().position, START)
-    for overrides in ({'buoy.mass': 300.0}, {'current': [0.2, 0.0, 0.0]}):
-        with pytest.raises(equilibrium.EquilibriumError, match='a buoy without lines rests '
-                                                               'only where its own loads'):
-            equilibrium.solve(MooringModel(system(drifting, **overrides)))
+    with pytest.raises(equilibrium.EquilibriumError, match='a buoy without lines rests '
+                                                           'only where its own loads'):
+        equilibrium.solve(MooringModel(system(drifting, **{'current': [0.2, 0.0, 0.0]})))
 
 
 def test_the_offline_command_writes_a_run_without_lines(drifting, tmp_path, capsys):

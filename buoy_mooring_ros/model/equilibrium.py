@@ -525,8 +525,8 @@ def solve(model: MooringModel, y_guess: np.ndarray = None, t: float = 0.0,
     residual = np.abs(result.fun).max() * scale
     if result.status <= 0 or not residual <= 1e-6 * scale:       # NaN fails too
         alone = '' if model.line_names else (
-            '; a buoy without lines rests only where its own loads cancel: neutrally '
-            'buoyant, in no current, under no external load')
+            '; a buoy without lines rests only where its own loads cancel: in no current, '
+            'under no external load, at a height where its buoyancy equals its weight')
         raise EquilibriumError(f'static solve did not converge (largest force residual '
                                f'{residual:.3g} N; {result.message}){alone}')
     g_pos, c, masses = unknowns.unpack(result.x)

@@ -239,6 +239,11 @@ def from_params(params: Mapping[str, Any], motion: Optional[MotionTable] = None
     prescribed = _prescribed(get, motion)
     buoy = _start_on_file(_buoy(params, water, prescribed.motion == 'prescribed'),
                           prescribed, water)
+    displaced = water.density * buoy.volume
+    if not lines and prescribed.motion == 'free' and buoy.mass > displaced:
+        raise ConfigError('buoy.mass', f'{buoy.mass:.6g} kg is more than the {displaced:.6g} '
+                                       f'kg of water the buoy displaces fully submerged: '
+                                       f'without lines it would sink')
     theory = get('waves.theory')
     sea_spectrum = _spectrum(get, water)
     waves = WavesConfig(theory, wave_table('waves.components', get('waves.components'),

@@ -484,6 +484,29 @@ def catenary_pose(model: MooringModel, position: np.ndarray, c: np.ndarray, scal
     return result.x[:3], rotation.rotation_vector_matrix(result.x[3:]) @ c
 
 
+def _floating_height(model: MooringModel, position: np.ndarray, c: np.ndarray,
+                     t: float) -> np.ndarray:
+    """
+    Return G (3,) m at the height where a buoy without lines floats, at pose ``c``.
+
+    Archimedes' principle by bisection (Brent) on the vertical load: the pose solve that
+    follows finds no slope where the buoy is wholly under water (its buoyancy is the
+    same at every depth) or out of it.  A buoy no lighter than the water it displaces
+    fully submerged stays at ``position``.
+    """
+    buoy = model.buoy
+
+    def lift(z: float) -> float:
+        return _buoy_loads(model, np.array([position[0], position[1], z]), c, t)[0][2]
+
+    low = buoy.still_level - model.config.buoy.reach      # wholly under water
+    high = buoy.still_level + model.config.buoy.reach     # wholly out of it
+    if not lift(low) > 0.0:
+        return position
+    return np.array([position[0], position[1],
+                     optimize.brentq(lift, low, high, xtol=1e-12, rtol=1e-15)])
+
+
 def _rotates(model: MooringModel) -> bool:
     """
     Return False when no load turns the buoy.
@@ -513,6 +536,8 @@ def solve(model: MooringModel, y_guess: np.ndarray = None, t: float = 0.0,
     c0 = model.rotation_matrix(y_guess)
     scale = _force_scale(model)
     position = c0 @ model.split(y_guess)[1]
+    if not hold_buoy and not model.line_names:
+        position = _floating_height(model, position, c0, t)
     if not hold_buoy:
         position, c0 = catenary_pose(model, position, c0, scale, t)
     unknowns = _Unknowns(c0, position, hold_buoy, _rotates(model))

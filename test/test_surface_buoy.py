@@ -1,0 +1,240 @@
+"""
+Surface buoys (docs/model.md, "Surface buoys"): drafts, periods, waves and energy.
+
+Each check is against the closed form of the floating body it names: Archimedes'
+draft, the heave period 2 pi sqrt((m + A_33) / (rho g A_wp)) and the roll period from
+the metacentric height, the decrement of quadratic drag, the heave of a buoy in waves
+much longer than itself, and the energy of a damped buoy in calm water.  The buoys
+drift: no lines (``lines: []``).
+"""
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy import optimize
+
+from buoy_mooring_ros.interface import parameter_files
+from buoy_mooring_ros.model import equilibrium
+from buoy_mooring_ros.model import hydrostatics
+from buoy_mooring_ros.model import integrate
+from buoy_mooring_ros.model.assembly import MooringModel
+
+pytestmark = pytest.mark.simulation
+
+RHO, G, DEPTH = 1025.0, 9.81, 50.0
+RADIUS, HEIGHT, OFFSET = 1.5, 2.0, 0.4          # the discus of config/surface_buoy.yaml
+MASS = 3000.0
+REPO = Path(__file__).resolve().parents[1]
+
+# Tight integration for the periods and the energy: at rtol 1e-9 the phase error over
+# a few periods is ~1e-8 of a period, far inside the tolerances below.
+RTOL, ATOL = 1e-9, 1e-10
+
+
+def drifting(tmp_path: Path, buoy: str, extra: str = '') -> MooringModel:
+    """Return the model of a parameter file with ``buoy`` (YAML flow map) and no lines."""
+    path = tmp_path / 'drifting.yaml'
+    path.write_text(f"""buoy_mooring:
+  ros__parameters:
+    initial_state: as_given
+    water: {{density: {RHO}, depth: {DEPTH}, gravity: {G}}}
+    buoy: {buoy}
+    lines: []
+{extra}""")
+    return MooringModel(parameter_files.load_system(path, ros_rules=True))
+
+
+def cylinder(tmp_path: Path, drag: float = 0.0, added: str = '[-1.0, -1.0, -1.0]',
+             extra: str = '') -> MooringModel:
+    return drifting(tmp_path, f'{{shape: cylinder, radius: {RADIUS}, height: {HEIGHT}, '
+                              f'shape_offset: [0.0, 0.0, {OFFSET}], mass: {MASS}, '
+                              f'drag_coefficient: [{drag}, {drag}, {drag}], '
+                              f'added_mass: {added}, position: [0.0, 0.0, {DEPTH}]}}', extra)
+
+
+def wet(model: MooringModel, y: np.ndarray) -> np.ndarray:
+    """Return the wetted part of state ``y`` in still water (hydrostatics.submerged)."""
+    buoy, out = model.buoy, np.zeros(hydrostatics.WET_SIZE)
+    hydrostatics.submerged(buoy.shape, buoy.radius, buoy.half_height, buoy.shape_offset,
+                           model.rotation_matrix(y), np.ascontiguousarray(model.split(y)[1]),
+                           buoy.still_level, out)
+    return out
+
+
+def at_rest(model: MooringModel) -> np.ndarray:
+    return equilibrium.solve(model).state
+
+
+def crossings(t: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Return the times of the upward zero crossings of ``x``, linearly interpolated."""
+    up = np.flatnonzero((x[:-1] < 0.0) & (x[1:] >= 0.0))
+    return t[up] - x[up] * (t[up + 1] - t[up]) / (x[up + 1] - x[up])
+
+
+def heave_rows(model: MooringModel) -> tuple:
+    k = model.n_orientation
+    return k + 2, model.n_q + 5      # OG . b_3 and v . b_3 (upright: z and its rate)
+
+
+def test_the_sphere_floats_at_archimedes_draft(tmp_path):
+    radius, mass = 0.5, 200.0
+    model = drifting(tmp_path, f'{{radius: {radius}, mass: {mass}, '
+                               f'position: [0.0, 0.0, {DEPTH}]}}')
+    state = at_rest(model)
+    fraction = mass / (RHO * 4.0 / 3.0 * math.pi * radius**3)
+    cap = optimize.brentq(lambda k: k * k * (3 * radius - k) / (4 * radius**3) - fraction,
+                          0.0, 2.0 * radius, xtol=1e-15)
+    z = model.split(state)[1][2]
+    # the static solve stops within 1e-6 of the largest load (its acceptance): a height
+    # error of that force over the waterplane stiffness rho g pi (R^2 - d^2)
+    waterplane = RHO * G * math.pi * (radius**2 - (cap - radius) ** 2)
+    assert z == pytest.approx(DEPTH - (cap - radius), abs=1e-6 * mass * G / waterplane)
+    assert wet(model, state)[0] == pytest.approx(fraction, rel=1e-9)
+
+
+def test_the_cylinder_floats_upright_at_archimedes_draft(tmp_path):
+    model = cylinder(tmp_path)
+    state = at_rest(model)
+    draft = MASS / (RHO * math.pi * RADIUS**2)
+    z = model.split(state)[1][2]
+    stiffness = RHO * G * math.pi * RADIUS**2     # the acceptance over the heave stiffness
+    assert z == pytest.approx(DEPTH - draft + 0.5 * HEIGHT - OFFSET,
+                              abs=1e-6 * MASS * G / stiffness)
+    np.testing.assert_allclose(model.rotation_matrix(state), np.eye(3), atol=1e-9)
+
+
+def test_heave_period_and_decay(tmp_path):
+    """Free heave of the discus: the period of m + A_33 on rho g A_wp, and its drag decay."""
+    model = cylinder(tmp_path)
+    rest = at_rest(model)
+    z_row, _ = heave_rows(model)
+    z_rest = rest[z_row]
+    fraction = wet(model, rest)[0]
+    added = fraction * model.config.buoy.added_mass[2]
+    period = 2.0 * math.pi * math.sqrt((MASS + added) / (RHO * G * math.pi * RADIUS**2))
+    y0 = rest.copy()
+    y0[z_row] += 0.01
+    t = np.linspace(0.0, 4.0 * period, 4001)
+    run = integrate.simulate(model, t[-1], y0, t_eval=t, rtol=RTOL, atol=ATOL)
+    times = crossings(t, run.y[z_row] - z_rest)
+    # The stiffness rho g A_wp is exact while the waterline is on the side wall; the added
+    # mass f A_33 changes with the draft by +-0.01 m / H = 0.5 % of itself, which changes
+    # the period at second order in that (a first-order change averages out over a cycle):
+    # 1e-4 of it.
+    assert np.diff(times).mean() == pytest.approx(period, rel=1e-4)
+
+    drag = 1.0
+    damped = cylinder(tmp_path, drag=drag)
+    amplitude0 = 0.05
+    y0 = at_rest(damped).copy()
+    y0[z_row] += amplitude0
+    t = np.linspace(0.0, 4.0 * period, 8001)
+    run = integrate.simulate(damped, t[-1], y0, t_eval=t, rtol=RTOL, atol=ATOL)
+    x = run.y[z_row] - z_rest
+    peaks = [x[i] for i in range(1, x.size - 1) if x[i - 1] < x[i] >= x[i + 1] and x[i] > 0]
+    peaks = np.array([amplitude0] + peaks)
+    # Quadratic drag c |x'| x' with c = 1/2 rho C_D A_B^(3) takes (8/3) c w^2 A^3 a cycle
+    # from the energy 1/2 k A^2: the amplitude falls by (8/3) (c / (m + A_33)) A^2 a cycle
+    # (harmonic balance, first order in (8/3) c A / m ~ 0.09 here; the neglected terms are
+    # of its square relative to the decrement: 1 %, so 3 % is the tolerance).
+    c = 0.5 * RHO * drag * math.pi * RADIUS**2
+    predicted = 8.0 / 3.0 * c / (MASS + added) * (peaks[:-1] * peaks[1:])
+    np.testing.assert_allclose(-np.diff(peaks), predicted, rtol=0.03)
+
+
+def test_roll_period_from_the_metacentric_height(tmp_path):
+    model = cylinder(tmp_path)
+    rest = at_rest(model)
+    draft = MASS / (RHO * math.pi * RADIUS**2)
+    # GM = KB + BM - KG: B at half the draft, BM = I_wp / V = R^2 / (4 T), G at H/2 - offset
+    # above the keel
+    metacentric = 0.5 * draft + RADIUS**2 / (4.0 * draft) - (0.5 * HEIGHT - OFFSET)
+    inertia = model.config.buoy.inertia[0]
+    period = 2.0 * math.pi * math.sqrt(inertia / (MASS * G * metacentric))
+    angle = 0.02
+    y0 = rest.copy()
+    y0[:4] = [math.sin(angle / 2), 0.0, 0.0, math.cos(angle / 2)]   # heel about b_1
+    t = np.linspace(0.0, 4.0 * period, 4001)
+    run = integrate.simulate(model, t[-1], y0, t_eval=t, rtol=RTOL, atol=ATOL)
+    roll = 2.0 * np.arcsin(run.y[0])
+    # the restoring moment is W GM sin(phi) + W (BM / 2) tan^2(phi) sin(phi) (wall-sided):
+    # at phi = 0.02 rad the period differs from the small-angle one by ~(BM / GM) phi^2 / 4
+    # < 1e-4, and heave couples in at second order: 2e-4 allows both
+    assert np.diff(crossings(t, roll)).mean() == pytest.approx(period, rel=2e-4)
+
+
+def test_in_long_waves_the_buoy_rides_the_surface(tmp_path):
+    """Heave RAO -> 1: a 1 m sphere in 20 s waves (its own heave period ~1.4 s)."""
+    wave = 0.2
+    model = drifting(tmp_path, f'{{radius: 0.5, mass: 268.3, position: [0.0, 0.0, {DEPTH}]}}',
+                     f'    waves: {{theory: airy, components: [{wave}, 20.0, 0.0, 0.0], '
+                     f'ramp_time: 20.0}}\n')
+    y0 = at_rest(model)
+    z_row, _ = heave_rows(model)
+    t = np.linspace(0.0, 120.0, 6001)
+    run = integrate.simulate(model, t[-1], y0, t_eval=t, rtol=1e-8, atol=1e-9)
+    late = t >= 60.0                   # after the ramp, three wave periods
+    omega = 2.0 * math.pi / 20.0
+    basis = np.column_stack([np.cos(omega * t[late]), np.sin(omega * t[late]),
+                             np.ones(late.sum())])
+    fit = np.linalg.lstsq(basis, run.y[z_row][late], rcond=None)[0]
+    # Linear heave: RAO = (k_h - w^2 (rho V + A) e^(-k d_B)) / (k_h - w^2 (m + A)): with
+    # m = rho V (afloat) it departs from 1 by (w / w_n)^2 (1 - e^(-k d_B)) < 1e-4.  The
+    # buoy's free heave (1.4 s) started by the ramp still rings, about 0.015 m, since only
+    # drag damps it (no radiation damping, docs/model.md); its leak into the fit over
+    # 60 s at the wave's frequency is below 1/(w_n 60 s) of it, 2e-4 m: 1 % allows it.
+    assert math.hypot(fit[0], fit[1]) == pytest.approx(0.5 * wave, rel=0.01)
+
+
+def test_a_damped_buoy_never_gains_energy(tmp_path):
+    """In calm water with drag the mechanical energy falls (no added mass: module notes)."""
+    model = cylinder(tmp_path, drag=1.0, added='[0.0, 0.0, 0.0]')
+    rest = at_rest(model)
+    z_row, _ = heave_rows(model)
+    y0 = rest.copy()
+    y0[z_row] += 0.3
+    y0[:4] = [math.sin(0.1), 0.0, 0.0, math.cos(0.1)]
+    t = np.arange(0.0, 20.0, 0.02)
+    run = integrate.simulate(model, t[-1], y0, t_eval=t, rtol=RTOL, atol=ATOL)
+    inertia, buoy = model.config.buoy.inertia, model.buoy
+    energy = []
+    for y in run.y.T:
+        c = model.rotation_matrix(y)
+        _, og, _, u, _ = model.split(y)
+        part = wet(model, y)
+        centre = c @ (og + part[1:4])
+        kinetic = 0.5 * MASS * u[3:] @ u[3:] + 0.5 * inertia @ u[:3] ** 2
+        # the hydrostatic potential rho g f V_0 (h - z_B) of the wetted part (its
+        # derivatives are the buoyancy and its moment) and the weight's M_0 g z_G
+        potential = MASS * G * (c @ og)[2] + part[0] * buoy.displaced_mass * G * (
+            DEPTH - centre[2])
+        energy.append(kinetic + potential)
+    energy = np.array(energy)
+    assert energy[-1] < energy[0] - 0.5 * (energy[0] - energy.min())     # it does decay
+    # between samples it may rise only by the integration's error: rtol 1e-9 of the
+    # potential energy's scale M g z ~ 1.5e6 J is 1.5e-3 J
+    assert np.diff(energy).max() <= 1.5e-3
+
+
+def test_a_buoy_its_lines_cannot_hold_under_floats(tmp_path):
+    """The default buoy on 40 m lines in 25 m of water: slack, they let it rise and float."""
+    path = tmp_path / 'long_lines.yaml'
+    lines = ''.join(f'      {name}: {{end_point: [{x}, {y}, 0.0], length: 40.0, masses: 4, '
+                    f'diameter: 0.0099975, youngs_modulus: 6.369e8, '
+                    f'mass_per_length: 0.08949}}\n'
+                    for name, x, y in (('a1', 12.0, 0.0), ('a2', -6.0, 10.392304845413264),
+                                       ('a3', -6.0, -10.392304845413264)))
+    path.write_text('buoy_mooring:\n  ros__parameters:\n    initial_state: equilibrium\n'
+                    '    water: {density: 1025.0, depth: 25.0, gravity: 9.81}\n'
+                    '    buoy: {radius: 0.75, mass: 1611.0, position: [0.0, 0.0, 16.5]}\n'
+                    '    lines: [a1, a2, a3]\n    line:\n' + lines)
+    model = MooringModel(parameter_files.load_system(path, ros_rules=True))
+    rest = at_rest(model)
+    fraction = wet(model, rest)[0]
+    # afloat, carrying the buoy and the hanging parts of its lines (at most their weight,
+    # 3 x 40 m x 0.08949 kg/m less their buoyancy, in all)
+    lines_mass = 3 * 40.0 * 0.08949
+    assert 1611.0 / (1025.0 * model.config.buoy.volume) <= fraction
+    assert fraction <= (1611.0 + lines_mass) / (1025.0 * model.config.buoy.volume)

@@ -11,6 +11,7 @@ so the tests do not depend on the model.
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from buoy_mooring_ros.interface import markers
 from buoy_mooring_ros.model import outputs
@@ -22,6 +23,7 @@ pytestmark = pytest.mark.node
 
 WORLD, BUOY = 'world', 'buoy'
 RADIUS = 0.75           # m
+SPHERE = markers.BuoyShape(markers.SPHERE, (2.0 * RADIUS,) * 3, (0.0, 0.0, 0.0))
 REFERENCE = 1500.0      # N, the colour scale's top
 
 
@@ -154,7 +156,7 @@ def test_markers_show_the_buoy_the_lines_and_the_moved_end_points(moved):
     from visualization_msgs.msg import MarkerArray
 
     snap = make_snapshot(5)
-    message = received(messages.serialized_state_markers(snap, header(snap.t), RADIUS,
+    message = received(messages.serialized_state_markers(snap, header(snap.t), SPHERE,
                                                          REFERENCE, moved), MarkerArray)
     for marker in message.markers:
         assert marker.header.frame_id == WORLD
@@ -207,6 +209,25 @@ def test_vertex_colours_of_all_lines_at_once_are_those_of_each_line():
             rgba, messages.tension_rgba(messages.vertex_tensions(tensions), REFERENCE))
 
 
+DISCUS = markers.BuoyShape(markers.CYLINDER, (3.0, 3.0, 2.0), (0.1, -0.2, 0.4))
+
+
+def test_a_cylinder_buoy_is_drawn_as_its_hull():
+    """The marker of a cylinder: its diameter and height, centred off G by the offset."""
+    from visualization_msgs.msg import Marker
+    from visualization_msgs.msg import MarkerArray
+
+    snap = make_snapshot(3)
+    message = received(messages.serialized_state_markers(snap, header(snap.t), DISCUS,
+                                                         REFERENCE, ()), MarkerArray)
+    buoy = next(m for m in message.markers if m.ns == 'buoy')
+    assert buoy.type == Marker.CYLINDER and xyz(buoy.scale) == [3.0, 3.0, 2.0]
+    x, y, z, w = snap.orientation
+    c = Rotation.from_quat([x, y, z, w]).as_matrix()
+    np.testing.assert_allclose(xyz(buoy.pose.position),
+                               snap.position + c @ np.array(DISCUS.offset), atol=1e-12)
+
+
 @pytest.mark.parametrize('seed', range(4))
 def test_serialized_messages_are_the_builders_messages(seed):
     snap = make_snapshot(seed, masses=(10, 2 + seed, 10), t=1e9 + 0.02 * seed)
@@ -217,8 +238,10 @@ def test_serialized_messages_are_the_builders_messages(seed):
         (messages.serialized_odometry(snap, h, BUOY), messages.odometry(snap, h, BUOY)),
         (messages.serialized_wrench(snap.mooring_force, snap.mooring_moment, h),
          messages.wrench(snap.mooring_force, snap.mooring_moment, h)),
-        (messages.serialized_state_markers(snap, h, RADIUS, REFERENCE, moved),
-         messages.state_markers(snap, h, RADIUS, REFERENCE, moved)),
+        (messages.serialized_state_markers(snap, h, SPHERE, REFERENCE, moved),
+         messages.state_markers(snap, h, SPHERE, REFERENCE, moved)),
+        (messages.serialized_state_markers(snap, h, DISCUS, REFERENCE, moved),
+         messages.state_markers(snap, h, DISCUS, REFERENCE, moved)),
     ]
     for line in snap.lines.values():
         pairs += [(messages.serialized_node_poses(line.nodes, h),

@@ -28,6 +28,8 @@ pytest.importorskip('rosbags', reason='the bag writer needs rosbags (requirement
 
 WORLD, BUOY = 'world', 'buoy'
 RADIUS = 0.75           # m
+SHAPE = markers.BuoyShape(markers.CYLINDER, (2.0 * RADIUS, 2.0 * RADIUS, 1.0),
+                          (0.0, 0.1, 0.3))   # a cylinder off G: the pose rotated offset
 REFERENCE = 1500.0      # N, the colour scale's top
 LINES = {'a1': 6, 'a2': 3}
 """Made-up lines: name -> masses."""
@@ -55,7 +57,7 @@ def declared(topic: topics.Topic, seed: int):
     snap = snapshot(seed, 1e9 + 0.37 * seed)
     header = fields.header(snap.t, WORLD)
     if topic.rate == topics.TICK:
-        tick = topics.Tick(snap, header, BUOY, RADIUS, REFERENCE, tuple(LINES)[:seed % 3],
+        tick = topics.Tick(snap, header, BUOY, SHAPE, REFERENCE, tuple(LINES)[:seed % 3],
                            {name: 10.0 + k + 0.1 * seed for k, name in enumerate(LINES)})
         return [(line, topic.fields(tick, line))
                 for line in (LINES if topic.per_line else [None])]
@@ -147,7 +149,7 @@ def serialized(key: str, snap: outputs.Snapshot, header, moved, line):
         'tensions': lambda: messages.serialized_tensions(one.tensions),
         'fairlead_force': lambda: messages.serialized_wrench(one.fairlead_force, np.zeros(3),
                                                              header),
-        'markers': lambda: messages.serialized_state_markers(snap, header, RADIUS,
+        'markers': lambda: messages.serialized_state_markers(snap, header, SHAPE,
                                                              REFERENCE, moved),
     }[key]()
 
@@ -170,7 +172,7 @@ def test_the_templates_are_the_declared_messages(key, seed):
     snap = snapshot(seed, 1e9 + 0.37 * seed)
     header = Header(stamp=messages.stamp(snap.t), frame_id=WORLD)
     moved = tuple(LINES)[:seed % 3]
-    tick = topics.Tick(snap, render.plain_header(header), BUOY, RADIUS, REFERENCE, moved, {})
+    tick = topics.Tick(snap, render.plain_header(header), BUOY, SHAPE, REFERENCE, moved, {})
     for line in (LINES if topic.per_line else [None]):
         sent = serialized(key, snap, header, moved, line)
         expected = render.to_message(topic.type, topic.fields(tick, line))

@@ -2,14 +2,15 @@
 The RViz markers of docs/interface.md, "Published topics" (``markers``, ``markers/fixed``).
 
 Plain fields of visualization_msgs/msg/MarkerArray (:mod:`buoy_mooring_ros.interface.fields`'
-conventions) and the tension colours.  ``markers``: the buoy as a sphere, each line as a
+conventions) and the tension colours.  ``markers``: the buoy as its shape (a sphere or a
+cylinder, :class:`BuoyShape`), each line as a
 ``LINE_STRIP`` coloured by tension (a parted segment in :data:`PARTED_COLOR`), the end
 points that follow ``lines/<line>/end_point``; ``markers/fixed``: the seabed and
 still-water patches and the anchors.  Units m, N.
 """
 
 import functools
-from typing import Dict, Iterable, List, Optional, Sequence, Tuple
+from typing import Dict, Iterable, List, NamedTuple, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -18,9 +19,10 @@ from buoy_mooring_ros.interface.fields import IDENTITY
 from buoy_mooring_ros.interface.fields import pose
 from buoy_mooring_ros.interface.fields import xyz
 from buoy_mooring_ros.model.outputs import Snapshot
+from buoy_mooring_ros.model.system import BuoyConfig
 from buoy_mooring_ros.model.system import SystemConfig
 
-CUBE, SPHERE, LINE_STRIP = 1, 2, 4
+CUBE, SPHERE, CYLINDER, LINE_STRIP = 1, 2, 3, 4
 """visualization_msgs/msg/Marker types."""
 ADD, DELETEALL = 0, 3
 """visualization_msgs/msg/Marker actions."""
@@ -141,17 +143,44 @@ def marker(stamped: Fields, namespace: str, index: int, kind: int,
     return fields
 
 
-def state_markers(snap: Snapshot, stamped: Fields, buoy_radius: float,
+class BuoyShape(NamedTuple):
+    """The buoy's marker: its Marker type, scale (3,) m and centre from G in B (3,) m."""
+
+    kind: int
+    scale: Tuple[float, float, float]
+    offset: Tuple[float, float, float]
+
+    def pose(self, snap: Snapshot) -> np.ndarray:
+        """Return the marker's place at ``snap`` (7,): its centre (m), B's quaternion."""
+        q = np.asarray(snap.orientation, float)
+        u, w, offset = q[:3], q[3], np.asarray(self.offset, float)
+        turn = np.cross(u, offset)      # the offset rotated by the unit quaternion q
+        centre = snap.position + offset + 2.0 * (w * turn + np.cross(u, turn))
+        return np.concatenate((centre, q))
+
+
+def buoy_shape(buoy: BuoyConfig) -> BuoyShape:
+    """Return the marker of ``buoy``'s shape (``buoy.shape``: model/hydrostatics.py)."""
+    diameter = 2.0 * float(buoy.radius)
+    if buoy.shape == 'cylinder':
+        kind, scale = CYLINDER, (diameter, diameter, float(buoy.height))
+    else:
+        kind, scale = SPHERE, (diameter,) * 3
+    return BuoyShape(kind, scale, tuple(float(v) for v in buoy.shape_offset))
+
+
+def state_markers(snap: Snapshot, stamped: Fields, shape: BuoyShape,
                   reference: float, moved: Iterable[str]) -> Fields:
     """
-    Return ``markers``: buoy sphere, lines coloured by tension, moved end points.
+    Return ``markers``: the buoy's ``shape``, lines coloured by tension, moved end points.
 
     Vertex colours average the tensions of the segments meeting there, up to
     ``reference`` (N); ``moved`` names the lines whose end point follows
     ``lines/<line>/end_point``.
     """
-    markers = [marker(stamped, 'buoy', 0, SPHERE, snap.position, snap.orientation,
-                      [2.0 * buoy_radius] * 3, BUOY_COLOR)]
+    placed = shape.pose(snap)
+    markers = [marker(stamped, 'buoy', 0, shape.kind, placed[:3], placed[3:], shape.scale,
+                      BUOY_COLOR)]
     moved = set(moved)
     colours = line_rgba(snap, reference)
     for index, ((name, line), rgba) in enumerate(zip(snap.lines.items(), colours)):

@@ -75,7 +75,7 @@ class Tick:
     snap: Snapshot
     header: fields.Fields          # the tick's stamp, world frame (fields.header)
     buoy_frame: str
-    buoy_radius: float             # m, of the buoy's marker
+    buoy_shape: markers.BuoyShape  # the buoy's marker
     tension_reference: float       # N, the red end of the colour scale
     moved: Tuple[str, ...]         # lines whose end point follows lines/<line>/end_point
     lengths: Dict[str, float]      # unstretched length out (m) of each line
@@ -138,7 +138,7 @@ TOPICS: Tuple[Topic, ...] = (
           STATE_QOS, TICK, lambda tick, line: fields.wrench_stamped(
               _line(tick, line).fairlead_force, np.zeros(3), tick.header)),
     Topic('markers', 'markers', 'visualization_msgs/msg/MarkerArray', STATE_QOS, TICK,
-          lambda tick, line: markers.state_markers(tick.snap, tick.header, tick.buoy_radius,
+          lambda tick, line: markers.state_markers(tick.snap, tick.header, tick.buoy_shape,
                                                    tick.tension_reference, tick.moved)),
     Topic('clock', '/clock', 'rosgraph_msgs/msg/Clock', STATE_QOS, TICK,
           lambda tick, line: fields.clock(tick.header), setting='publish_clock'),

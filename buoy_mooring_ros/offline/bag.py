@@ -233,7 +233,7 @@ class BagWriter:
         first = self.tension_reference is None
         if first:
             self.tension_reference = markers.tension_reference(snap)
-        tick = topics.Tick(snap, header, self.buoy_frame, float(self.system.buoy.radius),
+        tick = topics.Tick(snap, header, self.buoy_frame, markers.buoy_shape(self.system.buoy),
                            self.tension_reference, (),
                            dict(zip(self.lines, self.line_lengths(snap.t))))
         fixed = topics.Fixed(header, markers.anchors(self.system, ()),

@@ -86,11 +86,11 @@ def tension_colors(tensions: np.ndarray, reference: float) -> list:
             for r, g, b, a in tension_rgba(tensions, reference).tolist()]
 
 
-def state_markers(snap: Snapshot, header: Header, buoy_radius: float,
+def state_markers(snap: Snapshot, header: Header, buoy_shape: markers.BuoyShape,
                   tension_reference: float, moved: Iterable[str]) -> MarkerArray:
     """Return ``markers`` (:func:`buoy_mooring_ros.interface.markers.state_markers`)."""
     return to_message('visualization_msgs/msg/MarkerArray', markers.state_markers(
-        snap, plain_header(header), buoy_radius, tension_reference, moved))
+        snap, plain_header(header), buoy_shape, tension_reference, moved))
 
 
 def fixed_markers(header: Header, anchors: Dict[str, np.ndarray], depth: float,
@@ -221,7 +221,8 @@ def _marker_blocks(lines: Sequence[Tuple[str, int]], moved: Sequence[bool]) -> L
 
 
 @functools.lru_cache(maxsize=TEMPLATE_CACHE)
-def state_markers_template(frame_id: str, buoy_radius: float, lines: Tuple[Tuple[str, int], ...],
+def state_markers_template(frame_id: str, buoy_shape: markers.BuoyShape,
+                           lines: Tuple[Tuple[str, int], ...],
                            moved: Tuple[bool, ...]) -> Optional[Template]:
     """
     Return the template of :func:`state_markers` for lines of (name, k nodes).
@@ -232,7 +233,7 @@ def state_markers_template(frame_id: str, buoy_radius: float, lines: Tuple[Tuple
     names = [name for (name, _), is_moved in zip(lines, moved) if is_moved]
 
     def make(header: Header) -> MarkerArray:
-        return state_markers(_placeholder(lines), header, buoy_radius, 1.0, names)
+        return state_markers(_placeholder(lines), header, buoy_shape, 1.0, names)
     return _template(make, frame_id, 1 + len(lines) + len(names), _marker_blocks(lines, moved))
 
 
@@ -286,16 +287,16 @@ def serialized_tensions(values: np.ndarray) -> Outgoing:
     return template.fill(None, values)
 
 
-def serialized_state_markers(snap: Snapshot, header: Header, buoy_radius: float,
+def serialized_state_markers(snap: Snapshot, header: Header, buoy_shape: markers.BuoyShape,
                              tension_reference: float, moved: Iterable[str]) -> Outgoing:
     """Return :func:`state_markers`, serialized."""
     moved = set(moved)
     lines = tuple((name, len(line.nodes)) for name, line in snap.lines.items())
     flags = tuple(name in moved for name in snap.lines)
-    template = state_markers_template(header.frame_id, float(buoy_radius), lines, flags)
+    template = state_markers_template(header.frame_id, buoy_shape, lines, flags)
     if template is None:
-        return state_markers(snap, header, buoy_radius, tension_reference, moved)
-    values = [_pose_values(snap)]
+        return state_markers(snap, header, buoy_shape, tension_reference, moved)
+    values = [buoy_shape.pose(snap)]
     colors = line_rgba(snap, tension_reference)
     for line, rgba, is_moved in zip(snap.lines.values(), colors, flags):
         values.append(line.nodes)

@@ -55,6 +55,7 @@ from std_srvs.srv import Trigger
 
 from buoy_mooring_ros import warm_up
 from buoy_mooring_ros.interface import limits
+from buoy_mooring_ros.interface import markers
 from buoy_mooring_ros.interface import motion_files
 from buoy_mooring_ros.interface import parameter_files
 from buoy_mooring_ros.interface import schema
@@ -135,8 +136,8 @@ class MooringNode(Node):
         created = self._create_publishers(system, settings)
         self.state_publisher = StatePublisher(
             self._state_publishers(created), settings.world_frame,
-            settings.buoy_frame, system.buoy.radius, settings.publish_clock, time.time(),
-            f'{self.get_fully_qualified_name()}: simulation')
+            settings.buoy_frame, markers.buoy_shape(system.buoy), settings.publish_clock,
+            time.time(), f'{self.get_fully_qualified_name()}: simulation')
         self.reporter = Reporter(self.state_publisher.diagnostics, self.get_logger().info,
                                  lambda: self.rejections.count, time.monotonic(), sim.t)
         self._log_startup(system, settings, sim)

@@ -65,8 +65,8 @@ class StatePublisher:
         The topics.
     world_frame, buoy_frame : str
         Frame ids of the headers and of the odometry's child frame.
-    buoy_radius : float
-        Radius (m) of the buoy's marker.
+    buoy_shape : BuoyShape
+        The buoy's marker (:func:`buoy_mooring_ros.interface.markers.buoy_shape`).
     publish_clock : bool
         Stamps are the simulated time (and go on ``/clock``); else ``wall_start`` + it.
     wall_start : float
@@ -77,11 +77,11 @@ class StatePublisher:
     """
 
     def __init__(self, publishers: Publishers, world_frame: str, buoy_frame: str,
-                 buoy_radius: float, publish_clock: bool, wall_start: float,
+                 buoy_shape: markers.BuoyShape, publish_clock: bool, wall_start: float,
                  status_name: str) -> None:
         self.publishers = publishers
         self.world_frame, self.buoy_frame = world_frame, buoy_frame
-        self.buoy_radius = float(buoy_radius)
+        self.buoy_shape = buoy_shape
         self.publish_clock = publish_clock
         self.wall_start = float(wall_start)
         self.status_name = status_name
@@ -116,7 +116,7 @@ class StatePublisher:
             fairlead.publish(messages.serialized_wrench(line.fairlead_force, np.zeros(3),
                                                         header))
         publishers.markers.publish(messages.serialized_state_markers(
-            snap, header, self.buoy_radius, self.tension_reference, moved))
+            snap, header, self.buoy_shape, self.tension_reference, moved))
         if publishers.clock is not None or publishers.tf is not None:
             tick = self.tick(snap, moved, header)
             for key in ('clock', 'tf'):
@@ -126,7 +126,7 @@ class StatePublisher:
     def tick(self, snap: outputs.Snapshot, moved: Iterable[str], header: Header,
              lengths: Optional[Mapping[str, float]] = None) -> topics.Tick:
         """Return the :class:`~buoy_mooring_ros.interface.topics.Tick` of ``snap`` (lengths m)."""
-        return topics.Tick(snap, plain_header(header), self.buoy_frame, self.buoy_radius,
+        return topics.Tick(snap, plain_header(header), self.buoy_frame, self.buoy_shape,
                            self.tension_reference, tuple(moved), dict(lengths or {}))
 
     def fixed_markers(self, system: SystemConfig, moved: Iterable[str], t: float,

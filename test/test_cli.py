@@ -94,7 +94,7 @@ def test_equilibrium_of_10_1_matches_irvine_tensions_at_segment_midpoints(masses
                '--set', f'line.a1.masses={masses}')
     assert done.returncode == 0, done.stderr
     snapshot = json.loads(done.stdout)
-    assert list(snapshot) == ['t', 'buoy', 'lines', 'mooring']
+    assert list(snapshot) == ['t', 'buoy', 'lines', 'mooring', 'afloat']
     assert list(snapshot['buoy']) == list(BUOY_KEYS)
     nodes = np.array(snapshot['lines']['a1']['nodes'])
     tensions = np.array(snapshot['lines']['a1']['tensions'])

@@ -103,6 +103,9 @@ def test_the_cylinder_floats_upright_at_archimedes_draft(tmp_path):
     assert z == pytest.approx(DEPTH - draft + 0.5 * HEIGHT - OFFSET,
                               abs=1e-6 * MASS * G / stiffness)
     np.testing.assert_allclose(model.rotation_matrix(state), np.eye(3), atol=1e-9)
+    report = equilibrium.afloat(model, state)     # what `buoy-mooring-sim equilibrium` says
+    assert report['draft'] == pytest.approx(draft, abs=1e-6 * MASS * G / stiffness)
+    assert report['displaced_volume'] == pytest.approx(MASS / RHO, rel=1e-6)
 
 
 def test_heave_period_and_decay(tmp_path):

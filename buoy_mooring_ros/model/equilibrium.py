@@ -200,6 +200,31 @@ def _residual(model: MooringModel, x: np.ndarray, unknowns: _Unknowns,
                            work.wrench[3:] + moment if unknowns.turns else [], lines])
 
 
+def afloat(model: MooringModel, state: np.ndarray) -> dict:
+    """
+    Return the buoy's wetted part in still water at ``state`` (:mod:`hydrostatics`).
+
+    ``submerged_fraction`` f, ``displaced_volume`` f V_0 (m^3), ``centre_of_buoyancy``
+    (3,) world (m) and ``draft``, the depth (m) of the shape's lowest point below the
+    still water level (0: out of the water; a fully submerged buoy's is deeper than its
+    height).
+    """
+    buoy, wet = model.buoy, np.zeros(hydrostatics.WET_SIZE)
+    c = np.ascontiguousarray(model.rotation_matrix(state))
+    og = np.ascontiguousarray(model.split(state)[1])
+    hydrostatics.submerged(buoy.shape, buoy.radius, buoy.half_height, buoy.shape_offset, c,
+                           og, buoy.still_level, wet)
+    up = c[2]                       # N_3 in B
+    across = float(np.sqrt(max(1.0 - up[2] ** 2, 0.0)))
+    half = buoy.radius if buoy.shape == hydrostatics.SPHERE else (
+        buoy.half_height * abs(up[2]) + buoy.radius * across)
+    lowest = float(up @ (og + buoy.shape_offset)) - half
+    return {'submerged_fraction': float(wet[0]),
+            'displaced_volume': float(wet[0] * model.config.buoy.volume),
+            'centre_of_buoyancy': (c @ (og + wet[1:4])).tolist(),
+            'draft': max(buoy.still_level - lowest, 0.0)}
+
+
 def mooring_wrench(model: MooringModel, state: np.ndarray, t: float = 0.0) -> tuple:
     """
     Return the lines' force (3,) N and moment about G (3,) N m on the buoy at rest.

@@ -116,13 +116,15 @@ def cmd_equilibrium(args) -> int:
     The snapshot has the mooring wrench too (``"mooring": {"force", "moment"}``, the
     lines' force on the buoy at rest and its moment about G,
     :func:`equilibrium.mooring_wrench`): with a prescribed buoy (a vessel), the load the
-    host feels with the buoy held.
+    host feels with the buoy held; and the buoy's wetted part (``"afloat"``,
+    :func:`equilibrium.afloat`): a surface buoy's draft and displacement.
     """
     model = assembly.MooringModel(_system(args))
     state = simulation.static_state(model)
     force, moment = equilibrium.mooring_wrench(model, state)
     print(json.dumps({**outputs.snapshot(model, 0.0, state).to_dict(), 'mooring': {
-        'force': force.tolist(), 'moment': moment.tolist()}}))
+        'force': force.tolist(), 'moment': moment.tolist()},
+        'afloat': equilibrium.afloat(model, state)}))
     return 0
 
 

@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from buoy_mooring_ros.interface import markers
 from buoy_mooring_ros.interface import parameter_files
 from buoy_mooring_ros.model import assembly
 from buoy_mooring_ros.model import outputs
@@ -68,8 +69,8 @@ def case():
 
 def make_publisher(system, clock=False):
     publishers = fake_publishers(system.lines, clock)
-    return StatePublisher(publishers, 'world', 'buoy', system.buoy.radius, clock, WALL_START,
-                          STATUS), publishers
+    return StatePublisher(publishers, 'world', 'buoy', markers.buoy_shape(system.buoy), clock,
+                          WALL_START, STATUS), publishers
 
 
 def seconds(stamp):

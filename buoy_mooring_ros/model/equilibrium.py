@@ -134,6 +134,15 @@ UP = np.array([0.0, 0.0, 1.0])
 """N_3, the world's vertical."""
 
 
+def _wet(model: MooringModel, c: np.ndarray, g_pos: np.ndarray) -> np.ndarray:
+    """Return the wetted part in still water of the buoy at G ``g_pos`` (3,) m, pose ``c``."""
+    buoy, wet = model.buoy, np.zeros(hydrostatics.WET_SIZE)
+    c = np.ascontiguousarray(c)
+    hydrostatics.submerged(buoy.shape, buoy.radius, buoy.half_height, buoy.shape_offset, c,
+                           c.T @ g_pos, buoy.still_level, wet)
+    return wet
+
+
 def _buoy_loads(model: MooringModel, g_pos: np.ndarray, c: np.ndarray, t: float) -> tuple:
     """
     Return the buoy's own force and torque at rest (3,) each, world frame, N and N m.
@@ -142,14 +151,12 @@ def _buoy_loads(model: MooringModel, g_pos: np.ndarray, c: np.ndarray, t: float)
     water level, :func:`assembly.buoy_loads`).
     """
     current = model.fluid.current_at(t)     # the present current, set at run time too
-    scratch = np.zeros(6 + 9 + hydrostatics.WET_SIZE)
-    force, torque, wet = scratch[:3], scratch[3:6], scratch[15:]
-    buoy = model.buoy
+    scratch = np.zeros(6 + 9)
+    force, torque = scratch[:3], scratch[3:6]
     c = np.ascontiguousarray(c)
-    hydrostatics.submerged(buoy.shape, buoy.radius, buoy.half_height, buoy.shape_offset, c,
-                           c.T @ g_pos, buoy.still_level, wet)
-    assembly.buoy_loads(buoy, model.inputs, c, -current @ c, np.zeros(3), np.zeros(3), wet,
-                        force, torque, scratch[6:15])
+    wet = _wet(model, c, g_pos)
+    assembly.buoy_loads(model.buoy, model.inputs, c, -current @ c, np.zeros(3), np.zeros(3),
+                        wet, force, torque, scratch[6:15])
     return c @ force, c @ torque
 
 
@@ -209,11 +216,8 @@ def afloat(model: MooringModel, state: np.ndarray) -> dict:
     still water level (0: out of the water; a fully submerged buoy's is deeper than its
     height).
     """
-    buoy, wet = model.buoy, np.zeros(hydrostatics.WET_SIZE)
-    c = np.ascontiguousarray(model.rotation_matrix(state))
-    og = np.ascontiguousarray(model.split(state)[1])
-    hydrostatics.submerged(buoy.shape, buoy.radius, buoy.half_height, buoy.shape_offset, c,
-                           og, buoy.still_level, wet)
+    buoy, c, og = model.buoy, model.rotation_matrix(state), model.split(state)[1]
+    wet = _wet(model, c, c @ og)
     up = c[2]                       # N_3 in B
     across = float(np.sqrt(max(1.0 - up[2] ** 2, 0.0)))
     half = buoy.radius if buoy.shape == hydrostatics.SPHERE else (
@@ -612,14 +616,11 @@ def _check_submerged(model: MooringModel, position: np.ndarray, c: np.ndarray,
     """
     if held:
         return
-    buoy, wet = model.buoy, np.zeros(hydrostatics.WET_SIZE)
-    c = np.ascontiguousarray(c)
-    hydrostatics.submerged(buoy.shape, buoy.radius, buoy.half_height, buoy.shape_offset, c,
-                           c.T @ position, buoy.still_level, wet)
+    wet = _wet(model, c, position)
     if wet[0] <= 0.0:
         raise EquilibriumError(
             f'static solve: the buoy rests out of the water, G at z = {position[2]:.4g} m '
-            f'(still water level z = {buoy.still_level:g} m): only its lines hold it')
+            f'(still water level z = {model.buoy.still_level:g} m): only its lines hold it')
 
 
 def column_groups(pattern: sparse.spmatrix) -> list:

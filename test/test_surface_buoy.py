@@ -147,21 +147,23 @@ def test_heave_period_and_decay(tmp_path):
     np.testing.assert_allclose(-np.diff(peaks), predicted, rtol=0.03)
 
 
-def test_roll_period_from_the_metacentric_height(tmp_path):
+@pytest.mark.parametrize('axis', [0, 1], ids=['roll', 'pitch'])
+def test_roll_and_pitch_periods_from_the_metacentric_height(tmp_path, axis):
     model = cylinder(tmp_path)
     rest = at_rest(model)
     draft = MASS / (RHO * math.pi * RADIUS**2)
     # GM = KB + BM - KG: B at half the draft, BM = I_wp / V = R^2 / (4 T), G at H/2 - offset
     # above the keel
     metacentric = 0.5 * draft + RADIUS**2 / (4.0 * draft) - (0.5 * HEIGHT - OFFSET)
-    inertia = model.config.buoy.inertia[0]
+    inertia = model.config.buoy.inertia[axis]
     period = 2.0 * math.pi * math.sqrt(inertia / (MASS * G * metacentric))
     angle = 0.02
     y0 = rest.copy()
-    y0[:4] = [math.sin(angle / 2), 0.0, 0.0, math.cos(angle / 2)]   # heel about b_1
+    y0[axis] = math.sin(angle / 2)                  # heel about b_1 or b_2
+    y0[3] = math.cos(angle / 2)
     t = np.linspace(0.0, 4.0 * period, 4001)
     run = integrate.simulate(model, t[-1], y0, t_eval=t, rtol=RTOL, atol=ATOL)
-    roll = 2.0 * np.arcsin(run.y[0])
+    roll = 2.0 * np.arcsin(run.y[axis])
     # the restoring moment is W GM sin(phi) + W (BM / 2) tan^2(phi) sin(phi) (wall-sided):
     # at phi = 0.02 rad the period differs from the small-angle one by ~(BM / GM) phi^2 / 4
     # < 1e-4, and heave couples in at second order: 2e-4 allows both

@@ -1,10 +1,12 @@
 # A surface buoy (docs/model.md, "Surface buoys"): a 3 m discus buoy, a vertical cylinder
 # of 1.5 m radius and 2 m height with its ballast 0.4 m below its centre, on three
-# catenaries of 120 m of 22 mm studless chain (catalogue: 10.6 kg/m, 9.2 kg/m under water),
-# anchored 110 m out in 50 m of water, in a JONSWAP sea of 1.5 m significant height and
-# 7 s peak period.  The buoy floats: the static solve finds its draft and heel with the
-# lines' pull (about 0.75 m), and it rides the waves, its buoyancy, fluid inertia, drag
-# and added mass those of its wetted part.  About half of each chain lies on the seabed.
+# catenaries of 140 m of 34 mm studless chain (catalogue: 23.0 kg/m, 20.0 kg/m under
+# water), anchored 110 m out in 50 m of water, in a JONSWAP sea of 1.5 m significant
+# height and 7 s peak period and a 0.2 m/s current.  The buoy floats: the static solve
+# finds its draft and heel with the lines' pull (0.95 m, 0.4 degrees: `buoy-mooring-sim
+# equilibrium` reports them under "afloat"), and it rides the waves, its buoyancy, fluid
+# inertia, drag and added mass those of its wetted part.  About 60 % of each chain lies
+# on the seabed at rest.
 buoy_mooring:
   ros__parameters:
     initial_state: equilibrium
@@ -18,8 +20,8 @@ buoy_mooring:
       depth: 50.0
       gravity: 9.81
     seabed:
-      stiffness: 1.0e5      # N/m per lumped mass: a 6 m chain mass (540 N under water)
-      damping: 2.0e3        # rests 5 mm deep; about the critical damping 2 sqrt(k_E m)
+      stiffness: 1.0e5      # N/m per lumped mass: a 6.7 m chain mass (1.3 kN under water)
+      damping: 2.0e3        # rests 13 mm deep; a quarter of the critical 2 sqrt(k_E m)
     buoy:
       shape: cylinder
       radius: 1.5

@@ -19,9 +19,10 @@ pytestmark = pytest.mark.model
 RADIUS, HALF_HEIGHT = 1.5, 1.0
 OFFSET = np.array([0.1, -0.2, 0.3])
 
-# scipy's quad at epsabs 1e-13 on integrands of order 1-10 over lengths of order 1;
-# the Gauss-Legendre rule's own error bound is below 1e-15 of the volume (module
-# docstring), so 1e-10 leaves room for the adaptive reference only.
+# scipy's quad at epsabs 1e-13 on integrands of order 1-10 over lengths of order 1, so
+# the reference is good to ~1e-12 after the division by the volume; the 16-point
+# Gauss-Legendre rule's own error bound is below 1e-19 of R^2 (module docstring).  1e-10
+# is what the 10-point rule missed at a few poses of 300 (4e-10 m at worst).
 QUADRATURE = 1e-10
 
 
@@ -70,7 +71,7 @@ def _poses(count: int):
 
 
 def test_the_cylinder_is_the_integral_of_its_sections():
-    for c, og, centre, depth in _poses(12):
+    for c, og, centre, depth in _poses(60):
         wet = _wet(hydrostatics.CYLINDER, c, og, centre[2] + depth)
         fraction, centroid = _cylinder_reference(c[2], depth)
         assert wet[0] == pytest.approx(fraction, abs=QUADRATURE)
@@ -88,6 +89,7 @@ def test_the_sphere_is_its_cap():
                                        abs=QUADRATURE)
         # the centroid lies on the vertical through the centre, at the cap's height
         np.testing.assert_allclose(wet[1:4], OFFSET + moment / volume * c[2], atol=QUADRATURE)
+        np.testing.assert_array_equal(wet[7:], OFFSET)     # drag and inertia: the centre
 
 
 def test_an_upright_cylinder_is_wet_to_its_draft():
@@ -98,7 +100,8 @@ def test_an_upright_cylinder_is_wet_to_its_draft():
         assert wet[0] == pytest.approx(draft / (2.0 * HALF_HEIGHT), abs=1e-15)
         if draft > 0.0:
             assert wet[3] == pytest.approx(OFFSET[2] - HALF_HEIGHT + 0.5 * draft, abs=1e-15)
-            np.testing.assert_array_equal(wet[4:], [wet[0], wet[0], 1.0])
+            np.testing.assert_array_equal(wet[4:7], [wet[0], wet[0], 1.0])
+            np.testing.assert_array_equal(wet[7:], wet[1:4])    # P is C_B, on the axis
 
 
 @pytest.mark.parametrize('shape', [hydrostatics.SPHERE, hydrostatics.CYLINDER])
@@ -106,9 +109,9 @@ def test_a_submerged_buoy_is_wet_whole_exactly(shape):
     """The paper's buoy: f = w_i = 1 and C_B at the shape's centre, to the bit."""
     for c, og, centre, _ in _poses(5):
         wet = _wet(shape, c, og, centre[2] + 2.0 * RADIUS)
-        np.testing.assert_array_equal(wet, np.concatenate([[1.0], OFFSET, np.ones(3)]))
+        np.testing.assert_array_equal(wet, np.concatenate([[1.0], OFFSET, np.ones(3), OFFSET]))
         dry = _wet(shape, c, og, centre[2] - 2.0 * RADIUS)
-        assert dry[0] == 0.0 and np.all(dry[4:] == 0.0)
+        assert dry[0] == 0.0 and np.all(dry[4:7] == 0.0)
 
 
 def test_the_wetted_part_is_continuous_through_the_surface():
@@ -120,9 +123,11 @@ def test_the_wetted_part_is_continuous_through_the_surface():
         fractions = np.array([_wet(shape, c, og, level)[0] for level in levels])
         assert np.all(np.diff(fractions) >= 0.0)
         assert fractions[0] == 0.0 and fractions[-1] == 1.0
-        # no jump: the steps are at most the largest slope dV/dd (the waterplane area
-        # over the volume) times the level step, with a margin of 1.5 for the tilt
+        # no jump: the steps are at most the largest slope df/dd, the largest waterplane
+        # area over the volume, times the level step; the waterplane is at most pi R^2
+        # (the sphere's equator) or pi R^2 / cos(0.3) (the tilted cylinder's ellipse)
         waterplane = math.pi * RADIUS**2 / math.cos(0.3)
         volume = (4.0 / 3.0 * RADIUS if shape == hydrostatics.SPHERE
                   else 2.0 * HALF_HEIGHT) * math.pi * RADIUS**2
-        assert np.diff(fractions).max() <= 1.5 * waterplane / volume * (levels[1] - levels[0])
+        assert np.diff(fractions).max() <= waterplane / volume * (levels[1] - levels[0]) * (
+            1.0 + 1e-9)

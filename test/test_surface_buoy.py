@@ -67,6 +67,17 @@ def at_rest(model: MooringModel) -> np.ndarray:
     return equilibrium.solve(model).state
 
 
+def heeled(model: MooringModel, rest: np.ndarray, axis: int, angle: float) -> np.ndarray:
+    """Return ``rest`` turned by ``angle`` (rad) about b_1 or b_2 (``axis``), G held."""
+    y = rest.copy()
+    g_pos = model.rotation_matrix(rest) @ model.split(rest)[1]
+    y[:4] = 0.0
+    y[axis], y[3] = math.sin(angle / 2), math.cos(angle / 2)
+    k = model.n_orientation
+    y[k:k + 3] = model.rotation_matrix(y).T @ g_pos     # OG . b_i of the turned buoy
+    return y
+
+
 def crossings(t: np.ndarray, x: np.ndarray) -> np.ndarray:
     """Return the times of the upward zero crossings of ``x``, linearly interpolated."""
     up = np.flatnonzero((x[:-1] < 0.0) & (x[1:] >= 0.0))
@@ -78,34 +89,43 @@ def heave_rows(model: MooringModel) -> tuple:
     return k + 2, model.n_q + 5      # OG . b_3 and v . b_3 (upright: z and its rate)
 
 
+# The static solve's state is off the exact rest by its force residual (N, what it
+# reports) over the stiffness it acts on; 1e-12 m more is the rounding of heights of 50 m.
+ROUNDING = 1e-12
+
+
 def test_the_sphere_floats_at_archimedes_draft(tmp_path):
     radius, mass = 0.5, 200.0
     model = drifting(tmp_path, f'{{radius: {radius}, mass: {mass}, '
                                f'position: [0.0, 0.0, {DEPTH}]}}')
-    state = at_rest(model)
-    fraction = mass / (RHO * 4.0 / 3.0 * math.pi * radius**3)
+    solved = equilibrium.solve(model)
+    volume = 4.0 / 3.0 * math.pi * radius**3
+    fraction = mass / (RHO * volume)
     cap = optimize.brentq(lambda k: k * k * (3 * radius - k) / (4 * radius**3) - fraction,
                           0.0, 2.0 * radius, xtol=1e-15)
-    z = model.split(state)[1][2]
-    # the static solve stops within 1e-6 of the largest load (its acceptance): a height
-    # error of that force over the waterplane stiffness rho g pi (R^2 - d^2)
-    waterplane = RHO * G * math.pi * (radius**2 - (cap - radius) ** 2)
-    assert z == pytest.approx(DEPTH - (cap - radius), abs=1e-6 * mass * G / waterplane)
-    assert wet(model, state)[0] == pytest.approx(fraction, rel=1e-9)
+    z = model.split(solved.state)[1][2]
+    waterplane = RHO * G * math.pi * (radius**2 - (cap - radius) ** 2)   # N/m in heave
+    assert z == pytest.approx(DEPTH - (cap - radius),
+                              abs=solved.residual / waterplane + ROUNDING)
+    assert wet(model, solved.state)[0] == pytest.approx(
+        fraction, abs=solved.residual / (RHO * G * volume) + ROUNDING)
 
 
 def test_the_cylinder_floats_upright_at_archimedes_draft(tmp_path):
     model = cylinder(tmp_path)
-    state = at_rest(model)
+    solved = equilibrium.solve(model)
     draft = MASS / (RHO * math.pi * RADIUS**2)
-    z = model.split(state)[1][2]
-    stiffness = RHO * G * math.pi * RADIUS**2     # the acceptance over the heave stiffness
-    assert z == pytest.approx(DEPTH - draft + 0.5 * HEIGHT - OFFSET,
-                              abs=1e-6 * MASS * G / stiffness)
-    np.testing.assert_allclose(model.rotation_matrix(state), np.eye(3), atol=1e-9)
-    report = equilibrium.afloat(model, state)     # what `buoy-mooring-sim equilibrium` says
-    assert report['draft'] == pytest.approx(draft, abs=1e-6 * MASS * G / stiffness)
-    assert report['displaced_volume'] == pytest.approx(MASS / RHO, rel=1e-6)
+    z = model.split(solved.state)[1][2]
+    stiffness = RHO * G * math.pi * RADIUS**2     # N/m in heave
+    tolerance = solved.residual / stiffness + ROUNDING
+    assert z == pytest.approx(DEPTH - draft + 0.5 * HEIGHT - OFFSET, abs=tolerance)
+    # upright: a heel would be the residual moment over the righting M g GM (~28 kN m)
+    np.testing.assert_allclose(model.rotation_matrix(solved.state), np.eye(3),
+                               atol=solved.residual / (MASS * G * 0.9) + ROUNDING)
+    report = equilibrium.afloat(model, solved.state)   # what `buoy-mooring-sim equilibrium` says
+    assert report['draft'] == pytest.approx(draft, abs=tolerance)
+    assert report['displaced_volume'] == pytest.approx(
+        MASS / RHO, abs=math.pi * RADIUS**2 * tolerance)
 
 
 def test_heave_period_and_decay(tmp_path):
@@ -158,15 +178,14 @@ def test_roll_and_pitch_periods_from_the_metacentric_height(tmp_path, axis):
     inertia = model.config.buoy.inertia[axis]
     period = 2.0 * math.pi * math.sqrt(inertia / (MASS * G * metacentric))
     angle = 0.02
-    y0 = rest.copy()
-    y0[axis] = math.sin(angle / 2)                  # heel about b_1 or b_2
-    y0[3] = math.cos(angle / 2)
+    y0 = heeled(model, rest, axis, angle)
     t = np.linspace(0.0, 4.0 * period, 4001)
     run = integrate.simulate(model, t[-1], y0, t_eval=t, rtol=RTOL, atol=ATOL)
     roll = 2.0 * np.arcsin(run.y[axis])
     # the restoring moment is W GM sin(phi) + W (BM / 2) tan^2(phi) sin(phi) (wall-sided):
-    # at phi = 0.02 rad the period differs from the small-angle one by ~(BM / GM) phi^2 / 4
-    # < 1e-4, and heave couples in at second order: 2e-4 allows both
+    # at phi = 0.02 rad that hardening shortens the period by ~(BM / GM) phi^2 / 4 = 1.4e-4
+    # of it (the sin(phi) softening takes some back); heave couples in at second order
+    # only: 2e-4 allows both
     assert np.diff(crossings(t, roll)).mean() == pytest.approx(period, rel=2e-4)
 
 
@@ -174,22 +193,22 @@ def test_in_long_waves_the_buoy_rides_the_surface(tmp_path):
     """Heave RAO -> 1: a 1 m sphere in 20 s waves (its own heave period ~1.4 s)."""
     wave = 0.2
     model = drifting(tmp_path, f'{{radius: 0.5, mass: 268.3, position: [0.0, 0.0, {DEPTH}]}}',
-                     f'    waves: {{theory: airy, components: [{wave}, 20.0, 0.0, 0.0], '
-                     f'ramp_time: 20.0}}\n')
+                     f'    waves: {{theory: airy, components: [{wave}, 20.0, 0.0, 0.0]}}\n')
     y0 = at_rest(model)
     z_row, _ = heave_rows(model)
     t = np.linspace(0.0, 120.0, 6001)
     run = integrate.simulate(model, t[-1], y0, t_eval=t, rtol=1e-8, atol=1e-9)
-    late = t >= 60.0                   # after the ramp, three wave periods
+    late = t >= 60.0                   # the last three wave periods
     omega = 2.0 * math.pi / 20.0
     basis = np.column_stack([np.cos(omega * t[late]), np.sin(omega * t[late]),
                              np.ones(late.sum())])
     fit = np.linalg.lstsq(basis, run.y[z_row][late], rcond=None)[0]
     # Linear heave: RAO = (k_h - w^2 (rho V + A) e^(-k d_B)) / (k_h - w^2 (m + A)): with
     # m = rho V (afloat) it departs from 1 by (w / w_n)^2 (1 - e^(-k d_B)) < 1e-4.  The
-    # buoy's free heave (1.4 s) started by the ramp still rings, about 0.015 m, since only
-    # drag damps it (no radiation damping, docs/model.md); its leak into the fit over
-    # 60 s at the wave's frequency is below 1/(w_n 60 s) of it, 2e-4 m: 1 % allows it.
+    # sea is there at full height from t = 0, the buoy at rest in still water: its free
+    # heave (1.4 s) started so still rings at 60 s, about 0.015 m, since only drag damps
+    # it (no radiation damping, docs/model.md); its leak into the fit over 60 s at the
+    # wave's frequency is below 1/(w_n 60 s) of it, 2e-4 m: 1 % allows it.
     assert math.hypot(fit[0], fit[1]) == pytest.approx(0.5 * wave, rel=0.01)
 
 
@@ -198,9 +217,8 @@ def test_a_damped_buoy_never_gains_energy(tmp_path):
     model = cylinder(tmp_path, drag=1.0, added='[0.0, 0.0, 0.0]')
     rest = at_rest(model)
     z_row, _ = heave_rows(model)
-    y0 = rest.copy()
-    y0[z_row] += 0.3
-    y0[:4] = [math.sin(0.1), 0.0, 0.0, math.cos(0.1)]
+    y0 = heeled(model, rest, 0, 0.2)
+    y0[z_row] += 0.3                    # and lifted 0.3 m along its axis
     t = np.arange(0.0, 20.0, 0.02)
     run = integrate.simulate(model, t[-1], y0, t_eval=t, rtol=RTOL, atol=ATOL)
     inertia, buoy = model.config.buoy.inertia, model.buoy

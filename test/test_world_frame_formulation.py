@@ -15,7 +15,8 @@ the same physics a second, plainer way, in the world frame N (:func:`world_accel
   gravity and buoyancy, the seabed spring, its friction and damping, point bodies
   (clump weights, floats: mass, added mass, net weight, drag, fluid inertia on their
   masses), the buoy's loads on its wetted part (a surface buoy: buoyancy at the centre
-  of buoyancy, and its moment about G), Morison drag on the buoy
+  of buoyancy, drag on the velocity of the point P of hydrostatics.submerged and fluid
+  inertia there, and their moments about G), Morison drag on the buoy
   (axis by axis in B or isotropic) and on the segments (tangential and normal parts of
   the midpoint velocity relative to the fluid), fluid inertia ``(rho_f V [I] + [A])
   a_F``, the external wrench;
@@ -214,10 +215,10 @@ def world_accelerations(cfg: SystemConfig, fluid, t: float, state: dict,
     # The wetted part (fraction f, centre of buoyancy, drag shares) below the surface at
     # the elevation above G: its geometry from hydrostatics.submerged, checked against
     # quadrature in test_hydrostatics; the loads on it are assembled here in N.
-    fraction, arm, shares = _wetted(cfg, c, x_g, cfg.water.depth
-                                    + fluid.elevation(x_g[None, :2], t)[0])
+    fraction, arm, shares, point = _wetted(cfg, c, x_g, cfg.water.depth
+                                           + fluid.elevation(x_g[None, :2], t)[0])
     u_g, a_g = (v[0] for v in fluid.kinematics((x_g + arm)[None], t))
-    relative = v_g - u_g
+    relative = v_g + np.cross(omega, point) - u_g       # at P, where drag and inertia act
     drag_area = 0.5 * rho * buoy.drag_area * buoy.drag_coefficient * shares
     if buoy.drag_model == 'isotropic':
         drag = -drag_area[0] * np.linalg.norm(relative) * relative
@@ -234,7 +235,7 @@ def world_accelerations(cfg: SystemConfig, fluid, t: float, state: dict,
     rotational = (0.5 * rho * buoy.surface_area * buoy.rotational_drag_coefficient
                   * buoy.radius**3) * fraction
     torque_drag = -rotational * np.linalg.norm(omega) * omega
-    righting = np.cross(arm, buoyancy)
+    righting = np.cross(arm, buoyancy) + np.cross(point, drag + inertia_force)
     inertia = c @ np.diag(buoy.inertia + extra_inertia) @ c.T
     momentum = inertia @ omega
     gyroscopic = np.cross(omega, momentum)
@@ -247,12 +248,12 @@ def world_accelerations(cfg: SystemConfig, fluid, t: float, state: dict,
 
 
 def _wetted(cfg: SystemConfig, c: np.ndarray, x_g: np.ndarray, level: float) -> tuple:
-    """Return f, C_B - G (3,) in N (m) and the drag shares (3,) below ``level`` (m)."""
+    """Return f, C_B - G (3,) in N (m), the drag shares (3,), P - G in N below ``level``."""
     buoy, out = cfg.buoy, np.zeros(hydrostatics.WET_SIZE)
     hydrostatics.submerged(hydrostatics.SHAPES[buoy.shape], buoy.radius, 0.5 * buoy.height,
                            np.asarray(buoy.shape_offset, float), np.ascontiguousarray(c),
                            c.T @ x_g, level, out)
-    return out[0], c @ out[1:4], out[4:]
+    return out[0], c @ out[1:4], out[4:7], c @ out[7:10]
 
 
 # ------------------------------------------------------------------ states and cases

@@ -29,6 +29,7 @@ from buoy_mooring_ros.interface.line_parameters import flat_names
 from buoy_mooring_ros.interface.schema import (
     check_value, ConfigError, format_values, GLOBAL_PARAMETERS, line_parameter_name,
     LINE_PARAMETERS, ParameterSpec)
+from buoy_mooring_ros.model import hydrostatics
 from buoy_mooring_ros.model import layout
 from buoy_mooring_ros.model import rotation
 from buoy_mooring_ros.model import spectrum as spectra
@@ -160,9 +161,8 @@ def _lowest_point(buoy: BuoyConfig) -> float:
     """Return how far (m) the lowest point of ``buoy``'s shape lies below G, at its pose."""
     x, y, z, w = buoy.orientation
     c = Rotation.from_quat([x, y, z, w]).as_matrix()
-    vertical = float(c[2, 2])           # N_3 . b_3
-    half = buoy.radius if buoy.shape == 'sphere' else (
-        0.5 * buoy.height * abs(vertical) + buoy.radius * math.sqrt(max(1.0 - vertical**2, 0.0)))
+    half = hydrostatics.half_extent(hydrostatics.SHAPES[buoy.shape], buoy.radius,
+                                    0.5 * buoy.height, abs(float(c[2, 2])))
     return half - float(c[2] @ buoy.shape_offset)
 
 

@@ -129,11 +129,12 @@ BUOY_FORCE = 0              # the buoy's own force at G (buoy_loads), N
 BUOY_TORQUE = 3             # its own torque, N m
 BUOY_FLUID_VELOCITY = 6     # the fluid velocity U_F at G, m/s
 BUOY_FLUID_ACCEL = 9        # the fluid acceleration a_F at G, m/s^2
-BUOY_RELATIVE = 12          # v^G - U_F, m/s
+BUOY_RELATIVE = 12          # v^P - U_F, m/s (P: hydrostatics.submerged; G when submerged)
 BUOY_WET = 15               # (hydrostatics.WET_SIZE,) the wetted part (hydrostatics.py)
-BUOY_LEVEL = 22             # (1,) the free surface's elevation above G's foot, m
-BUOY_SCRATCH = 23           # (9,) scratch of buoy_loads and prescribed.buoy_rows
-BUOY_SIZE = 32
+BUOY_LEVEL = 25             # (1,) the free surface's elevation above G's foot, m
+BUOY_SCRATCH = 26           # (9,) scratch of buoy_loads and prescribed.buoy_rows
+BUOY_SIZE = 35
+LOAD_SCRATCH = BUOY_SIZE - BUOY_SCRATCH     # 9: buoy_loads' scratch
 
 
 @helper
@@ -233,8 +234,10 @@ def buoy_loads(buoy: BuoyData, inputs: Inputs, c: np.ndarray, relative_velocity:
     ``(rho_f V_0 + [A]) a_F`` (8.10) of ``fluid_accel`` (3,) m/s^2; all in buoy components,
     ``c`` (3, 3) = [N C B].  Each acts on the wetted part ``wet`` of
     :func:`hydrostatics.submerged` (f = 1: the paper's loads): the buoyancy f rho_f V_0 g
-    at the centre of buoyancy, the fluid inertia times f, the drag on the wetted areas.
-    ``scratch`` (9,) is overwritten.
+    at the centre of buoyancy, the fluid inertia times f and the drag on the wetted areas
+    at the point P (``relative_velocity`` is P's; the moments about G of both), the weight
+    at G.  ``scratch``
+    (:data:`LOAD_SCRATCH`,) is overwritten.
     """
     drag_torque, drag_force, coefficient = scratch[:3], scratch[3:6], scratch[6:9]
     fraction = wet[0]
@@ -255,12 +258,19 @@ def buoy_loads(buoy: BuoyData, inputs: Inputs, c: np.ndarray, relative_velocity:
         force[d] = (external_force - net_weight * c[2, d] + drag_force[d]
                     + fraction * buoy.fluid_inertia[d] * fluid_accel[d])
         torque[d] = external_torque + drag_torque[d]
-    arm = wet[1:4]                  # the buoyancy's moment about G: C_B - G x rho_f f V_0 g N_3
+    arm, point = wet[1:4], wet[7:10]    # C_B - G for the buoyancy, P - G for the rest
     if arm[0] != 0.0 or arm[1] != 0.0 or arm[2] != 0.0:
         lift = buoyancy * buoy.gravity
         torque[0] += lift * (arm[1] * c[2, 2] - arm[2] * c[2, 1])
         torque[1] += lift * (arm[2] * c[2, 0] - arm[0] * c[2, 2])
         torque[2] += lift * (arm[0] * c[2, 1] - arm[1] * c[2, 0])
+    if point[0] != 0.0 or point[1] != 0.0 or point[2] != 0.0:
+        fluid = scratch[6:9]        # drag and fluid inertia (the coefficients are done)
+        for d in range(3):
+            fluid[d] = drag_force[d] + fraction * buoy.fluid_inertia[d] * fluid_accel[d]
+        torque[0] += point[1] * fluid[2] - point[2] * fluid[1]
+        torque[1] += point[2] * fluid[0] - point[0] * fluid[2]
+        torque[2] += point[0] * fluid[1] - point[1] * fluid[0]
 
 
 @helper
@@ -440,8 +450,13 @@ def evaluate(t: float, y: np.ndarray, base_layout: LineLayout, base_blocks: Mass
     torque = work.buoy[BUOY_TORQUE:BUOY_TORQUE + 3]
     relative = work.buoy[BUOY_RELATIVE:BUOY_RELATIVE + 3]
     scratch = work.buoy[BUOY_SCRATCH:BUOY_SIZE]
+    point = wet[7:10]               # where drag and fluid inertia act (G when submerged)
     for d in range(3):
         relative[d] = v[d] - fluid_g[d]
+    if point[0] != 0.0 or point[1] != 0.0 or point[2] != 0.0:     # v^P = v^G + omega x GP
+        relative[0] += omega[1] * point[2] - omega[2] * point[1]
+        relative[1] += omega[2] * point[0] - omega[0] * point[2]
+        relative[2] += omega[0] * point[1] - omega[1] * point[0]
     buoy_loads(buoy, inputs, c, relative, omega, accel_g, wet, force, torque, scratch)
     gyro = (omega[1] * omega[2], omega[2] * omega[0], omega[0] * omega[1])
     turning = (omega[1] * v[2] - omega[2] * v[1], omega[2] * v[0] - omega[0] * v[2],

@@ -151,12 +151,12 @@ def _buoy_loads(model: MooringModel, g_pos: np.ndarray, c: np.ndarray, t: float)
     water level, :func:`assembly.buoy_loads`).
     """
     current = model.fluid.current_at(t)     # the present current, set at run time too
-    scratch = np.zeros(6 + 9)
+    scratch = np.zeros(6 + assembly.LOAD_SCRATCH)
     force, torque = scratch[:3], scratch[3:6]
     c = np.ascontiguousarray(c)
     wet = _wet(model, c, g_pos)
     assembly.buoy_loads(model.buoy, model.inputs, c, -current @ c, np.zeros(3), np.zeros(3),
-                        wet, force, torque, scratch[6:15])
+                        wet, force, torque, scratch[6:])
     return c @ force, c @ torque
 
 
@@ -219,10 +219,8 @@ def afloat(model: MooringModel, state: np.ndarray) -> dict:
     buoy, c, og = model.buoy, model.rotation_matrix(state), model.split(state)[1]
     wet = _wet(model, c, c @ og)
     up = c[2]                       # N_3 in B
-    across = float(np.sqrt(max(1.0 - up[2] ** 2, 0.0)))
-    half = buoy.radius if buoy.shape == hydrostatics.SPHERE else (
-        buoy.half_height * abs(up[2]) + buoy.radius * across)
-    lowest = float(up @ (og + buoy.shape_offset)) - half
+    lowest = float(up @ (og + buoy.shape_offset)) - hydrostatics.half_extent(
+        buoy.shape, buoy.radius, buoy.half_height, abs(float(up[2])))
     return {'submerged_fraction': float(wet[0]),
             'displaced_volume': float(wet[0] * model.config.buoy.volume),
             'centre_of_buoyancy': (c @ (og + wet[1:4])).tolist(),
@@ -245,7 +243,7 @@ def mooring_wrench(model: MooringModel, state: np.ndarray, t: float = 0.0) -> tu
     layout = model.layout_at(t)
     attachment = position + layout.attachment @ c.T
     masses = attachment[layout.mass_line] + relative @ c.T
-    _residual(model, masses.ravel(), _Unknowns(c, position, True, _rotates(model)), t)
+    _residual(model, masses.ravel(), _Unknowns(c, position, True, _rotates(model, position, c)), t)
     return model.work.wrench[:3].copy(), model.work.wrench[3:].copy()
 
 
@@ -493,7 +491,7 @@ def catenary_pose(model: MooringModel, position: np.ndarray, c: np.ndarray, scal
     its end point (the force of the whole line on the buoy), so that only the six
     coordinates of the buoy are solved for: the start of the full lumped-mass solve.
     """
-    turns = _rotates(model)
+    turns = _rotates(model, position, c)
     starts: dict = {}
 
     def fun(x):
@@ -506,8 +504,10 @@ def catenary_pose(model: MooringModel, position: np.ndarray, c: np.ndarray, scal
             moment = moment + np.cross(arm, pull)
         return np.concatenate([force, moment if turns else []]) / scale
 
+    # Scaled by the Jacobian's columns where lines hold the buoy; without lines nothing
+    # holds it across or in yaw (zero columns), and scaling by them sent G 800 km away.
     result = optimize.least_squares(fun, np.concatenate([position, np.zeros(3 if turns else 0)]),
-                                    method='trf', x_scale='jac')
+                                    method='trf', x_scale='jac' if model.line_names else 1.0)
     if not turns:
         return result.x[:3], c
     return result.x[:3], rotation.rotation_vector_matrix(result.x[3:]) @ c
@@ -532,20 +532,26 @@ def _floating_height(model: MooringModel, position: np.ndarray, c: np.ndarray,
     high = buoy.still_level + model.config.buoy.reach     # wholly out of it
     if not lift(low) > 0.0:
         return position
+    if lift(high) >= 0.0:
+        raise EquilibriumError(f'static solve: the external load lifts the buoy out of the '
+                               f'water ({lift(high):.4g} N up on it there): external.force '
+                               f'is more than it weighs')
     return np.array([position[0], position[1],
                      optimize.brentq(lift, low, high, xtol=1e-12, rtol=1e-15)])
 
 
-def _rotates(model: MooringModel) -> bool:
+def _rotates(model: MooringModel, position: np.ndarray, c: np.ndarray) -> bool:
     """
-    Return False when no load turns the buoy.
+    Return False when no load turns the buoy with G at ``position`` (3,) m, pose ``c``.
 
-    That is when no line is attached off G and the buoyancy acts at G whatever the pose:
-    a sphere centred at G (:mod:`hydrostatics`).
+    That is when no line is attached off G and the fluid's loads act at G
+    (:mod:`hydrostatics`): a shape centred at G, a sphere, or a cylinder wholly under
+    water (or out of it).  Its rotation is then no unknown: nothing would fix it.
     """
     buoy = model.buoy
-    return bool(np.any(model.layout.attachment != 0.0) or buoy.shape != hydrostatics.SPHERE
-                or np.any(buoy.shape_offset != 0.0))
+    if np.any(model.layout.attachment != 0.0) or np.any(buoy.shape_offset != 0.0):
+        return True
+    return buoy.shape != hydrostatics.SPHERE and 0.0 < _wet(model, c, position)[0] < 1.0
 
 
 def solve(model: MooringModel, y_guess: np.ndarray = None, t: float = 0.0,
@@ -569,7 +575,7 @@ def solve(model: MooringModel, y_guess: np.ndarray = None, t: float = 0.0,
         position = _floating_height(model, position, c0, t)
     if not hold_buoy:
         position, c0 = catenary_pose(model, position, c0, scale, t)
-    unknowns = _Unknowns(c0, position, hold_buoy, _rotates(model))
+    unknowns = _Unknowns(c0, position, hold_buoy, _rotates(model, position, c0))
     masses = catenary_guess(model, position, c0, t).ravel()
     x0 = masses if hold_buoy else np.concatenate(
         [position, np.zeros(3 if unknowns.turns else 0), masses])

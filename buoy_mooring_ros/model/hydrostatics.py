@@ -9,11 +9,14 @@ plane through the elevation z = h + eta(x_G, y_G, t) above G (its slope over the
 left out: the waves the model admits are long against a buoy).  Below that plane lies a
 fraction f of the shape's volume, whose centroid, the centre of buoyancy C_B, is where
 the buoyancy acts; f scales V_0 in the buoyancy and the fluid inertia, the added mass
-[A], and the rotational drag.  The translational drag along b_i is scaled by the wetted
-share of the projected areas, blended between the horizontal share w_h and the vertical
-share w_v by the direction of b_i: w_i = (b_i . N_3)^2 w_v + (1 - (b_i . N_3)^2) w_h
-(exact for an upright buoy).  A fully submerged shape gives f = w_i = 1 exactly and C_B
-at the shape's centre, which is today's model bit for bit.
+[A], and the rotational drag.  The drag and the fluid inertia act through a point P, on
+the velocity of P: the sphere's centre (pressure on a sphere passes through it), the
+cylinder's C_B (on its axis when upright).  The translational drag along b_i is scaled
+by the wetted share of the projected areas, blended between the horizontal share w_h
+and the vertical share w_v by the direction of b_i: w_i = (b_i . N_3)^2 w_v
++ (1 - (b_i . N_3)^2) w_h (exact for an upright buoy).  A fully submerged shape gives
+f = w_i = 1 exactly and C_B at the shape's centre: with the centre at G, the paper's
+model bit for bit.
 
 Shapes (``buoy.shape``), each centred at ``buoy.shape_offset`` from G in B:
 
@@ -26,9 +29,13 @@ Shapes (``buoy.shape``), each centred at ``buoy.shape_offset`` from G in B:
   the chord, where R cos theta is the chord's distance from the disc's centre.  Where
   the plane cuts the side wall the chord's distance is linear in s; the integrals over s
   are taken in theta, where the integrands are smooth (no square-root end points), by
-  :data:`GAUSS_POINTS`-point Gauss-Legendre quadrature: its error bound at that order,
-  (b - a)^(2n+1) (n!)^4 / ((2n + 1) ((2n)!)^3) max|f^(2n)|, is below 1e-15 of the volume
-  on theta intervals up to pi.  Whole discs (fully wet or dry) are closed forms.
+  :data:`GAUSS_POINTS`-point Gauss-Legendre quadrature.  Its error bound,
+  (b - a)^(2n+1) (n!)^4 / ((2n + 1) ((2n)!)^3) max|f^(2n)|, is 8e-39 max|f^(32)| on a
+  theta interval of pi, and the fastest term of the integrands, sin^4(theta), has
+  derivatives up to 4^32 / 8 ~ 2e18: below 1e-19 of R^2.  (At 10 points the same bound
+  is 2e-9, and the error measured on the centre of buoyancy was 4e-10 m.)  Whole discs
+  (fully wet or dry) are closed forms; a cylinder within :data:`_FLAT` of lying flat has
+  every section cut alike, to first order in its tilt.
 
 The waterplane restoring in heave, roll and pitch is not a separate term: it is the
 change of f and C_B with the pose.
@@ -47,15 +54,32 @@ CYLINDER = 1
 """``buoy.shape`` cylinder: a vertical cylinder about b_3 (a spar or a discus)."""
 SHAPES = {'sphere': SPHERE, 'cylinder': CYLINDER}
 
-WET_SIZE = 7
-"""Length of :func:`submerged`'s output: f, C_B - G (3,) in B, w_1..w_3."""
+WET_SIZE = 10
+"""Length of :func:`submerged`'s output: f, C_B - G (3,), w_1..w_3, P - G (3,), in B."""
 
-GAUSS_POINTS = 10
+GAUSS_POINTS = 16
 _NODES, _WEIGHTS = np.polynomial.legendre.leggauss(GAUSS_POINTS)
 
-_TILT = 1e-9
-"""Below this |b_3 x N_3| the cylinder is upright (its sections are whole discs); below
-this |b_3 . N_3| it lies flat (every section is cut alike)."""
+_UPRIGHT = 1e-9
+"""Below this |b_3 x N_3| the cylinder is upright: its sections are whole discs."""
+_FLAT = 1e-6
+"""Below this |b_3 . N_3| the cylinder lies flat: its sections are cut alike, to first
+order in |b_3 . N_3| (the second-order terms are 1e-12 of the volume; above it the
+quadrature's theta interval, of width ~ H |b_3 . N_3| / R, loses at most 1e-10 of it
+to round-off)."""
+
+
+@kernel
+def half_extent(shape: int, radius: float, half_height: float, axial: float) -> float:
+    """
+    Return how far (m) the shape reaches below (and above) its centre along N_3.
+
+    ``axial`` = |N_3 . b_3|: the cylinder's half height times it plus its radius times
+    the sine of its tilt; the sphere's radius.
+    """
+    if shape == SPHERE:
+        return radius
+    return half_height * axial + radius * math.sqrt(max(1.0 - axial * axial, 0.0))
 
 
 @kernel
@@ -68,7 +92,9 @@ def submerged(shape: int, radius: float, half_height: float, offset: np.ndarray,
     (m, cylinder), ``offset`` (3,) the shape's centre from G in B (m), ``c`` (3, 3)
     [N C B], ``og`` (3,) OG . b_i (m), ``level`` the height of the free surface above the
     seabed (m).  ``out``: the submerged fraction f of the volume, C_B - G (3,) in B (m),
-    and the wetted shares w_1..w_3 of the drag areas along b_1..b_3.
+    the wetted shares w_1..w_3 of the drag areas along b_1..b_3, and P - G (3,) in B (m),
+    the point through which the drag and the fluid inertia act: a sphere's centre (the
+    pressure on a sphere acts through it), a cylinder's C_B (on its axis when upright).
     """
     up = c[2]
     centre_z = 0.0
@@ -87,6 +113,7 @@ def submerged(shape: int, radius: float, half_height: float, offset: np.ndarray,
     for d in range(3):
         share = up[d] * up[d]
         out[4 + d] = share * vertical + (1.0 - share) * horizontal
+        out[7 + d] = offset[d] if shape == SPHERE else out[1 + d]
 
 
 @helper
@@ -122,7 +149,7 @@ def _cylinder(radius: float, half_height: float, up: np.ndarray, depth: float,
     axial = abs(up[2])              # slices along s' = sign(N_3 . b_3) s
     sign = 1.0 if up[2] >= 0.0 else -1.0
     across = math.sqrt(up[0] * up[0] + up[1] * up[1])
-    reach = half_height * axial + radius * across
+    reach = half_height * axial + radius * across          # half_extent, with |N_3| = 1
     if depth >= reach:
         return 1.0, 1.0, 1.0
     if depth <= -reach:
@@ -131,16 +158,21 @@ def _cylinder(radius: float, half_height: float, up: np.ndarray, depth: float,
     volume = 0.0                    # m^3, and first moments (m^4) along s' and across
     along = 0.0
     moment = 0.0
-    if across < _TILT:              # upright: whole discs up to s' = depth / |N_3 . b_3|
+    if across < _UPRIGHT:           # upright: whole discs up to s' = depth / |N_3 . b_3|
         top = min(max(depth / axial, -half_height), half_height)
         volume = disc * (top + half_height)
         along = 0.5 * disc * (top * top - half_height * half_height)
-    elif axial < _TILT:             # lying flat: every section cut at the same chord
+    elif axial < _FLAT:             # lying flat: every section cut at the middle one's chord
         a = min(max(depth / across, -radius), radius)
         angle = math.acos(a / radius)
         volume = 2.0 * half_height * radius * radius * (
             math.pi - angle + math.sin(angle) * math.cos(angle))
         moment = -2.0 * half_height * 2.0 / 3.0 * radius ** 3 * math.sin(angle) ** 3
+        # the chord a(s') = (depth - s' |N_3 . b_3|) / |N_3 x b_3| moves along the axis,
+        # and dA/da = 2 R sin(theta): to first order in the tilt the first moment along
+        # it is int s' A ds' = -(|N_3 . b_3| / |N_3 x b_3|) dA/da (2/3) (H/2)^3
+        along = (-axial / across * 2.0 * radius * math.sin(angle)
+                 * 2.0 / 3.0 * half_height ** 3)
     else:
         # Sections below s1 are wet, above s2 dry; the chord is at R cos(theta) with
         # s'(theta) = (depth - R |N_3 x b_3| cos(theta)) / |N_3 . b_3|.
@@ -163,7 +195,8 @@ def _cylinder(radius: float, half_height: float, up: np.ndarray, depth: float,
     fraction = min(max(volume / (2.0 * half_height * disc), 0.0), 1.0)
     if volume > 0.0:
         out[3] += sign * along / volume
-        if across >= _TILT:         # across the chords: against N_3's part across b_3
+        if across >= _UPRIGHT:      # across the chords: against N_3's part across b_3
             out[1] += up[0] / across * moment / volume
             out[2] += up[1] / across * moment / volume
-    return fraction, fraction, 1.0 if volume > 0.0 else 0.0   # w_h: wetted length / H
+    # w_h: the volume fraction, the wetted length over H when upright
+    return fraction, fraction, 1.0 if volume > 0.0 else 0.0

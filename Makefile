@@ -1,12 +1,14 @@
 # Two commands on a fresh Debian/Ubuntu machine with Python 3.11 or 3.12 (README.md):
 #   make run    set up .venv if needed, then start the node with config/default.yaml
-#   make test   set up .venv if needed, reinstall the package, run pytest on test/ (every
-#               tier), then the model tier again as plain Python (NUMBA_DISABLE_JIT=1)
+#   make test   set up .venv if needed, reinstall the package, run every test under test/
+#               (test/run.sh: the model tier also as plain Python, NUMBA_DISABLE_JIT=1;
+#               the rest on WORKERS pytest-xdist workers, with the packaging tier beside)
 #   make bench  set up .venv if needed, add MoorDyn and MoorPy to it, run
 #               bench/compare_moordyn.py (bench/compare_moorpy.py runs by hand)
 # Variables: PYTHON (interpreter for a new .venv), PARAMS (parameter file for `make run`),
-# PYTEST_ARGS (extra pytest arguments of the first run, e.g. PYTEST_ARGS='-k flake8'),
-# PURE_PYTHON (0 skips the plain-Python run), BENCH_ARGS (options
+# PYTEST_ARGS (one plain pytest run of test/ with these arguments instead of test/run.sh,
+# then the plain-Python run; e.g. PYTEST_ARGS='-k flake8'), WORKERS (pytest-xdist workers
+# of test/run.sh), PURE_PYTHON (0 skips the plain-Python run), BENCH_ARGS (options
 # of bench/compare_moordyn.py, e.g. BENCH_ARGS='--cases paper_11 --repeats 1').
 
 SHELL := /bin/bash
@@ -40,11 +42,12 @@ SETUPTOOLS_LEFTOVERS := build/lib build/bdist.* buoy_mooring_ros.egg-info
 # cache next to the installed modules (-P: the installed package, not the source tree in
 # the working directory), where a reinstall keeps them while the model is unchanged, so
 # that the first start of the node is as quick as the later ones.
-INSTALL_PACKAGE := rm -rf $(SETUPTOOLS_LEFTOVERS) \
+INSTALL_WHEEL := rm -rf $(SETUPTOOLS_LEFTOVERS) \
 	&& BUOY_MOORING_ROS_COMPILE=0 $(BIN)/python -m pip install --quiet --use-pep517 \
 		--no-warn-script-location --no-deps --force-reinstall . \
-	&& rm -rf $(SETUPTOOLS_LEFTOVERS) \
-	&& $(BIN)/python -P -m buoy_mooring_ros.warm_up $(CURDIR)/config/default.yaml
+	&& rm -rf $(SETUPTOOLS_LEFTOVERS)
+WARM_UP_PARAMS := $(CURDIR)/config/default.yaml
+INSTALL_PACKAGE := $(INSTALL_WHEEL) && $(BIN)/python -P -m buoy_mooring_ros.warm_up $(WARM_UP_PARAMS)
 
 .PHONY: run test bench check-python clean
 
@@ -52,12 +55,19 @@ run: $(VENV)/.run-deps
 	$(INSTALL_PACKAGE)
 	$(BIN)/mooring_node --ros-args --params-file $(PARAMS)
 
-# The model tier a second time as plain Python (numba's own switch runs the same code
-# uncompiled), without the tests marked needs_jit; PURE_PYTHON=0 skips that run. The tiers
-# are markers of setup.cfg that every test module sets (test/conftest.py).
+# test/run.sh compiles the kernels (the warm-up of INSTALL_PACKAGE) beside the model tier
+# as plain Python (numba's own switch runs the same code uncompiled, without the tests
+# marked needs_jit), then runs the rest in parallel; its header says how. PURE_PYTHON=0
+# skips the plain-Python run. The tiers are markers of setup.cfg that every test module
+# sets (test/conftest.py).
 PURE_PYTHON ?= 1
+WORKERS ?= 2
 
 test: $(VENV)/.test-deps
+ifeq ($(strip $(PYTEST_ARGS)),)
+	$(INSTALL_WHEEL)
+	bash test/run.sh $(BIN) $(WORKERS) $(PURE_PYTHON) $(WARM_UP_PARAMS)
+else
 	$(INSTALL_PACKAGE)
 	$(BIN)/pytest test/ --durations=15 $(PYTEST_ARGS)
 	@if [ "$(PURE_PYTHON)" = 1 ]; then \
@@ -65,6 +75,7 @@ test: $(VENV)/.test-deps
 		NUMBA_DISABLE_JIT=1 $(BIN)/pytest test/ -m 'model and not slow and not needs_jit' \
 			-q -p no:cacheprovider; \
 	fi
+endif
 
 # The benchmark runs from the source tree (bench/ puts the repository on sys.path).
 bench: $(VENV)/.bench-deps

@@ -31,15 +31,27 @@ def pytest_configure(config):
         config.pluginmanager.import_plugin(PLUGIN)
 
 
+def tier(item) -> str:
+    """Return the tier of a test, or '' when it has not exactly one."""
+    found = [name for name in TIERS if item.get_closest_marker(name) is not None]
+    return found[0] if len(found) == 1 else ''
+
+
 def pytest_collection_modifyitems(session, config, items):
-    """Refuse tests that are not in exactly one of :data:`TIERS`."""
-    untiered = sorted({item.nodeid.split('::')[0] for item in items
-                       if sum(item.get_closest_marker(tier) is not None
-                              for tier in TIERS) != 1})
+    """
+    Refuse tests that are not in exactly one of :data:`TIERS`; order them top tier first.
+
+    The packaging and node tiers wait on processes (pip, colcon, numba compiling in them,
+    nodes in real time), the lower ones compute in-process: run first, the long waits
+    overlap the rest when pytest-xdist shares the modules out in this order (``make
+    test``), and the short model tests fill the workers' ends.
+    """
+    untiered = sorted({item.nodeid.split('::')[0] for item in items if not tier(item)})
     if untiered:
         raise pytest.UsageError(
             'each test module needs exactly one tier, pytestmark = pytest.mark.<tier> with '
             f'<tier> one of {", ".join(TIERS)} (test/conftest.py): ' + ', '.join(untiered))
+    items.sort(key=lambda item: -TIERS.index(tier(item)))   # stable: file order within
 
 
 @pytest.fixture(scope='session')

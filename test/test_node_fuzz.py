@@ -27,7 +27,8 @@ from buoy_mooring_ros.testing import shipped_params
 from buoy_mooring_ros.testing import START_TIMEOUT
 from buoy_mooring_ros.testing import wait_matched
 
-pytestmark = [pytest.mark.node, pytest.mark.usefixtures('compiled_model')]
+pytestmark = [pytest.mark.node, pytest.mark.wall_clock,
+              pytest.mark.usefixtures('compiled_model')]
 
 FLOOD_RATE = 1000.0
 """Hz: the issue's flood rate, per topic, during its slot."""

@@ -1,20 +1,25 @@
 #!/usr/bin/env bash
-# The whole test suite of `make test` (Makefile), on the installed package, in three phases
-# laid out for a 2-core machine. The CPU-bound jobs that no test's timing depends on run
-# beside the others under `nice -n 19`, so that they only take the CPU time the others
-# leave; a job's output goes to a log that is printed when it ends.
-#   1. the model's kernels compiled into the install (buoy_mooring_ros.warm_up), beside
-#      the model tier as plain Python (NUMBA_DISABLE_JIT=1, numba's switch: the same code
-#      uncompiled; without the tests marked needs_jit or slow);
-#   2. the tests marked wall_clock (the node's rates and answer times against the wall
-#      clock, under floods that keep a core busy) by themselves, beside the linters;
-#   3. every other test on WORKERS pytest-xdist workers (whole modules to a worker, in
-#      conftest.py's order: the node tier first, the short model tests last), beside the
-#      rest of the packaging tier (pip, colcon and numba compiling in fresh installs).
-# The test tiers are markers of setup.cfg that every module sets (test/conftest.py).
+# The whole test suite of `make test` (Makefile), on the installed package, laid out for
+# a 2-core machine. The jobs that no test's timing depends on run in the background under
+# `nice -n 19`, so that they take only the CPU time that the others leave; each one's
+# output goes to a log that is printed when it has ended.
+#   1. in the background from the start: the packaging tier without the linters (pip,
+#      colcon and numba compiling in fresh installs: minutes, mostly CPU), and the model
+#      tier as plain Python (NUMBA_DISABLE_JIT=1, numba's switch: the same code uncompiled;
+#      without the tests marked needs_jit or slow);
+#   2. the model's kernels compiled into the install (buoy_mooring_ros.warm_up), then every
+#      test of the node, simulation and model tiers on WORKERS pytest-xdist workers (whole
+#      modules to a worker, in test/conftest.py's order: the node tier, which waits on
+#      processes, first, the short model tests last), except those marked wall_clock;
+#   3. once all that has ended, the tests marked wall_clock (the node's rates and answer
+#      times against the wall clock, under floods that keep a core busy) by themselves,
+#      beside the linters (one process, niced).
+# The tiers are markers of setup.cfg that every test module sets (test/conftest.py).
+# No job writes into the repository (no .pytest_cache): the colcon test checks that its
+# build leaves the source tree as it was.
 # Usage: test/run.sh BIN WORKERS PURE_PYTHON PARAMS (the venv's bin/, the number of xdist
-# workers, 1 to run the plain-Python phase or 0 to skip it, the warm-up's parameter file).
-# Exit status 0 when every job passed, else 1 (each failed job is named at the end).
+# workers, 1 to run the plain-Python tests or 0 to skip them, the warm-up's parameter file).
+# Exit status 0 when every job passed, else 1 (the failed jobs are named at the end).
 set -uo pipefail
 
 bin=$1
@@ -54,27 +59,24 @@ run() {
 
 pytest=("$bin/pytest" test/ -p no:cacheprovider)
 
+start packaging "${pytest[@]}" --durations=10 -m 'packaging and not linter'
 if [ "$pure_python" = 1 ]; then
     start plain_python env NUMBA_DISABLE_JIT=1 "${pytest[@]}" -q \
         -m 'model and not slow and not needs_jit'
 fi
 run warm_up "$bin/python" -P -m buoy_mooring_ros.warm_up "$params"
-if [ "${#failed[@]}" != 0 ]; then
-    echo "the kernels did not compile: the tests are not run" >&2
-    exit 1
+if [ "${#failed[@]}" = 0 ]; then
+    run parallel "${pytest[@]}" -n "$workers" --dist loadfile --no-loadscope-reorder \
+        --durations=15 -m 'not packaging and not wall_clock'
 fi
 if [ "$pure_python" = 1 ]; then
     finish plain_python
 fi
+finish packaging
 
 start linters "${pytest[@]}" -q -m linter
 run wall_clock "${pytest[@]}" -m wall_clock
 finish linters
-
-start packaging "${pytest[@]}" --durations=10 -m 'packaging and not linter'
-run parallel "$bin/pytest" test/ -n "$workers" --dist loadfile --no-loadscope-reorder \
-    --durations=15 -m 'not packaging and not wall_clock'
-finish packaging
 
 if [ "${#failed[@]}" != 0 ]; then
     echo "failed: ${failed[*]}" >&2

@@ -3,9 +3,9 @@ Configuration and fixtures of the project's tests, and their tiers.
 
 Every test module says which tier it belongs to with ``pytestmark`` (:data:`TIERS`, the
 markers of setup.cfg); a test without exactly one tier stops the collection.  ``make
-test`` runs every tier, then the ``model`` tier again as plain Python
-(``NUMBA_DISABLE_JIT=1``); ``pytest -m model`` (or ``simulation``, ``node``,
-``packaging``) runs one.
+test`` runs every tier, and the ``model`` tier again as plain Python
+(``NUMBA_DISABLE_JIT=1``), in the parallel jobs of test/run.sh; ``pytest -m model`` (or
+``simulation``, ``node``, ``packaging``) runs one.
 
 The helpers that start the node and talk to it come from the package's pytest plugin,
 :mod:`buoy_mooring_ros.testing` (its fixtures ``ros_probe``, ``mooring_node`` and

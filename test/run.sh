@@ -3,10 +3,11 @@
 # a 2-core machine. The jobs that no test's timing depends on run in the background under
 # `nice -n 19`, so that they take only the CPU time that the others leave; each one's
 # output goes to a log that is printed when it has ended.
-#   1. in the background from the start: the packaging tier without the linters (pip,
-#      colcon and numba compiling in fresh installs: minutes, mostly CPU), and the model
-#      tier as plain Python (NUMBA_DISABLE_JIT=1, numba's switch: the same code uncompiled;
-#      without the tests marked needs_jit or slow);
+#   1. in the background from the start, three jobs: the packaging tier's slow test
+#      (`make run` from a fresh clone), the rest of that tier without the linters (colcon
+#      and pip builds: both compile the model in a fresh install, minutes, mostly CPU),
+#      and the model tier as plain Python (NUMBA_DISABLE_JIT=1, numba's switch: the same
+#      code uncompiled; without the tests marked needs_jit or slow);
 #   2. the model's kernels compiled into the install (buoy_mooring_ros.warm_up), then every
 #      test of the node, simulation and model tiers on WORKERS pytest-xdist workers (whole
 #      modules to a worker, in test/conftest.py's order: the node tier, which waits on
@@ -59,7 +60,8 @@ run() {
 
 pytest=("$bin/pytest" test/ -p no:cacheprovider)
 
-start packaging "${pytest[@]}" --durations=10 -m 'packaging and not linter'
+start make_run "${pytest[@]}" -m 'packaging and slow'
+start packaging "${pytest[@]}" --durations=10 -m 'packaging and not slow and not linter'
 if [ "$pure_python" = 1 ]; then
     start plain_python env NUMBA_DISABLE_JIT=1 "${pytest[@]}" -q \
         -m 'model and not slow and not needs_jit'
@@ -72,6 +74,7 @@ fi
 if [ "$pure_python" = 1 ]; then
     finish plain_python
 fi
+finish make_run
 finish packaging
 
 start linters "${pytest[@]}" -q -m linter

@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # The whole test suite of `make test` (Makefile), on the installed package, laid out for
-# a 2-core machine. The jobs that no test's timing depends on run in the background under
-# `nice -n 19`, so that they take only the CPU time that the others leave; each one's
-# output goes to a log that is printed when it has ended.
+# a 2-core machine. The jobs that no test's timing depends on run in the background,
+# niced, so that the node's tests keep their share of the CPU; each one's output goes to a
+# log that is printed when it has ended. The packaging jobs are the longest path of the
+# run and get `nice -n 5` (at 19 the busy xdist workers starved them: the colcon build
+# took 391 s instead of about 80 s); the plain-Python and linter jobs fit in the gaps
+# (`nice -n 19`).
 #   1. in the background from the start, three jobs: the packaging tier's slow test
 #      (`make run` from a fresh clone), the rest of that tier without the linters (colcon
 #      and pip builds: both compile the model in a fresh install, minutes, mostly CPU),
@@ -31,11 +34,12 @@ logs=$(mktemp -d)
 failed=()
 trap 'kill $(jobs -p) 2>/dev/null; rm -rf "$logs"' EXIT
 
-# start NAME COMMAND...: run COMMAND niced in the background, its output into NAME's log.
+# start NAME NICENESS COMMAND...: run COMMAND in the background at NICENESS, its output
+# into NAME's log.
 start() {
-    local name=$1
-    shift
-    nice -n 19 "$@" >"$logs/$name.log" 2>&1 &
+    local name=$1 niceness=$2
+    shift 2
+    nice -n "$niceness" "$@" >"$logs/$name.log" 2>&1 &
     eval "pid_$name=$!"
 }
 
@@ -60,10 +64,10 @@ run() {
 
 pytest=("$bin/pytest" test/ -p no:cacheprovider)
 
-start make_run "${pytest[@]}" -m 'packaging and slow'
-start packaging "${pytest[@]}" --durations=10 -m 'packaging and not slow and not linter'
+start make_run 5 "${pytest[@]}" -m 'packaging and slow'
+start packaging 5 "${pytest[@]}" --durations=10 -m 'packaging and not slow and not linter'
 if [ "$pure_python" = 1 ]; then
-    start plain_python env NUMBA_DISABLE_JIT=1 "${pytest[@]}" -q \
+    start plain_python 19 env NUMBA_DISABLE_JIT=1 "${pytest[@]}" -q \
         -m 'model and not slow and not needs_jit'
 fi
 run warm_up "$bin/python" -P -m buoy_mooring_ros.warm_up "$params"
@@ -77,7 +81,7 @@ fi
 finish make_run
 finish packaging
 
-start linters "${pytest[@]}" -q -m linter
+start linters 19 "${pytest[@]}" -q -m linter
 run wall_clock "${pytest[@]}" -m wall_clock
 finish linters
 

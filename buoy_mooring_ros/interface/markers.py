@@ -18,6 +18,7 @@ from buoy_mooring_ros.interface.fields import Fields
 from buoy_mooring_ros.interface.fields import IDENTITY
 from buoy_mooring_ros.interface.fields import pose
 from buoy_mooring_ros.interface.fields import xyz
+from buoy_mooring_ros.model import rotation
 from buoy_mooring_ros.model.outputs import Snapshot
 from buoy_mooring_ros.model.system import BuoyConfig
 from buoy_mooring_ros.model.system import SystemConfig
@@ -153,9 +154,7 @@ class BuoyShape(NamedTuple):
     def pose(self, snap: Snapshot) -> np.ndarray:
         """Return the marker's place at ``snap`` (7,): its centre (m), B's quaternion."""
         q = np.asarray(snap.orientation, float)
-        u, w, offset = q[:3], q[3], np.asarray(self.offset, float)
-        turn = np.cross(u, offset)      # the offset rotated by the unit quaternion q
-        centre = snap.position + offset + 2.0 * (w * turn + np.cross(u, turn))
+        centre = snap.position + rotation.matrix_from_quaternion(q) @ np.asarray(self.offset)
         return np.concatenate((centre, q))
 
 

@@ -279,11 +279,16 @@ def wetted_part(buoy: BuoyData, inputs: Inputs, c: np.ndarray, og: np.ndarray, t
     """
     Write the buoy's wetted part at ``t`` (s) into ``wet``: :func:`hydrostatics.submerged`.
 
-    The free surface is the still water level plus the waves' elevation above G;
-    ``foot`` (1, 3) and ``elevation`` (1,) are scratch (G in N, m; eta, m).
+    The free surface is the still water level plus the waves' elevation above G, which
+    is evaluated only where the buoy's top may reach the lowest trough (``sea.crest``
+    below the still water level): deeper, it is wholly wet under any wave, as at the
+    still level.  ``foot`` (1, 3) and ``elevation`` (1,) are scratch (G in N, m; eta, m).
     """
     level = buoy.still_level
-    if not inputs.sea.calm:
+    top = hydrostatics.half_extent(buoy.shape, buoy.radius, buoy.half_height, abs(c[2, 2]))
+    for d in range(3):
+        top += c[2, d] * (og[d] + buoy.shape_offset[d])
+    if not inputs.sea.calm and top > level - inputs.sea.crest:
         for d in range(3):
             foot[0, d] = c[d, 0] * og[0] + c[d, 1] * og[1] + c[d, 2] * og[2]
         waves.elevation(inputs.sea, foot, t, elevation)

@@ -153,7 +153,7 @@ def _buoy_loads(model: MooringModel, g_pos: np.ndarray, c: np.ndarray, t: float)
     current = model.fluid.current_at(t)     # the present current, set at run time too
     scratch = np.zeros(6 + assembly.LOAD_SCRATCH)
     force, torque = scratch[:3], scratch[3:6]
-    c = np.ascontiguousarray(c)
+    c = np.ascontiguousarray(c)             # one compiled signature of buoy_loads
     wet = _wet(model, c, g_pos)
     assembly.buoy_loads(model.buoy, model.inputs, c, -current @ c, np.zeros(3), np.zeros(3),
                         wet, force, torque, scratch[6:])
@@ -243,7 +243,7 @@ def mooring_wrench(model: MooringModel, state: np.ndarray, t: float = 0.0) -> tu
     layout = model.layout_at(t)
     attachment = position + layout.attachment @ c.T
     masses = attachment[layout.mass_line] + relative @ c.T
-    _residual(model, masses.ravel(), _Unknowns(c, position, True, _rotates(model, position, c)), t)
+    _residual(model, masses.ravel(), _Unknowns(c, position, True, False), t)   # held
     return model.work.wrench[:3].copy(), model.work.wrench[3:].copy()
 
 

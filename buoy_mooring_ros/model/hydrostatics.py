@@ -149,7 +149,7 @@ def _cylinder(radius: float, half_height: float, up: np.ndarray, depth: float,
     axial = abs(up[2])              # slices along s' = sign(N_3 . b_3) s
     sign = 1.0 if up[2] >= 0.0 else -1.0
     across = math.sqrt(up[0] * up[0] + up[1] * up[1])
-    reach = half_height * axial + radius * across          # half_extent, with |N_3| = 1
+    reach = half_extent(CYLINDER, radius, half_height, axial)
     if depth >= reach:
         return 1.0, 1.0, 1.0
     if depth <= -reach:

@@ -103,6 +103,7 @@ class Sea(NamedTuple):
     factors: np.ndarray      # (F, R) int64: 0 no weight, +1 weight r_r(t), -1 weight 1 - r_r(t)
     depth: float             # water depth h, m (SWL at z = h)
     calm: bool               # every field without terms and current: kinematics is all zero
+    crest: float             # bound of |eta|, m: the sum of the terms' eta amplitudes
 
 
 def _sea(terms: np.ndarray, field_start: np.ndarray, current: np.ndarray, ramps: np.ndarray,
@@ -120,7 +121,8 @@ def _sea(terms: np.ndarray, field_start: np.ndarray, current: np.ndarray, ramps:
     terms, field_start, current, ramps, factors = arrays
     factors = factors.reshape(len(current), len(ramps))
     calm = len(terms) == 0 and not np.any(current)
-    return Sea(terms, field_start, current, ramps, factors, float(depth), bool(calm))
+    crest = float(np.abs(terms[:, _ETA]).sum())     # the blend's weights are in [0, 1]
+    return Sea(terms, field_start, current, ramps, factors, float(depth), bool(calm), crest)
 
 
 @kernel

@@ -239,6 +239,7 @@ def test_as_fast_as_possible_the_events_are_the_offline_command_s(tmp_path):
     assert parted is True     # the node mirrored the break into the parameter
 
 
+@pytest.mark.wall_clock
 def test_in_real_time_the_break_is_the_offline_command_s(tmp_path):
     """
     §11 with a1 failing at 20 s in real time: nothing non-finite; the events that can agree do.
@@ -253,6 +254,11 @@ def test_in_real_time_the_break_is_the_offline_command_s(tmp_path):
     segments chatter about 0 N in the wave troughs, and its pieces after the break: the
     offline runs at 1, 0.1 and 0.01 x the default tolerance give 253, 220 and 247
     events of a1 up to 22 s).
+
+    Marked ``wall_clock``: the step floor follows the machine's load.  With the xdist
+    workers and the packaging builds beside it (load 4 and more), the floor's larger error
+    let a2 go slack twice more than offline (CI of 136001c).  ``make test`` runs that
+    marker by itself, with the machine nearly to itself.
     """
     from diagnostic_msgs.msg import DiagnosticArray
     from geometry_msgs.msg import PoseArray

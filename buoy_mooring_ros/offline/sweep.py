@@ -47,6 +47,7 @@ from distributed import WorkerPlugin
 
 from buoy_mooring_ros.interface import motion_files
 from buoy_mooring_ros.interface import schema
+from buoy_mooring_ros.offline import arguments
 from buoy_mooring_ros.offline import cli
 from buoy_mooring_ros.offline import sweep_runs
 from buoy_mooring_ros.offline import sweep_table
@@ -231,7 +232,7 @@ def cmd_sweep(args) -> int:
     grid = sweep_runs.parse_grid(args.grid)
     args.grid_names = [name for name, _ in grid]
     check_options(args)
-    specs = sweep_runs.plan(Path(args.params), cli.parse_overrides(args.set), grid,
+    specs = sweep_runs.plan(Path(args.params), arguments.parse_overrides(args.set), grid,
                             args.seeds, args.duration, args.output_step)
     out = Path(args.out)
     stored = stored_results(out, specs)

@@ -5,7 +5,8 @@ Each check is against the closed form of the floating body it names: Archimedes'
 draft, the heave period 2 pi sqrt((m + A_33) / (rho g A_wp)) and the roll period from
 the metacentric height, the decrement of quadratic drag, the heave of a buoy in waves
 much longer than itself, and the energy of a damped buoy in calm water.  The buoys
-drift: no lines (``lines: []``).
+drift: no lines (``lines: []``).  Moored: a buoy its slack lines let float, and
+config/surface_buoy.yaml on slack chains in a current.
 """
 
 import math
@@ -20,6 +21,7 @@ from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import hydrostatics
 from buoy_mooring_ros.model import integrate
 from buoy_mooring_ros.model.assembly import MooringModel
+from buoy_mooring_ros.simulation import Simulation
 
 pytestmark = pytest.mark.simulation
 
@@ -261,3 +263,37 @@ def test_a_buoy_its_lines_cannot_hold_under_floats(tmp_path):
     lines_mass = 3 * 40.0 * 0.08949
     assert 1611.0 / (1025.0 * model.config.buoy.volume) <= fraction
     assert fraction <= (1611.0 + lines_mass) / (1025.0 * model.config.buoy.volume)
+
+
+SLACK = {f'line.c{i}.length': 160.0 for i in (1, 2, 3)}
+"""config/surface_buoy.yaml's chains 20 m longer: 160 m, 0.5 m short of hanging as an "L"
+(straight down the 49 m below the fairleads, then flat along the 111.5 m to the anchors)."""
+
+
+def test_a_slack_chain_in_a_current_is_refused_with_the_way_round():
+    """
+    The surface buoy on slack chains in its file's 0.2 m/s current: refused, the way round runs.
+
+    At rest only a line's tension holds the current's drag on its grounded part
+    (docs/model.md, "A slack chain in a current"), and these lines have too little: the
+    static solve fails, naming the lines on the seabed and the way round.  The way round
+    as the message says: the rest state without current, then the current set once
+    running, ramped in over waves.ramp_time (10 s), in calm water.  The buoy drifts
+    downstream (+x) without a failure of the run: 9.5 m in 60 s (measured; the check
+    asks for 1 m, the sign and more than the slack of a taut mooring).
+    """
+    path = REPO / 'config' / 'surface_buoy.yaml'
+    coarse = {**SLACK, **{f'line.c{i}.masses': 4 for i in (1, 2, 3)}}   # a quick failure
+    with pytest.raises(equilibrium.EquilibriumError) as refused:
+        equilibrium.solve(MooringModel(parameter_files.load_system(path, coarse)))
+    message = str(refused.value)
+    assert 'static solve did not converge' in message
+    assert 'the current drags lines that lie on the seabed (c1, c2, c3)' in message
+    assert 'Start without it (current [0, 0, 0]) and set it once running' in message
+
+    calm = {**SLACK, 'current': [0.0, 0.0, 0.0], 'waves.spectrum.hs': 0.0}
+    run = Simulation(parameter_files.load_system(path, calm))
+    start = run.snapshot().position
+    run.set_sea(current=[0.2, 0.0, 0.0])
+    end = run.advance(60.0).position
+    assert end[0] - start[0] > 1.0, (start, end)

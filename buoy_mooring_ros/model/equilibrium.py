@@ -576,9 +576,9 @@ def solve(model: MooringModel, y_guess: np.ndarray = None, t: float = 0.0,
     if not hold_buoy:
         position, c0 = catenary_pose(model, position, c0, scale, t)
     unknowns = _Unknowns(c0, position, hold_buoy, _rotates(model, position, c0))
-    masses = catenary_guess(model, position, c0, t).ravel()
-    x0 = masses if hold_buoy else np.concatenate(
-        [position, np.zeros(3 if unknowns.turns else 0), masses])
+    start = catenary_guess(model, position, c0, t)
+    x0 = start.ravel() if hold_buoy else np.concatenate(
+        [position, np.zeros(3 if unknowns.turns else 0), start.ravel()])
 
     def fun(x):
         return _residual(model, x, unknowns, t) / scale
@@ -605,10 +605,34 @@ def solve(model: MooringModel, y_guess: np.ndarray = None, t: float = 0.0,
             '; a buoy without lines rests only where its own loads cancel: in no current, '
             'under no external load, at a height where its buoyancy equals its weight')
         raise EquilibriumError(f'static solve did not converge (largest force residual '
-                               f'{residual:.3g} N; {result.message}){alone}')
+                               f'{residual:.3g} N; {result.message}){alone}'
+                               f'{_in_a_current(model, start, t)}')
     g_pos, c, masses = unknowns.unpack(result.x)
     _check_submerged(model, g_pos, c, hold_buoy)
     return Equilibrium(model.pack(c, g_pos, masses), float(residual), int(result.nfev))
+
+
+def _in_a_current(model: MooringModel, start: np.ndarray, t: float) -> str:
+    """
+    Return what a failed solve owes to the current on lines on the seabed, or ''.
+
+    At rest only a line's tension holds the current's drag on the part of it that lies on
+    the seabed: the dynamics' friction vanishes with the speed, and
+    ``seabed.friction.in_equilibrium`` acts along the line, towards its end point.  A
+    slack line (much of it on the seabed, hanging nearly straight down from the buoy) may
+    then have no rest state: the current sweeps its grounded part along, past its anchor
+    even (docs/model.md, "A slack chain in a current").  ``start`` (M, 3) m: the masses
+    of the solve's start, where those on the seabed are found.
+    """
+    lines = model.layout.mass_line[start[:, 2] <= 0.0]
+    if not np.any(model.fluid.current_at(t)) or lines.size == 0:
+        return ''
+    names = ', '.join(model.line_names[line] for line in np.unique(lines))
+    return (f'; the current drags lines that lie on the seabed ({names}), and at rest only '
+            f'their tension holds them there: a slack line may have no rest state in a '
+            f'current. Start without it (current [0, 0, 0]) and set it once running (a '
+            f'current set by parameter or topic ramps in over waves.ramp_time): the '
+            f'dynamics then take the lines where it puts them')
 
 
 def _check_submerged(model: MooringModel, position: np.ndarray, c: np.ndarray,

@@ -72,6 +72,7 @@ STEPS_KEY = 'integrator steps'
 FLOOR_STEPS_KEY = 'steps at the floor'
 SUB_FLOOR_STEPS_KEY = 'steps below the floor'
 FLOOR_ERROR_KEY = 'largest error at the floor in window (x tolerance)'
+ERROR = b'\x02'      # diagnostic_msgs/msg/DiagnosticStatus.ERROR
 STATUS_MARGIN = 1.5     # s of statuses recorded past --seconds (they come at about 1 Hz)
 # Environment of the node, as buoy_mooring_ros.testing.clean_env builds it (this script
 # does not import the plugin, which needs pytest).
@@ -109,11 +110,15 @@ def node_executable() -> Path:
     raise SystemExit(f'no installed mooring_node next to {sys.executable}: run `make test`')
 
 
+LEVEL_KEY = 'level'
+"""Key of :func:`values_of` for the status's level (not one of the node's own keys)."""
+
+
 def values_of(message) -> Optional[Dict[str, str]]:
-    """Return the key/values of the node's simulation status in ``message``, if any."""
+    """Return the key/values and level of the node's simulation status in ``message``."""
     for status in message.status:
         if status.name == STATUS_NAME:
-            return {item.key: item.value for item in status.values}
+            return {LEVEL_KEY: status.level, **{item.key: item.value for item in status.values}}
     return None
 
 
@@ -136,9 +141,9 @@ def measure_node(path: Path, probe, args: argparse.Namespace) -> dict:
     Keys: ``rtf``, ``publishing`` and ``sim_time`` (strings as the node sends them, or
     None without diagnostics), ``sim_first`` (simulated time of the first message),
     ``rtf_range`` (min, max of the measured factor after the
-    first message), ``messages``, ``exit`` (exit status) and ``note`` (what went wrong);
-    ``floor`` (steps at the floor, below it, all steps; the largest error at the floor)
-    or None.
+    first message), ``messages``, ``errors`` (statuses at level ERROR: a failed
+    integration), ``exit`` (exit status) and ``note`` (what went wrong); ``floor`` (steps
+    at the floor, below it, all steps; the largest error at the floor) or None.
     """
     from diagnostic_msgs.msg import DiagnosticArray
     from rclpy.executors import SingleThreadedExecutor
@@ -160,8 +165,8 @@ def measure_node(path: Path, probe, args: argparse.Namespace) -> dict:
         command += ['-p', assignment]
     tow = towing_publisher(probe, args.tow)
     result = {'rtf': None, 'publishing': None, 'sim_time': None, 'sim_first': None,
-              'rtf_range': None, 'windows': [], 'messages': 0, 'exit': None, 'note': '',
-              'floor': None}
+              'rtf_range': None, 'windows': [], 'messages': 0, 'errors': 0, 'exit': None,
+              'note': '', 'floor': None}
     with tempfile.TemporaryDirectory(prefix='node_speed_') as tmp:
         log_path = Path(tmp) / 'output.log'
         with open(log_path, 'w') as log:
@@ -198,7 +203,8 @@ def measure_node(path: Path, probe, args: argparse.Namespace) -> dict:
         last = received[-1][1]
         result.update(rtf=last.get(RTF_KEY), publishing=last.get(PUBLISHING_KEY),
                       sim_time=last.get(SIM_TIME_KEY), messages=len(received),
-                      sim_first=received[0][1].get(SIM_TIME_KEY))
+                      sim_first=received[0][1].get(SIM_TIME_KEY),
+                      errors=sum(values[LEVEL_KEY] == ERROR for _, values in received))
         factors = [float(values[RTF_KEY]) for _, values in received[1:] if RTF_KEY in values]
         if factors:
             result['rtf_range'] = (min(factors), max(factors))

@@ -23,6 +23,7 @@ from buoy_mooring_ros.testing import installed_executable
 from buoy_mooring_ros.testing import Recorder
 from buoy_mooring_ros.testing import REMOVE
 from buoy_mooring_ros.testing import ros_context
+from buoy_mooring_ros.testing import ros_domain_id
 from buoy_mooring_ros.testing import running_node
 from buoy_mooring_ros.testing import set_parameters
 from buoy_mooring_ros.testing import stamp_seconds
@@ -108,7 +109,7 @@ def test_rclpy_gives_a_node_its_overrides_where_the_node_reads_them(tmp_path):
     path = tmp_path / 'params.yaml'
     path.write_text('buoy_mooring:\n  ros__parameters:\n    buoy.mass: 20.5\n')
     context = Context()
-    rclpy.init(context=context, domain_id=0, args=[
+    rclpy.init(context=context, domain_id=ros_domain_id(), args=[
         '--ros-args', '--params-file', str(path), '-p', 'water.depth:=35.0'])
     try:
         node = rclpy.create_node('buoy_mooring', context=context)

@@ -7,9 +7,11 @@ Writes the parameter files of a spread mooring of §11's buoy and lines
 azimuth (line l0 on +x) and n masses per line, started at the static equilibrium, in
 two seas towards +x, both of period 5 s:
 
-* ``taut``: amplitude 0.1 m, the sea of the scaling series (bench/cases/fine_*.yaml);
-* ``slack``: §11's amplitude, 0.25 m, whose troughs slacken the lines and whose crests
-  snap them taut.
+* ``small``: amplitude 0.1 m, the sea of the scaling series (bench/cases/fine_*.yaml),
+  in which §11's three lines stay taut (more lines share the buoy's net buoyancy, and
+  with 8 the troughs slacken them);
+* ``section11``: §11's amplitude, 0.25 m, whose troughs slacken the lines and whose
+  crests snap them taut.
 
 Then it runs each file in the installed node at real_time_factor 1 for ``--seconds``
 of wall time, as bench/node_speed.py does (it uses its measurement), and prints a
@@ -42,7 +44,7 @@ from buoy_mooring_ros.interface import parameter_files  # noqa: E402
 PAPER_11 = node_speed.REPO / 'config' / 'paper_11_three_lines_in_waves.yaml'
 ANCHOR_RADIUS = 12.0
 """m: the anchors' distance from the axis, §11's d."""
-SEAS = {'taut': 0.1, 'slack': 0.25}
+SEAS = {'small': 0.1, 'section11': 0.25}
 """Wave amplitude (m) of each sea, period 5 s."""
 PERIOD = 5.0
 """s, §11's wave period."""
@@ -106,8 +108,8 @@ def parse_args(argv=None) -> argparse.Namespace:
                         help='numbers of lines (default 3 8 16)')
     parser.add_argument('--masses', nargs='+', type=int, default=[10, 50, 100],
                         help='masses per line (default 10 50 100)')
-    parser.add_argument('--seas', nargs='+', choices=sorted(SEAS), default=['taut', 'slack'],
-                        help='seas (default: taut slack)')
+    parser.add_argument('--seas', nargs='+', choices=sorted(SEAS), default=list(SEAS),
+                        help='seas (default: small section11)')
     parser.add_argument('--seconds', type=float, default=60.0,
                         help='wall seconds of each node run after its first /diagnostics '
                              '(default 60)')

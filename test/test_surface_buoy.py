@@ -266,8 +266,9 @@ def test_a_buoy_its_lines_cannot_hold_under_floats(tmp_path):
 
 
 SLACK = {f'line.c{i}.length': 160.0 for i in (1, 2, 3)}
-"""config/surface_buoy.yaml's chains 20 m longer: 160 m, 0.5 m short of hanging as an "L"
-(straight down the 49 m below the fairleads, then flat along the 111.5 m to the anchors)."""
+"""config/surface_buoy.yaml's chains 20 m longer: 160 m, 0.8 m longer than an "L" (straight
+down the 49.2 m below the fairleads at rest without current, then flat along the 110 m
+to the anchors): nothing holds their grounded parts but the seabed."""
 
 
 def test_a_slack_chain_in_a_current_is_refused_with_the_way_round():
@@ -288,8 +289,9 @@ def test_a_slack_chain_in_a_current_is_refused_with_the_way_round():
         equilibrium.solve(MooringModel(parameter_files.load_system(path, coarse)))
     message = str(refused.value)
     assert 'static solve did not converge' in message
+    assert 'without the current it converges' in message
     assert 'the current drags lines that lie on the seabed (c1, c2, c3)' in message
-    assert 'Start without it (current [0, 0, 0]) and set it once running' in message
+    assert 'start with current [0, 0, 0] and set the current once running' in message
 
     calm = {**SLACK, 'current': [0.0, 0.0, 0.0], 'waves.spectrum.hs': 0.0}
     run = Simulation(parameter_files.load_system(path, calm))
@@ -297,3 +299,19 @@ def test_a_slack_chain_in_a_current_is_refused_with_the_way_round():
     run.set_sea(current=[0.2, 0.0, 0.0])
     end = run.advance(60.0).position
     assert end[0] - start[0] > 1.0, (start, end)
+
+
+def test_a_solve_that_fails_for_another_reason_does_not_blame_the_current():
+    """
+    config/seabed_friction.yaml with a buoy heavier than its water: no word of the current.
+
+    Its lines lie partly on the seabed in a current, but the solve fails without the
+    current too (the lines cannot hold up a sinking buoy of 5 t), so the failure names no
+    current (a reviewer's case: the message once blamed the current for it).
+    """
+    coarse = {f'line.{line}.masses': 4 for line in ('a1', 'a2', 'a3')}   # quicker
+    with pytest.raises(equilibrium.EquilibriumError) as refused:
+        equilibrium.solve(MooringModel(parameter_files.load_system(
+            REPO / 'config' / 'seabed_friction.yaml', {'buoy.mass': 5000.0, **coarse})))
+    assert 'static solve did not converge' in str(refused.value)
+    assert 'current' not in str(refused.value)

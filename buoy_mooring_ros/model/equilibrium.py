@@ -46,6 +46,7 @@ from buoy_mooring_ros.model import lumped_catenary
 from buoy_mooring_ros.model import rotation
 from buoy_mooring_ros.model import seabed
 from buoy_mooring_ros.model import seabed_catenary
+from buoy_mooring_ros.model import waves
 from buoy_mooring_ros.model.assembly import MooringModel
 
 TOLERANCE = 1e-12
@@ -554,6 +555,32 @@ def _rotates(model: MooringModel, position: np.ndarray, c: np.ndarray) -> bool:
     return buoy.shape != hydrostatics.SPHERE and 0.0 < _wet(model, c, position)[0] < 1.0
 
 
+def _start(model: MooringModel, y_guess: np.ndarray, t: float, hold_buoy: bool) -> tuple:
+    """
+    Return the unknowns, their start x0, the residual function of x and its force scale.
+
+    The start of :func:`solve`: the buoy's pose with the lines' catenaries
+    (:func:`catenary_pose`, from ``y_guess``), the masses on them
+    (:func:`catenary_guess`); the residual is :func:`_residual` over the force scale.
+    """
+    c0 = model.rotation_matrix(y_guess)
+    scale = _force_scale(model)
+    position = c0 @ model.split(y_guess)[1]
+    if not hold_buoy and not model.line_names:
+        position = _floating_height(model, position, c0, t)
+    if not hold_buoy:
+        position, c0 = catenary_pose(model, position, c0, scale, t)
+    unknowns = _Unknowns(c0, position, hold_buoy, _rotates(model, position, c0))
+    start = catenary_guess(model, position, c0, t).ravel()
+    x0 = start if hold_buoy else np.concatenate(
+        [position, np.zeros(3 if unknowns.turns else 0), start])
+
+    def fun(x):
+        return _residual(model, x, unknowns, t) / scale
+
+    return unknowns, x0, fun, scale
+
+
 def solve(model: MooringModel, y_guess: np.ndarray = None, t: float = 0.0,
           hold_buoy: bool = False) -> Equilibrium:
     """
@@ -568,21 +595,7 @@ def solve(model: MooringModel, y_guess: np.ndarray = None, t: float = 0.0,
     """
     if y_guess is None:
         y_guess = model.initial_state()
-    c0 = model.rotation_matrix(y_guess)
-    scale = _force_scale(model)
-    position = c0 @ model.split(y_guess)[1]
-    if not hold_buoy and not model.line_names:
-        position = _floating_height(model, position, c0, t)
-    if not hold_buoy:
-        position, c0 = catenary_pose(model, position, c0, scale, t)
-    unknowns = _Unknowns(c0, position, hold_buoy, _rotates(model, position, c0))
-    start = catenary_guess(model, position, c0, t)
-    x0 = start.ravel() if hold_buoy else np.concatenate(
-        [position, np.zeros(3 if unknowns.turns else 0), start.ravel()])
-
-    def fun(x):
-        return _residual(model, x, unknowns, t) / scale
-
+    unknowns, x0, fun, scale = _start(model, y_guess, t, hold_buoy)
     pattern = _sparsity(model, unknowns)
     newton = _newton(fun, x0, pattern)
     if newton is not None:
@@ -606,33 +619,46 @@ def solve(model: MooringModel, y_guess: np.ndarray = None, t: float = 0.0,
             'under no external load, at a height where its buoyancy equals its weight')
         raise EquilibriumError(f'static solve did not converge (largest force residual '
                                f'{residual:.3g} N; {result.message}){alone}'
-                               f'{_in_a_current(model, start, t)}')
+                               f'{_in_a_current(model, y_guess, t, hold_buoy, x0)}')
     g_pos, c, masses = unknowns.unpack(result.x)
     _check_submerged(model, g_pos, c, hold_buoy)
     return Equilibrium(model.pack(c, g_pos, masses), float(residual), int(result.nfev))
 
 
-def _in_a_current(model: MooringModel, start: np.ndarray, t: float) -> str:
+def _in_a_current(model: MooringModel, y_guess: np.ndarray, t: float, hold_buoy: bool,
+                  x0: np.ndarray) -> str:
     """
-    Return what a failed solve owes to the current on lines on the seabed, or ''.
+    Return why a failed solve failed when the current is why, else ''.
 
-    At rest only a line's tension holds the current's drag on the part of it that lies on
-    the seabed: the dynamics' friction vanishes with the speed, and
-    ``seabed.friction.in_equilibrium`` acts along the line, towards its end point.  A
-    slack line (much of it on the seabed, hanging nearly straight down from the buoy) may
-    then have no rest state: the current sweeps its grounded part along, past its anchor
-    even (docs/model.md, "A slack chain in a current").  ``start`` (M, 3) m: the masses
-    of the solve's start, where those on the seabed are found.
+    That is when the same solve converges without the current (Newton's method from the
+    catenaries, in still water), and lines lie on the seabed at the start ``x0`` (the
+    unknowns of the failed solve).  At rest only a line's tension holds the current's
+    drag on the part of it on the seabed: the dynamics' friction vanishes with the
+    speed, and ``seabed.friction.in_equilibrium`` acts along the line, towards its end
+    point.  A slack line (much of it on the seabed, hanging nearly straight down from the
+    buoy) may then have no rest state in a current: it sweeps the grounded part along,
+    past the anchor even (docs/model.md, "A slack chain in a current").
     """
-    lines = model.layout.mass_line[start[:, 2] <= 0.0]
+    masses = x0[x0.size - 3 * model.n_masses:].reshape(-1, 3)
+    lines = np.unique(model.layout.mass_line[masses[:, 2] <= 0.0])
     if not np.any(model.fluid.current_at(t)) or lines.size == 0:
         return ''
-    names = ', '.join(model.line_names[line] for line in np.unique(lines))
-    return (f'; the current drags lines that lie on the seabed ({names}), and at rest only '
-            f'their tension holds them there: a slack line may have no rest state in a '
-            f'current. Start without it (current [0, 0, 0]) and set it once running (a '
-            f'current set by parameter or topic ramps in over waves.ramp_time): the '
-            f'dynamics then take the lines where it puts them')
+    fluid = model.fluid
+    model.set_fluid(waves.FluidField((), 'airy', model.config.water.depth,
+                                     model.config.water.gravity))
+    try:
+        unknowns, start, fun, _ = _start(model, y_guess, t, hold_buoy)
+        if _newton(fun, start, _sparsity(model, unknowns)) is None:
+            return ''
+    finally:
+        model.set_fluid(fluid)
+    names = ', '.join(model.line_names[line] for line in lines)
+    return (f'; without the current it converges: the current drags lines that lie on '
+            f'the seabed ({names}), and at rest only their tension holds them there, so a '
+            f'slack line may have no rest state in a current. In the node, start with '
+            f'current [0, 0, 0] and set the current once running (parameter or topic): '
+            f'it ramps in over waves.ramp_time, and the dynamics take the lines where it '
+            f'puts them')
 
 
 def _check_submerged(model: MooringModel, position: np.ndarray, c: np.ndarray,

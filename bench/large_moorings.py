@@ -71,9 +71,9 @@ def mooring(lines: int, masses: int, sea: str) -> dict:
 
 
 def write_files(folder: Path, lines: List[int], masses: List[int],
-                seas: List[str]) -> List[Path]:
-    """Write one parameter file per (sea, lines, masses) into ``folder``; return them."""
-    paths = []
+                seas: List[str]) -> List[tuple]:
+    """Write one parameter file per (sea, lines, masses) into ``folder``; return them so."""
+    files = []
     for sea in seas:
         for count in lines:
             for n in masses:
@@ -82,27 +82,30 @@ def write_files(folder: Path, lines: List[int], masses: List[int],
                           f'{sea} sea (bench/large_moorings.py)')
                 path.write_text(parameter_files.dump_parameter_file(
                     mooring(count, n, sea), header=header))
-                paths.append(path)
-    return paths
+                files.append((path, count, n))
+    return files
 
 
 def table(rows: List[tuple]) -> str:
-    """Return the Markdown table of (file name, node result) rows."""
+    """Return the Markdown table of (file name, degrees of freedom, node result) rows."""
     out = ['| file | degrees of freedom | node r over 10 s windows: min / median (windows) '
-           '| steps at the floor | largest error at the floor (x tolerance) '
-           '| statuses at ERROR | simulated time (s) | exit |',
-           '|---|---|---|---|---|---|---|---|']
+           '| integrator steps | steps at the floor | largest error at the floor '
+           '(x tolerance) | statuses at ERROR | simulated time (s) | exit |',
+           '|---|---|---|---|---|---|---|---|---|']
     for name, dof, node in rows:
         floor = node['floor']
+        steps = 'n/a' if floor is None else floor[2]
         share = 'n/a' if floor is None else f'{100.0 * floor[0] / max(floor[2], 1):.3g} %'
         error = 'n/a' if floor is None else f'{floor[3]:.3g}'
         sim_time = 'n/a' if node['sim_time'] is None else f'{float(node["sim_time"]):.1f}'
         out.append(f'| `{name}` | {dof} | {node_speed.window_summary(node["windows"])} '
-                   f'| {share} | {error} | {node["errors"]} | {sim_time} | {node["exit"]} |')
+                   f'| {steps} | {share} | {error} | {node["errors"]} | {sim_time} '
+                   f'| {node["exit"]} |')
     return '\n'.join(out)
 
 
 def parse_args(argv=None) -> argparse.Namespace:
+    """Return the command line's options (``--help``)."""
     parser = argparse.ArgumentParser(description=__doc__.split('\n')[1])
     parser.add_argument('--lines', nargs='+', type=int, default=[3, 8, 16],
                         help='numbers of lines (default 3 8 16)')
@@ -124,34 +127,20 @@ def main(argv=None) -> int:
     args = parse_args(argv)
     speed = node_speed.parse_args(['--real-time-factor', '1', '--seconds', str(args.seconds),
                                    '--domain', str(args.domain), '--startup-timeout', '300'])
-    import rclpy
-    from rclpy.context import Context
-    from rclpy.signals import SignalHandlerOptions
-
-    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
-    os.environ['ROS_DOMAIN_ID'] = str(args.domain)
-    context = Context()
-    rclpy.init(context=context, domain_id=args.domain,
-               signal_handler_options=SignalHandlerOptions.NO)
-    probe = rclpy.create_node('large_moorings_probe', context=context)
     rows = []
-    with tempfile.TemporaryDirectory(prefix='large_moorings_') as tmp:
+    with tempfile.TemporaryDirectory(prefix='large_moorings_') as tmp, \
+            node_speed.probe_node('large_moorings_probe', args.domain) as probe:
         folder = args.out or Path(tmp)
         folder.mkdir(parents=True, exist_ok=True)
-        try:
-            for path in write_files(folder, args.lines, args.masses, args.seas):
-                load = ', '.join(f'{value:.2f}' for value in os.getloadavg())
-                node = node_speed.measure_node(path, probe, speed)
-                count, n = (int(part) for part in path.stem.split('_')[1].split('x'))
-                rows.append((path.name, 6 + 3 * count * n, node))
-                print(f'{path.name} (load at start {load}): r min / median '
-                      f'{node_speed.window_summary(node["windows"])}, '
-                      f'{node_speed.floor_summary(node["floor"])}, {node["errors"]} '
-                      f'statuses at ERROR, exit {node["exit"]}'
-                      + (f' ({node["note"]})' if node['note'] else ''), flush=True)
-        finally:
-            probe.destroy_node()
-            context.try_shutdown()
+        for path, count, n in write_files(folder, args.lines, args.masses, args.seas):
+            load = ', '.join(f'{value:.2f}' for value in os.getloadavg())
+            node = node_speed.measure_node(path, probe, speed)
+            rows.append((path.name, 6 + 3 * count * n, node))
+            print(f'{path.name} (load at start {load}): r min / median '
+                  f'{node_speed.window_summary(node["windows"])}, '
+                  f'{node_speed.floor_summary(node["floor"])}, {node["errors"]} '
+                  f'statuses at ERROR, exit {node["exit"]}'
+                  + (f' ({node["note"]})' if node['note'] else ''), flush=True)
     print()
     print(table(rows))
     return 0 if all(node['exit'] == 0 for _, _, node in rows) else 1

@@ -40,6 +40,7 @@ Run from the repository root after ``make test`` (which installs the node in .ve
 docs/benchmarks.md.
 """
 import argparse
+import contextlib
 import os
 from pathlib import Path
 import signal
@@ -47,7 +48,7 @@ import subprocess
 import sys
 import tempfile
 import time
-from typing import Dict, List, Optional
+from typing import Dict, Iterator, List, Optional, Union
 
 import numpy
 
@@ -72,7 +73,8 @@ STEPS_KEY = 'integrator steps'
 FLOOR_STEPS_KEY = 'steps at the floor'
 SUB_FLOOR_STEPS_KEY = 'steps below the floor'
 FLOOR_ERROR_KEY = 'largest error at the floor in window (x tolerance)'
-ERROR = b'\x02'      # diagnostic_msgs/msg/DiagnosticStatus.ERROR
+LEVEL_KEY = 'level'
+"""Key of :func:`values_of` for the status's level (not one of the node's own keys)."""
 STATUS_MARGIN = 1.5     # s of statuses recorded past --seconds (they come at about 1 Hz)
 # Environment of the node, as buoy_mooring_ros.testing.clean_env builds it (this script
 # does not import the plugin, which needs pytest).
@@ -110,11 +112,7 @@ def node_executable() -> Path:
     raise SystemExit(f'no installed mooring_node next to {sys.executable}: run `make test`')
 
 
-LEVEL_KEY = 'level'
-"""Key of :func:`values_of` for the status's level (not one of the node's own keys)."""
-
-
-def values_of(message) -> Optional[Dict[str, str]]:
+def values_of(message) -> Optional[Dict[str, Union[str, bytes]]]:
     """Return the key/values and level of the node's simulation status in ``message``."""
     for status in message.status:
         if status.name == STATUS_NAME:
@@ -146,6 +144,7 @@ def measure_node(path: Path, probe, args: argparse.Namespace) -> dict:
     at the floor, below it, all steps; the largest error at the floor) or None.
     """
     from diagnostic_msgs.msg import DiagnosticArray
+    from diagnostic_msgs.msg import DiagnosticStatus
     from rclpy.executors import SingleThreadedExecutor
 
     received: List[tuple] = []
@@ -204,7 +203,8 @@ def measure_node(path: Path, probe, args: argparse.Namespace) -> dict:
         result.update(rtf=last.get(RTF_KEY), publishing=last.get(PUBLISHING_KEY),
                       sim_time=last.get(SIM_TIME_KEY), messages=len(received),
                       sim_first=received[0][1].get(SIM_TIME_KEY),
-                      errors=sum(values[LEVEL_KEY] == ERROR for _, values in received))
+                      errors=sum(values[LEVEL_KEY] == DiagnosticStatus.ERROR
+                                 for _, values in received))
         factors = [float(values[RTF_KEY]) for _, values in received[1:] if RTF_KEY in values]
         if factors:
             result['rtf_range'] = (min(factors), max(factors))
@@ -371,6 +371,26 @@ def parse_args(argv=None) -> argparse.Namespace:
     return parser.parse_args(argv)
 
 
+@contextlib.contextmanager
+def probe_node(name: str, domain: int) -> Iterator:
+    """Yield an rclpy node ``name`` of its own context on ``domain``, localhost only."""
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.signals import SignalHandlerOptions
+
+    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    os.environ['ROS_DOMAIN_ID'] = str(domain)
+    context = Context()
+    rclpy.init(context=context, domain_id=domain,
+               signal_handler_options=SignalHandlerOptions.NO)
+    probe = rclpy.create_node(name, context=context)
+    try:
+        yield probe
+    finally:
+        probe.destroy_node()
+        context.try_shutdown()
+
+
 def main(argv=None) -> int:
     """Run the measurements and print the table; return 1 if a node did not exit 0."""
     args = parse_args(argv)
@@ -381,18 +401,8 @@ def main(argv=None) -> int:
           f'ROS_DOMAIN_ID {args.domain}; Stepper: {args.simulated:g} s simulated in '
           f'{args.tick:g} s ticks', flush=True)
 
-    import rclpy
-    from rclpy.context import Context
-    from rclpy.signals import SignalHandlerOptions
-
-    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
-    os.environ['ROS_DOMAIN_ID'] = str(args.domain)
-    context = Context()
-    rclpy.init(context=context, domain_id=args.domain,
-               signal_handler_options=SignalHandlerOptions.NO)
-    probe = rclpy.create_node('node_speed_probe', context=context)
     rows = []
-    try:
+    with probe_node('node_speed_probe', args.domain) as probe:
         for path in args.files:
             node = measure_node(path, probe, args)
             spread = ('' if node['rtf_range'] is None else
@@ -409,9 +419,6 @@ def main(argv=None) -> int:
                   f's, {stepper["steps"]} steps'
                   + (f' ({stepper["note"]})' if stepper['note'] else ''), flush=True)
             rows.append((path.name, node, stepper))
-    finally:
-        probe.destroy_node()
-        context.try_shutdown()
     print()
     print(table(rows))
     return 0 if all(node['exit'] == 0 for _, node, _ in rows) else 1

@@ -15,9 +15,9 @@
 #      test of the node, simulation and model tiers on WORKERS pytest-xdist workers (whole
 #      modules to a worker, in test/conftest.py's order: the node tier, which waits on
 #      processes, first, the short model tests last), except those marked wall_clock;
-#   3. once all that has ended, the tests marked wall_clock (the node's rates and answer
-#      times against the wall clock, under floods that keep a core busy) by themselves,
-#      beside the linters (one process, niced).
+#   3. once all that has ended, the tests marked wall_clock (the node's rates, answer
+#      times and paced integration against the wall clock, which the machine's load
+#      changes) by themselves, beside the linters (one process, niced).
 # The tiers are markers of setup.cfg that every test module sets (test/conftest.py).
 # No job writes into the repository (no .pytest_cache): the colcon test checks that its
 # build leaves the source tree as it was.

@@ -258,7 +258,10 @@ def test_in_real_time_the_break_is_the_offline_command_s(tmp_path):
     Marked ``wall_clock``: the step floor follows the machine's load.  With the xdist
     workers and the packaging builds beside it (load 4 and more), the floor's larger error
     let a2 go slack twice more than offline (CI of 136001c).  ``make test`` runs that
-    marker by itself, with the machine nearly to itself.
+    marker after the other tiers, with only the niced linters beside it.  The floor's
+    error still depends on the load: the test checks the node's paced path against the
+    offline command's, so a loaded machine can fail it, as it can fail the rates of
+    test_node_fuzz.py.
     """
     from diagnostic_msgs.msg import DiagnosticArray
     from geometry_msgs.msg import PoseArray

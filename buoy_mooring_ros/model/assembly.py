@@ -122,6 +122,7 @@ class Workspace(NamedTuple):
     wrench: np.ndarray          # (6,) lines' force and moment about G on the buoy, N, N m
     buoy: np.ndarray            # (BUOY_SIZE,) the buoy's loads and fluid at G (BUOY_*)
     scaled: winch.Scaled        # layout, mass blocks and buoy masses at the present lengths
+    frame: np.ndarray           # (3, 3) C = [N C B] of the state (rotation.py)
 
 
 # Offsets into Workspace.buoy, each of a 3-vector (buoy frame) but the last:
@@ -137,7 +138,7 @@ BUOY_SIZE = 35
 LOAD_SCRATCH = BUOY_SIZE - BUOY_SCRATCH     # 9: buoy_loads' scratch
 
 
-@helper
+@helper(counted=False)
 def add_body_loads(layout: LineLayout, velocities: np.ndarray, up: np.ndarray,
                    fluid: np.ndarray, forces: np.ndarray) -> None:
     """
@@ -162,7 +163,7 @@ def add_body_loads(layout: LineLayout, velocities: np.ndarray, up: np.ndarray,
         forces[p, 2] += inertia * fluid[b, 5] - drag * r2 - weight * up[2]
 
 
-@kernel
+@kernel(counted=False)
 def line_loads(layout: LineLayout, points: np.ndarray, velocities: np.ndarray,
                up: np.ndarray, arms: np.ndarray, density: float, seabed_stiffness: float,
                seabed_friction: np.ndarray, seabed_damping: float, work: Workspace) -> None:
@@ -222,7 +223,7 @@ def line_loads(layout: LineLayout, points: np.ndarray, velocities: np.ndarray,
         wrench[5] += p[0] * f[1] - p[1] * f[0]
 
 
-@kernel
+@kernel(counted=False)
 def buoy_loads(buoy: BuoyData, inputs: Inputs, c: np.ndarray, relative_velocity: np.ndarray,
                omega: np.ndarray, fluid_accel: np.ndarray, wet: np.ndarray,
                force: np.ndarray, torque: np.ndarray, scratch: np.ndarray) -> None:
@@ -273,7 +274,7 @@ def buoy_loads(buoy: BuoyData, inputs: Inputs, c: np.ndarray, relative_velocity:
         torque[2] += point[0] * fluid[1] - point[1] * fluid[0]
 
 
-@helper
+@helper(counted=False)
 def wetted_part(buoy: BuoyData, inputs: Inputs, c: np.ndarray, og: np.ndarray, t: float,
                 foot: np.ndarray, elevation: np.ndarray, wet: np.ndarray) -> None:
     """
@@ -297,7 +298,7 @@ def wetted_part(buoy: BuoyData, inputs: Inputs, c: np.ndarray, og: np.ndarray, t
                            og, level, wet)
 
 
-@kernel
+@kernel(counted=False)
 def end_points(inputs: Inputs, t: float, ends: np.ndarray) -> None:
     """Write the end points' positions (m) and velocities (m/s) at ``t`` (s), (nu, 6), world."""
     for line in range(ends.shape[0]):
@@ -306,7 +307,7 @@ def end_points(inputs: Inputs, t: float, ends: np.ndarray) -> None:
                              ends[line])
 
 
-@helper
+@helper(counted=False)
 def point_positions(y: np.ndarray, layout: LineLayout, c: np.ndarray, k: int,
                     ends: np.ndarray, points: np.ndarray) -> None:
     """
@@ -333,7 +334,7 @@ def point_positions(y: np.ndarray, layout: LineLayout, c: np.ndarray, k: int,
             points[end, d] = e[0] * c[0, d] + e[1] * c[1, d] + e[2] * c[2, d]
 
 
-@helper
+@helper(counted=False)
 def present_lengths(layout: LineLayout, blocks: MassBlocks, buoy: BuoyData, inputs: Inputs,
                     t: float, work: Workspace) -> None:
     """Write the layout, blocks and buoy masses at the winches' lengths at ``t`` (s)."""
@@ -341,7 +342,7 @@ def present_lengths(layout: LineLayout, blocks: MassBlocks, buoy: BuoyData, inpu
                       t, work.scaled)
 
 
-@kernel
+@kernel(counted=False)
 def evaluate(t: float, y: np.ndarray, base_layout: LineLayout, base_blocks: MassBlocks,
              buoy: BuoyData, inputs: Inputs, ydot: np.ndarray, work: Workspace) -> None:
     """
@@ -352,14 +353,17 @@ def evaluate(t: float, y: np.ndarray, base_layout: LineLayout, base_blocks: Mass
     it computes (points, tensions, line loads) is left in ``work``.  A prescribed buoy
     (``inputs.buoy_motion``, :mod:`prescribed`) is taken where its motion is at ``t``.
     """
-    y = prescribed.on_motion(inputs.buoy_motion, t, y, buoy.angles)   # host-driven buoy
+    if inputs.buoy_motion.active:      # host-driven buoy
+        prescribed.write_on_motion(inputs.buoy_motion, t, y, buoy.angles)
+        y = inputs.buoy_motion.state
     present_lengths(base_layout, base_blocks, buoy, inputs, t, work)
     layout, blocks = work.scaled.layout, work.scaled.blocks
     buoy_mass = work.scaled.buoy_mass
     k = 3 if buoy.angles else 4
     n_masses = layout.mass_index.size
     n_q = k + 3 + 3 * n_masses
-    c = rotation.orientation_matrix(y[:k], buoy.angles)
+    c = work.frame
+    rotation.write_orientation_matrix(y[:k], buoy.angles, c)
     up = c[2]
     omega, v = y[n_q:n_q + 3], y[n_q + 3:n_q + 6]
     og = y[k:k + 3]
@@ -499,7 +503,8 @@ def workspace(layout: LineLayout, blocks: MassBlocks) -> Workspace:
         world_velocity=np.zeros((rows + 1 + n_bodies, 3)),
         world_accel=np.zeros((rows + 1 + n_bodies, 3)), body_fluid=np.zeros((n_bodies, 6)),
         ends=np.zeros((n_lines, 6)), mass_accel=np.zeros((layout.n_masses, 3)),
-        wrench=np.zeros(6), buoy=np.zeros(BUOY_SIZE), scaled=winch.scratch(layout, blocks))
+        wrench=np.zeros(6), buoy=np.zeros(BUOY_SIZE), scaled=winch.scratch(layout, blocks),
+        frame=np.zeros((3, 3)))
 
 
 class MooringModel:

@@ -25,6 +25,22 @@ tuples only to the kernels that need them, gives the small helpers arrays of one
 layout (each layout of each argument is one more compilation), and inlines the step of
 the integrator into its loop (:func:`~buoy_mooring_ros.model.rosenbrock.step`).
 
+Reference counts.  Numba counts the references to every array a compiled function
+holds: on entry it increments the count of every array of its arguments (each array of
+a named tuple too) and decrements them on exit, and a view taken in a loop costs a pair
+per pass, each an atomic operation.  Its pruning removes the pairs of small functions
+only: a right-hand side of §11 (30 masses) spent about 4 of its 13.5 us in them, most of
+its fixed cost (docs/benchmarks.md, "Reference counts off the right-hand side").  A
+function that only reads and writes the arrays it is given needs none of them: the
+caller holds its arguments alive throughout.  Such functions are compiled with
+``counted=False`` (numba's ``_nrt=False``): no counting in them at all.  They must not
+allocate (numba refuses to compile ``np.empty`` there, so that is checked), and must
+not return an array or take one returned by a callee (its count would go unbalanced:
+that is not checked, so they all return None or a scalar); a counted callee they call
+counts its own arguments, in pairs.  Every other function sets ``_nrt=True`` itself, so
+that it does not inherit the caller's ``False`` (numba's flags pass from caller to
+callee unless set).
+
 Under ``NUMBA_DISABLE_JIT=1`` both decorators return the plain Python function.
 
 Both decorators first run :func:`fresh_cache`, the check that a stale or foreign cache
@@ -56,26 +72,28 @@ def fresh_cache() -> bool:
     return kernel_cache.drop_stale_kernel_cache()
 
 
-def kernel(function=None, **options):
+def kernel(function=None, counted: bool = True, **options):
     """
     Compile ``function``, an entry point called from Python (and maybe from kernels).
 
-    Use as ``@kernel`` or ``@kernel(inline='always', ...)`` with extra numba options.
+    Use as ``@kernel`` or ``@kernel(inline='always', ...)`` with extra numba options;
+    ``counted=False``: no reference counting (see the module docstring).
     """
     fresh_cache()
-    decorate = numba.njit(**_OPTIONS, **options)
+    decorate = numba.njit(**_OPTIONS, _nrt=counted, **options)
     return decorate if function is None else decorate(function)
 
 
-def helper(signature=None, **options):
+def helper(signature=None, counted: bool = True, **options):
     """
     Compile a function that only kernels call: no CPython wrapper.
 
     Use as ``@helper``, or ``@helper('void(f8[:, :], ...)')`` to compile it once, eagerly,
-    for that signature (arrays of other layouts are converted to it at the call).
+    for that signature (arrays of other layouts are converted to it at the call);
+    ``counted=False``: no reference counting (see the module docstring).
     """
     fresh_cache()
-    options = {**_OPTIONS, 'no_cpython_wrapper': True, **options}
+    options = {**_OPTIONS, 'no_cpython_wrapper': True, '_nrt': counted, **options}
     if callable(signature):
         return numba.njit(**options)(signature)
     if signature is None:

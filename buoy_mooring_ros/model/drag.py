@@ -23,7 +23,7 @@ import numpy as np
 from buoy_mooring_ros.model.compiled import helper
 
 
-@helper
+@helper(counted=False)
 def add_segment_drag(drag_tangential: np.ndarray, drag_normal: np.ndarray,
                      tangent: np.ndarray, relative_velocity: np.ndarray,
                      distributed: np.ndarray) -> None:
@@ -47,7 +47,7 @@ def add_segment_drag(drag_tangential: np.ndarray, drag_normal: np.ndarray,
         distributed[r, 2] -= tangential * t2 + normal * n2
 
 
-@helper
+@helper(counted=False)
 def buoy_drag(relative_velocity: np.ndarray, omega: np.ndarray, coefficient: np.ndarray,
               rotational_coefficient: float, isotropic: bool, torque: np.ndarray,
               force: np.ndarray) -> None:

@@ -24,7 +24,7 @@ from buoy_mooring_ros.model.compiled import helper
 from buoy_mooring_ros.model.layout import LineLayout
 
 
-@helper
+@helper(counted=False)
 def add_segment_fluid_inertia(volume: np.ndarray, inertia_normal: np.ndarray,
                               inertia_tangential: np.ndarray, fluid_density: float,
                               tangent: np.ndarray, fluid_acceleration: np.ndarray,
@@ -96,7 +96,7 @@ def mass_matrix(blocks: MassBlocks, tangent: np.ndarray, j: int, out: np.ndarray
         out[r, r] += blocks.a[j]
 
 
-@helper
+@helper(counted=False)
 def solve_masses(blocks: MassBlocks, tangent: np.ndarray, forces: np.ndarray,
                  mass_index: np.ndarray, out: np.ndarray) -> None:
     """

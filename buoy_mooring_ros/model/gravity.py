@@ -13,7 +13,7 @@ import numpy as np
 from buoy_mooring_ros.model.compiled import helper
 
 
-@helper
+@helper(counted=False)
 def point_forces(point_weight: np.ndarray, mass_index: np.ndarray, points: np.ndarray,
                  up: np.ndarray, seabed_stiffness: float, forces: np.ndarray) -> None:
     """

@@ -69,7 +69,7 @@ quadrature's theta interval, of width ~ H |b_3 . N_3| / R, loses at most 1e-10 o
 to round-off)."""
 
 
-@kernel
+@kernel(counted=False)
 def half_extent(shape: int, radius: float, half_height: float, axial: float) -> float:
     """
     Return how far (m) the shape reaches below (and above) its centre along N_3.
@@ -82,7 +82,7 @@ def half_extent(shape: int, radius: float, half_height: float, axial: float) -> 
     return half_height * axial + radius * math.sqrt(max(1.0 - axial * axial, 0.0))
 
 
-@kernel
+@kernel(counted=False)
 def submerged(shape: int, radius: float, half_height: float, offset: np.ndarray,
               c: np.ndarray, og: np.ndarray, level: float, out: np.ndarray) -> None:
     """

@@ -300,7 +300,7 @@ def linearize(t: float, y: np.ndarray, base_layout: LineLayout, base_blocks: Mas
 
 
 # --------------------------------------------------------------- factorization
-@helper
+@helper(counted=False)
 def _thomas_solve(has_previous: np.ndarray, has_next: np.ndarray, lower: np.ndarray,
                   upper: np.ndarray, pivot_inverse: np.ndarray, b: np.ndarray) -> None:
     """
@@ -310,7 +310,6 @@ def _thomas_solve(has_previous: np.ndarray, has_next: np.ndarray, lower: np.ndar
     ``pivot_inverse`` of the :class:`Factorization`.
     """
     n, width = b.shape[0], b.shape[2]
-    column = np.empty(3)
     for j in range(n):                 # forward: z_j = D_j'^-1 (b_j - L_j z_{j-1})
         if has_previous[j]:
             for w in range(width):
@@ -320,12 +319,10 @@ def _thomas_solve(has_previous: np.ndarray, has_next: np.ndarray, lower: np.ndar
                         s += lower[j, i, m] * b[j - 1, m, w]
                     b[j, i, w] -= s
         for w in range(width):
+            b0, b1, b2 = b[j, 0, w], b[j, 1, w], b[j, 2, w]
             for i in range(3):
-                column[i] = b[j, i, w]
-            for i in range(3):
-                b[j, i, w] = (pivot_inverse[j, i, 0] * column[0]
-                              + pivot_inverse[j, i, 1] * column[1]
-                              + pivot_inverse[j, i, 2] * column[2])
+                b[j, i, w] = (pivot_inverse[j, i, 0] * b0 + pivot_inverse[j, i, 1] * b1
+                              + pivot_inverse[j, i, 2] * b2)
     for j in range(n - 2, -1, -1):     # backward: x_j = z_j - (D_j'^-1 U_j) x_{j+1}
         if has_next[j]:
             for w in range(width):
@@ -336,7 +333,7 @@ def _thomas_solve(has_previous: np.ndarray, has_next: np.ndarray, lower: np.ndar
                     b[j, i, w] -= s
 
 
-@kernel
+@kernel(counted=False)
 def factor(lin: Linearization, st: Structure, c: float, angles: bool,
            fac: Factorization) -> None:
     """Factor ``I - c J`` (``c`` s) into ``fac``: see the module docstring."""
@@ -483,7 +480,7 @@ def factor(lin: Linearization, st: Structure, c: float, angles: bool,
     lu(schur, fac.pivots)
 
 
-@kernel
+@kernel(counted=False)
 def solve(lin: Linearization, st: Structure, fac: Factorization, angles: bool,
           b: np.ndarray, x: np.ndarray) -> None:
     """

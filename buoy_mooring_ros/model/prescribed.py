@@ -89,13 +89,25 @@ def on_motion(motion: Motion, t: float, y: np.ndarray, angles: bool) -> np.ndarr
     """
     Return the state ``y`` with the buoy's rows on the motion at ``t`` (s), or ``y`` itself.
 
-    A free buoy (inactive motion): ``y``.  Otherwise ``motion.state``, overwritten: the
-    lines' rows of ``y`` and the buoy's pose and twist of the motion: orientation
-    coordinates (1-2-3 angles if ``angles``, else the quaternion) of C = exp([phi]x) C_0,
-    OG . b, omega . b (omega the rate of phi) and v^G . b (2.5), (2.11).
+    A free buoy (inactive motion): ``y``.  Otherwise ``motion.state``, overwritten by
+    :func:`write_on_motion`.
     """
     if not motion.active:
         return y
+    write_on_motion(motion, t, y, angles)
+    return motion.state
+
+
+@kernel
+def write_on_motion(motion: Motion, t: float, y: np.ndarray, angles: bool) -> None:
+    """
+    Write the state ``y`` with the buoy's rows on the (active) motion at ``t`` (s).
+
+    Into ``motion.state``: the lines' rows of ``y`` and the buoy's pose and twist of the
+    motion: orientation coordinates (1-2-3 angles if ``angles``, else the quaternion) of
+    C = exp([phi]x) C_0, OG . b, omega . b (omega the rate of phi) and v^G . b (2.5),
+    (2.11).
+    """
     k = 3 if angles else 4
     n_masses = (y.size - k - 9) // 6
     n_q = k + 3 + 3 * n_masses
@@ -119,7 +131,6 @@ def on_motion(motion: Motion, t: float, y: np.ndarray, angles: bool) -> np.ndarr
         out[k + d] = c[0, d] * linear[0] + c[1, d] * linear[1] + c[2, d] * linear[2]
         out[n_q + d] = c[0, d] * angular[3] + c[1, d] * angular[4] + c[2, d] * angular[5]
         out[n_q + 3 + d] = c[0, d] * linear[3] + c[1, d] * linear[4] + c[2, d] * linear[5]
-    return out
 
 
 @kernel

@@ -214,7 +214,7 @@ def _add_scaled(factor: float, x: np.ndarray, out: np.ndarray) -> None:
         out[i] += factor * x[i]
 
 
-@kernel(inline='always')
+@kernel(inline='always', counted=False)
 def step(t_bound: float, tab: Tableau, ctl: Controls, layout: LineLayout,
          blocks: MassBlocks, buoy: BuoyData, inputs: Inputs, work: Workspace,
          s: SolverState) -> int:
@@ -333,7 +333,7 @@ def step(t_bound: float, tab: Tableau, ctl: Controls, layout: LineLayout,
     return REACHED
 
 
-@kernel
+@kernel(counted=False)
 def advance(t_target: float, max_steps: int, tab: Tableau, ctl: Controls,
             layout: LineLayout, blocks: MassBlocks, buoy: BuoyData, inputs: Inputs,
             work: Workspace, s: SolverState, out: np.ndarray) -> int:
@@ -357,7 +357,7 @@ def advance(t_target: float, max_steps: int, tab: Tableau, ctl: Controls,
                 return NOT_FINITE if not math.isfinite(s.y[i]) else BLOWN_UP
         taken += 1
     if sc[T] == t_target or sc[T] == sc[T_OLD]:
-        out[:] = s.y
+        _copy(s.y, out)
     else:
         hermite(t_target, sc[T_OLD], sc[T], s.y_old, s.f_old, s.y, s.f, out)
     return REACHED

@@ -20,12 +20,11 @@ from buoy_mooring_ros.model.compiled import helper
 from buoy_mooring_ros.model.compiled import kernel
 
 
-@kernel
-def matrix_from_quaternion(q: np.ndarray) -> np.ndarray:
-    """Return C (3, 3) of a quaternion ``[x, y, z, w]``; ``q`` need not be normalised."""
+@helper(counted=False)
+def write_matrix_from_quaternion(q: np.ndarray, c: np.ndarray) -> None:
+    """Write C (3, 3) of a quaternion ``[x, y, z, w]`` into ``c``; ``q`` need not be normalised."""
     norm = math.sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3])
     x, y, z, w = q[0] / norm, q[1] / norm, q[2] / norm, q[3] / norm
-    c = np.empty((3, 3))
     c[0, 0] = 1.0 - 2.0 * (y * y + z * z)
     c[0, 1] = 2.0 * (x * y - z * w)
     c[0, 2] = 2.0 * (x * z + y * w)
@@ -35,10 +34,17 @@ def matrix_from_quaternion(q: np.ndarray) -> np.ndarray:
     c[2, 0] = 2.0 * (x * z - y * w)
     c[2, 1] = 2.0 * (y * z + x * w)
     c[2, 2] = 1.0 - 2.0 * (x * x + y * y)
+
+
+@kernel
+def matrix_from_quaternion(q: np.ndarray) -> np.ndarray:
+    """Return C (3, 3) of a quaternion ``[x, y, z, w]``; ``q`` need not be normalised."""
+    c = np.empty((3, 3))
+    write_matrix_from_quaternion(q, c)
     return c
 
 
-@helper
+@helper(counted=False)
 def quaternion_rate(q: np.ndarray, omega_b: np.ndarray, out: np.ndarray) -> None:
     """Write dq/dt (4,) into ``out`` for angular velocity ``omega_b`` (rad/s, buoy frame)."""
     x, y, z, w = q[0], q[1], q[2], q[3]
@@ -49,19 +55,25 @@ def quaternion_rate(q: np.ndarray, omega_b: np.ndarray, out: np.ndarray) -> None
     out[3] = 0.5 * (-x * p - y * r - z * s)
 
 
-@helper
-def matrix_from_angles(theta: np.ndarray) -> np.ndarray:
-    """Return C (3, 3) of the space-three 1-2-3 angles ``theta`` (rad), eq. (2.4)."""
+@helper(counted=False)
+def write_matrix_from_angles(theta: np.ndarray, c: np.ndarray) -> None:
+    """Write C (3, 3) of the space-three 1-2-3 angles ``theta`` (rad) into ``c``, eq. (2.4)."""
     s1, s2, s3 = math.sin(theta[0]), math.sin(theta[1]), math.sin(theta[2])
     c1, c2, c3 = math.cos(theta[0]), math.cos(theta[1]), math.cos(theta[2])
-    c = np.empty((3, 3))
     c[0, 0], c[0, 1], c[0, 2] = c2 * c3, s1 * s2 * c3 - s3 * c1, c1 * s2 * c3 + s3 * s1
     c[1, 0], c[1, 1], c[1, 2] = c2 * s3, s1 * s2 * s3 + c3 * c1, c1 * s2 * s3 - c3 * s1
     c[2, 0], c[2, 1], c[2, 2] = -s2, s1 * c2, c1 * c2
-    return c
 
 
 @helper
+def matrix_from_angles(theta: np.ndarray) -> np.ndarray:
+    """Return C (3, 3) of the space-three 1-2-3 angles ``theta`` (rad), eq. (2.4)."""
+    c = np.empty((3, 3))
+    write_matrix_from_angles(theta, c)
+    return c
+
+
+@helper(counted=False)
 def angle_rates(theta: np.ndarray, omega_b: np.ndarray, out: np.ndarray) -> None:
     """Write d theta / dt (3,) of the 1-2-3 angles into ``out``, eq. (3.1); singular at c2 = 0."""
     s1, s2 = math.sin(theta[0]), math.sin(theta[1])
@@ -73,12 +85,21 @@ def angle_rates(theta: np.ndarray, omega_b: np.ndarray, out: np.ndarray) -> None
     out[2] = lateral
 
 
+@helper(counted=False)
+def write_orientation_matrix(orientation: np.ndarray, angles: bool, c: np.ndarray) -> None:
+    """Write C (3, 3) of the orientation coordinates (1-2-3 angles (3,) or a quaternion (4,))."""
+    if angles:
+        write_matrix_from_angles(orientation, c)
+    else:
+        write_matrix_from_quaternion(orientation, c)
+
+
 @kernel
 def orientation_matrix(orientation: np.ndarray, angles: bool) -> np.ndarray:
     """Return C (3, 3) of the orientation coordinates: 1-2-3 angles (3,) or a quaternion (4,)."""
-    if angles:
-        return matrix_from_angles(orientation)
-    return matrix_from_quaternion(orientation)
+    c = np.empty((3, 3))
+    write_orientation_matrix(orientation, angles, c)
+    return c
 
 
 @kernel

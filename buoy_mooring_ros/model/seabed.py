@@ -151,7 +151,7 @@ def friction_damping(points: np.ndarray, p: int, up: np.ndarray, velocity: np.nd
             out[i, m] = ct * across + (0.0 if axial_slip else ca * along_axis)
 
 
-@helper
+@helper(counted=False)
 def add_damping(mass_index: np.ndarray, points: np.ndarray, velocities: np.ndarray,
                 up: np.ndarray, damping: float, forces: np.ndarray) -> None:
     """

@@ -21,7 +21,7 @@ import numpy as np
 from buoy_mooring_ros.model.compiled import helper
 
 
-@helper
+@helper(counted=False)
 def segment_geometry(points: np.ndarray, length: np.ndarray, tangent: np.ndarray) -> None:
     """
     Write the lengths Z_4,k (2.15), m, and unit tangents t_k (2.16) of every row.
@@ -39,7 +39,7 @@ def segment_geometry(points: np.ndarray, length: np.ndarray, tangent: np.ndarray
         tangent[r, 0], tangent[r, 1], tangent[r, 2] = c0 / scale, c1 / scale, c2 / scale
 
 
-@helper
+@helper(counted=False)
 def axial_forces(unstretched: np.ndarray, stiffness: np.ndarray, damping: np.ndarray,
                  velocities: np.ndarray, length: np.ndarray, tangent: np.ndarray,
                  tension: np.ndarray, on_start: np.ndarray) -> None:

@@ -84,7 +84,7 @@ class Trajectory:
         return float(self.times[-1])
 
 
-@kernel
+@kernel(counted=False)
 def motion_at(position: np.ndarray, times: np.ndarray, velocities: np.ndarray, knots: int,
               t: float, out: np.ndarray) -> None:
     """

@@ -59,7 +59,7 @@ def scratch(layout: LineLayout, blocks: MassBlocks) -> Scaled:
         buoy_mass=np.zeros(9))
 
 
-@kernel
+@kernel(counted=False)
 def length_at(ramp: np.ndarray, t: float) -> float:
     """Return the unstretched length (m) at ``t`` (s) of ``ramp`` (4,) = (L_a, t_a, rate, t_b)."""
     return ramp[0] + ramp[2] * (min(max(t, ramp[1]), ramp[3]) - ramp[1])
@@ -74,7 +74,7 @@ def lengths_at(ramps: np.ndarray, t: float) -> np.ndarray:
     return out
 
 
-@helper
+@helper(counted=False)
 def scale_lines(base: LineLayout, base_blocks: MassBlocks, translational_mass: np.ndarray,
                 inertia: np.ndarray, ramps: np.ndarray, t: float, out: Scaled) -> None:
     """

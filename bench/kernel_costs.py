@@ -57,10 +57,11 @@ def _kinematics(n, sea, x, t, u, a):
 
 
 @numba.njit
-def _line_loads(n, layout, points, velocities, up, arms, density, seabed, friction, work):
+def _line_loads(n, layout, points, velocities, up, arms, density, seabed, friction, damping,
+                work):
     for i in range(n):
         assembly.line_loads(layout, points, velocities, up, arms, density, seabed, friction,
-                            work)
+                            damping, work)
 
 
 @numba.njit
@@ -124,7 +125,7 @@ def main(argv=None) -> int:
         '  of it: line_loads': per_call(
             _line_loads, args.calls, layout, work.points.copy(), work.velocities.copy(),
             c[2].copy(), layout.attachment, model.buoy.density, model.buoy.seabed_stiffness,
-            model.buoy.seabed_friction, work),
+            model.buoy.seabed_friction, model.buoy.seabed_damping, work),
         'linearize': per_call(_linearize, args.calls, args.settle, y, *common,
                               state.structure, state.lin, work),
         'factor': per_call(_factor, args.calls, state.lin, state.structure, 1e-3, angles,

@@ -1,0 +1,87 @@
+"""
+Ours at a few tolerances against one fixed MoorDyn configuration, in ABAB pairs.
+
+The short form of ``bench/compare_moordyn.py`` for measuring a change of the integrator:
+no search of MoorDyn's schemes and time steps, the configuration is given
+(``--moordyn SCHEME WAVE_KIN DTM``, by default the fastest accurate configuration of §11
+in the full run of docs/benchmarks.md, aca2 with our kinematics pushed at 1.43 ms).  Per
+pair every tolerance of ours (``--rtols``, rtol = atol; ``default`` the schema's) runs
+once, then MoorDyn once, each over the case's window from the same start state as in
+the full benchmark, a new Stepper or MoorDyn instance per run; MoorDyn runs the whole
+window whatever its tensions do (no stability cut).  Reported per run: the median
+throughput (simulated s per wall s) over the pairs, the RMS of the buoy-end tensions
+against the full benchmark's reference (the same cache in build/bench), steps and
+right-hand sides of ours, and the median and range over the pairs of ours / MoorDyn;
+the 1-minute load average around the runs.
+
+Run from the repository root with ``moordyn`` installed:
+``python bench/speed_pairs.py --case paper_11 --rtols default 2e-3`` (``--help``).
+"""
+import argparse
+import math
+import os
+from pathlib import Path
+import sys
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+import compare_moordyn  # noqa: E402
+import moordyn_cases  # noqa: E402
+import numpy as np  # noqa: E402
+import report  # noqa: E402
+
+
+def main(argv=None) -> int:
+    """Run the pairs and print their table."""
+    parser = argparse.ArgumentParser(description=__doc__.split('\n')[1])
+    parser.add_argument('--case', default='paper_11', choices=list(moordyn_cases.CASES))
+    parser.add_argument('--moordyn', nargs=3, default=['aca2', '1', '0.00143'],
+                        metavar=('SCHEME', 'WAVE_KIN', 'DTM'))
+    parser.add_argument('--rtols', nargs='+', default=['default', '2e-3'])
+    parser.add_argument('--pairs', type=int, default=3)
+    parser.add_argument('--tick', type=float, default=0.01, help='coupling step (s)')
+    parser.add_argument('--warmup', type=float, default=0.5)
+    args = parser.parse_args(argv)
+    head = report.header('Paired speed (bench/speed_pairs.py)', [sys.argv[0], *sys.argv[1:]])
+    print(head, flush=True)
+    case = compare_moordyn.setup_case(args.case, argparse.Namespace(
+        seconds=None, tick=args.tick))
+    model, y0, ticks = case['model'], case['y0'], case['ticks']
+    rtols = [None if r == 'default' else float(r) for r in args.rtols]
+    compare_moordyn.warm_up(model, y0, argparse.Namespace(warmup=args.warmup))
+    scheme, wave_kin, dt = args.moordyn[0], int(args.moordyn[1]), float(args.moordyn[2])
+    ours = {rtol: [] for rtol in rtols}
+    figures, theirs, loads = {}, [], [os.getloadavg()[0]]
+    for _ in range(args.pairs):
+        for rtol in rtols:
+            run = compare_moordyn.run_ours(model, y0, ticks, rtol=rtol)
+            ours[rtol].append(run['simulated'] / run['wall'])
+            tensions = compare_moordyn.buoy_tensions(model, ticks, run['states'])
+            figures[rtol] = (compare_moordyn.rms(tensions, case['ref']), run['steps'],
+                             run['nfev'])
+            loads.append(os.getloadavg()[0])
+        md = compare_moordyn.moordyn_window(case, scheme, wave_kin, dt, math.inf, retries=1)
+        theirs.append(md['throughput'])
+        md_rms = compare_moordyn.rms(md['tensions'], case['ref'][1:])
+        loads.append(os.getloadavg()[0])
+        print('# pair: ' + ', '.join(f'{r or "default"} {ours[r][-1]:.3g}' for r in rtols)
+              + f', MoorDyn {theirs[-1]:.3g} s/s', flush=True)
+    print(f'\n{args.case}, {case["seconds"]:g} s, {args.pairs} pairs, load average '
+          f'{min(loads):.2f}-{max(loads):.2f}\n')
+    print('| run | sim s / wall s (median) | RMS vs reference (N) | steps | rhs | '
+          'ours / MoorDyn: median (range) |')
+    print('|---|---|---|---|---|---|')
+    for rtol in rtols:
+        ratios = [a / b for a, b in zip(ours[rtol], theirs)]
+        rms, steps, nfev = figures[rtol]
+        print(f'| ours ROS34PW2 {rtol or "default"} | {np.median(ours[rtol]):.3g} | '
+              f'{rms:.3g} | {steps} | {nfev} | {np.median(ratios):.3g} '
+              f'({min(ratios):.3g}-{max(ratios):.3g}) |')
+    print(f'| MoorDyn {scheme}, WaveKin {wave_kin}, dtM {dt:g} s | {np.median(theirs):.3g} | '
+          f'{md_rms:.3g} | | | |')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

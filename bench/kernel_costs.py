@@ -7,7 +7,7 @@ called ``--calls`` times in a compiled loop (so that no Python dispatch is count
 that state, best of five batches, in CPU microseconds of this process (on a busy machine
 the wall time measures the other work too):
 
-* ``assembly.evaluate``: the right-hand side; ``waves.kinematics`` (the fluid velocity and
+* ``assembly.evaluate``: the right-hand side; ``waves.write_kinematics`` (the fluid velocity and
   acceleration at every row midpoint and at G) and ``assembly.line_loads`` are parts of it;
 * ``jacobian.linearize`` (the stiff blocks), ``jacobian.factor`` (W = I - c J by block LU
   and the buoy's Schur complement) and ``jacobian.solve`` (one stage's solve).
@@ -51,9 +51,9 @@ def _evaluate(n, t, y, layout, blocks, buoy, inputs, out, work):
 
 
 @numba.njit
-def _kinematics(n, sea, x, t, u, a):
+def _kinematics(n, sea, x, t, u, a, scratch):
     for i in range(n):
-        waves.kinematics(sea, x, t + 1e-9 * i, u, a)
+        waves.write_kinematics(sea, x, t + 1e-9 * i, u, a, scratch)
 
 
 @numba.njit
@@ -119,9 +119,9 @@ def main(argv=None) -> int:
     c = rotation.orientation_matrix(y[:model.n_orientation], angles)
     costs = {
         'evaluate (rhs)': per_call(_evaluate, args.calls, args.settle, y, *common, out, work),
-        '  of it: waves.kinematics': per_call(
+        '  of it: waves.write_kinematics': per_call(
             _kinematics, args.calls, model.inputs.sea, work.world.copy(), args.settle,
-            work.world_velocity, work.world_accel),
+            work.world_velocity, work.world_accel, model.inputs.wave_scratch),
         '  of it: line_loads': per_call(
             _line_loads, args.calls, layout, work.points.copy(), work.velocities.copy(),
             c[2].copy(), layout.attachment, model.buoy.density, model.buoy.seabed_stiffness,

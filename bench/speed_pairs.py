@@ -41,15 +41,17 @@ def main(argv=None) -> int:
     parser.add_argument('--rtols', nargs='+', default=['default', '2e-3'])
     parser.add_argument('--pairs', type=int, default=3)
     parser.add_argument('--tick', type=float, default=0.01, help='coupling step (s)')
-    parser.add_argument('--warmup', type=float, default=0.5)
+    parser.add_argument('--warmup', type=float, default=0.5,
+                        help='untimed simulated seconds first')
+    parser.add_argument('--seconds', type=float, default=None,
+                        help="simulated seconds (default: the case's window)")
     args = parser.parse_args(argv)
     head = report.header('Paired speed (bench/speed_pairs.py)', [sys.argv[0], *sys.argv[1:]])
     print(head, flush=True)
-    case = compare_moordyn.setup_case(args.case, argparse.Namespace(
-        seconds=None, tick=args.tick))
+    case = compare_moordyn.setup_case(args.case, args)
     model, y0, ticks = case['model'], case['y0'], case['ticks']
     rtols = [None if r == 'default' else float(r) for r in args.rtols]
-    compare_moordyn.warm_up(model, y0, argparse.Namespace(warmup=args.warmup))
+    compare_moordyn.warm_up(model, y0, args)
     scheme, wave_kin, dt = args.moordyn[0], int(args.moordyn[1]), float(args.moordyn[2])
     ours = {rtol: [] for rtol in rtols}
     figures, theirs, loads = {}, [], [os.getloadavg()[0]]

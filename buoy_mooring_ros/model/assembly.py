@@ -92,6 +92,7 @@ class Inputs(NamedTuple):
     sea: waves.Sea              # waves and current
     winches: np.ndarray         # (nu, 4) length ramps (L_a m, t_a s, rate m/s, t_b s), winch.py
     buoy_motion: prescribed.Motion  # the host-driven buoy's motion (inactive: free buoy)
+    wave_scratch: np.ndarray    # (waves.scratch_size(sea),) scratch of waves.write_kinematics
 
 
 class Workspace(NamedTuple):
@@ -419,7 +420,8 @@ def evaluate(t: float, y: np.ndarray, base_layout: LineLayout, base_blocks: Mass
                     p = layout.body_point[r - n_rows - 1]
                     world[r, d] = (c[d, 0] * points[p, 0] + c[d, 1] * points[p, 1]
                                    + c[d, 2] * points[p, 2])
-        waves.kinematics(inputs.sea, world, t, work.world_velocity, work.world_accel)
+        waves.write_kinematics(inputs.sea, world, t, work.world_velocity,
+                               work.world_accel, inputs.wave_scratch)
         wu, wa = work.world_velocity, work.world_accel
         for r in range(world.shape[0]):
             for d in range(3):
@@ -665,7 +667,8 @@ class MooringModel:
                                             dtype=float).reshape(-1, 3),
                       end_times=times, end_velocities=velocities, end_knots=knots,
                       sea=self.fluid.sea, winches=self._winch_ramps.copy(),
-                      buoy_motion=self._buoy_motion)
+                      buoy_motion=self._buoy_motion,
+                      wave_scratch=np.empty(waves.scratch_size(self.fluid.sea)))
 
     def end_points(self, t: float) -> tuple:
         """Return positions and velocities (nu, 3) of all end points at ``t``, world."""

@@ -6,8 +6,9 @@ The theory, with its labels (W1)-(W5), is in the docstring of :mod:`.waves`.
 Compiled form
 -------------
 The physics is written once, in two cached numba kernels (:mod:`.compiled`; plain
-Python under numba's ``NUMBA_DISABLE_JIT=1``): :func:`kinematics` (velocity and material
-acceleration) and :func:`elevation`.  A compiled right-hand side calls them directly;
+Python under numba's ``NUMBA_DISABLE_JIT=1``): :func:`write_kinematics` (velocity and
+material acceleration; :func:`kinematics` gives it a scratch array) and
+:func:`elevation`.  A compiled right-hand side calls them directly;
 ``kinematics`` and ``elevation`` of :class:`FluidField` and :class:`RampedField` only
 allocate the outputs and call them.  They take a :class:`Sea`, a field flattened into
 arrays: the term tables of its F constituent fields (a FluidField is one field; a
@@ -104,6 +105,8 @@ class Sea(NamedTuple):
     depth: float             # water depth h, m (SWL at z = h)
     calm: bool               # every field without terms and current: kinematics is all zero
     crest: float             # bound of |eta|, m: the sum of the terms' eta amplitudes
+    harmonic: np.ndarray     # (n_terms,) int64: the term of which this one is the second
+    #                          harmonic (see _harmonics), or -1
 
 
 def _sea(terms: np.ndarray, field_start: np.ndarray, current: np.ndarray, ramps: np.ndarray,
@@ -122,7 +125,32 @@ def _sea(terms: np.ndarray, field_start: np.ndarray, current: np.ndarray, ramps:
     factors = factors.reshape(len(current), len(ramps))
     calm = len(terms) == 0 and not np.any(current)
     crest = float(np.abs(terms[:, _ETA]).sum())     # the blend's weights are in [0, 1]
-    return Sea(terms, field_start, current, ramps, factors, float(depth), bool(calm), crest)
+    harmonic = _harmonics(terms, field_start)
+    harmonic.setflags(write=False)
+    return Sea(terms, field_start, current, ramps, factors, float(depth), bool(calm), crest,
+               harmonic)
+
+
+def _harmonics(terms: np.ndarray, field_start: np.ndarray) -> np.ndarray:
+    """
+    Return, per term, the earlier term of its field of which it is the second harmonic.
+
+    A term whose kappa, K, K h, Omega and Psi are all exactly twice those of an earlier
+    term of the same field (Stokes's second-order term: :class:`.FluidField` builds it
+    by multiplying by 2, which is exact) has theta_2 = 2 theta_1 to the last bit, so the
+    kernels take cos and sin of 2 theta_1 and exp(2 a) as the products of the first
+    term's (one sincos and two exp fewer per point: a Stokes wave's kinematics cost
+    about half).  -1 for every other term; shape (n_terms,) int64.
+    """
+    columns = [_KX, _KY, _K, _KH, _OMEGA, _PSI]
+    harmonic = np.full(len(terms), -1, dtype=np.int64)
+    for f in range(len(field_start) - 1):
+        for j in range(field_start[f], field_start[f + 1]):
+            for b in range(field_start[f], j):
+                if harmonic[b] < 0 and np.all(terms[j, columns] == 2.0 * terms[b, columns]):
+                    harmonic[j] = b
+                    break
+    return harmonic
 
 
 @kernel
@@ -142,12 +170,21 @@ def _ramp_weight(t_start: float, duration: float, t: float) -> Tuple[float, floa
     return 0.5 * (1.0 - math.cos(s)), 0.5 * math.pi / duration * math.sin(s)
 
 
+@kernel
+def scratch_size(sea: Sea) -> int:
+    """Return the length of the scratch array that :func:`write_kinematics` takes for ``sea``."""
+    return 7 * sea.terms.shape[0] + 6 * sea.current.shape[0] + 2 * sea.ramps.shape[0]
+
+
 @helper
-def _field_weights(sea: Sea, t: float, weight: np.ndarray, rate: np.ndarray) -> None:
-    """Write w_f [-] and dw_f/dt [1/s] of every field (F,) at time t [s], (W6)."""
+def _field_weights(sea: Sea, t: float, weight: np.ndarray, rate: np.ndarray,
+                   blend: np.ndarray, blend_rate: np.ndarray) -> None:
+    """
+    Write w_f [-] and dw_f/dt [1/s] of every field (F,) at time t [s], (W6).
+
+    ``blend`` and ``blend_rate`` (R,) are scratch: r_r(t) and its rate.
+    """
     n_ramps = sea.ramps.shape[0]
-    blend = np.empty(n_ramps)
-    blend_rate = np.empty(n_ramps)
     for r in range(n_ramps):
         blend[r], blend_rate[r] = _ramp_weight(sea.ramps[r, 0], sea.ramps[r, 1], t)
     for f in range(sea.current.shape[0]):
@@ -169,20 +206,27 @@ def _field_weights(sea: Sea, t: float, weight: np.ndarray, rate: np.ndarray) -> 
 
 
 @helper
-def _phases(terms: np.ndarray, start: int, stop: int, x0: float, x1: float, t: float,
-            cos: np.ndarray, sin: np.ndarray) -> float:
+def _phases(terms: np.ndarray, harmonic: np.ndarray, start: int, stop: int, x0: float,
+            x1: float, t: float, cos: np.ndarray, sin: np.ndarray) -> float:
     """
     Write cos and sin of theta of terms[start:stop] at (x0, x1) [m], t [s]; return eta [m].
 
     theta = kappa . x - Omega t + Psi (the table's kappa_z is 0), eta the elevation above
-    the SWL of those terms, (W2)-(W3).
+    the SWL of those terms, (W2)-(W3); a second harmonic (``harmonic``, :func:`_harmonics`)
+    by the double-angle formulas from its first term's.
     """
     eta = 0.0
     for j in range(start, stop):
-        along = x0 * terms[j, _KX] + x1 * terms[j, _KY]
-        theta = along + (terms[j, _PSI] - terms[j, _OMEGA] * t)
-        cos[j] = math.cos(theta)
-        sin[j] = math.sin(theta)
+        b = harmonic[j]
+        if b >= 0:
+            c, s = cos[b], sin[b]
+            cos[j] = (c - s) * (c + s)
+            sin[j] = 2.0 * s * c
+        else:
+            along = x0 * terms[j, _KX] + x1 * terms[j, _KY]
+            theta = along + (terms[j, _PSI] - terms[j, _OMEGA] * t)
+            cos[j] = math.cos(theta)
+            sin[j] = math.sin(theta)
         eta = eta + cos[j] * terms[j, _ETA]
     return eta
 
@@ -192,11 +236,24 @@ def kinematics(sea: Sea, x: np.ndarray, t: float, u: np.ndarray, a: np.ndarray) 
     """
     Write fluid velocity u [m/s] and material acceleration a [m/s^2] at points x [m].
 
+    :func:`write_kinematics` with a scratch array of its own.
+    """
+    write_kinematics(sea, x, t, u, a, np.empty(scratch_size(sea)))
+
+
+@kernel
+def write_kinematics(sea: Sea, x: np.ndarray, t: float, u: np.ndarray, a: np.ndarray,
+                     scratch: np.ndarray) -> None:
+    """
+    Write fluid velocity u [m/s] and material acceleration a [m/s^2] at points x [m].
+
     (W4)-(W7) and eq. (8.1), world frame, time ``t`` [s]: the blended velocity, waves plus
     current, and its material acceleration with the blended velocity advecting; each
     field's share is zero above that field's surface and z is clipped to [0, h + eta_f]
     (a point below the seabed sees z = 0).  ``x``, ``u`` and ``a`` float64, shape (n, 3);
-    ``u`` and ``a`` are written, not read.
+    ``u`` and ``a`` are written, not read.  ``scratch`` float64 (:func:`scratch_size`,)
+    is overwritten (allocating its dozen arrays cost about 0.8 us a call, a fifth of the
+    kinematics of §11's 36 points).
     """
     n = x.shape[0]
     if sea.calm:
@@ -209,36 +266,58 @@ def kinematics(sea: Sea, x: np.ndarray, t: float, u: np.ndarray, a: np.ndarray) 
     start_of = sea.field_start
     n_fields = sea.current.shape[0]
     n_terms = terms.shape[0]
-    weight = np.empty(n_fields)
-    rate = np.empty(n_fields)
-    _field_weights(sea, t, weight, rate)
-    cos = np.empty(n_terms)
-    sin = np.empty(n_terms)
-    p = np.empty(n_terms)
-    q = np.empty(n_terms)
-    u_field = np.empty((n_fields, 3))
-    wet = np.zeros(n_fields, dtype=np.bool_)
+    n_ramps = sea.ramps.shape[0]
+    weight = scratch[:n_fields]
+    rate = scratch[n_fields:2 * n_fields]
+    wet = scratch[2 * n_fields:3 * n_fields]        # 1: the point is below field f's surface
+    u_field = scratch[3 * n_fields:6 * n_fields]    # (F, 3) flattened
+    at = 6 * n_fields
+    cos = scratch[at:at + n_terms]
+    sin = scratch[at + n_terms:at + 2 * n_terms]
+    p = scratch[at + 2 * n_terms:at + 3 * n_terms]
+    q = scratch[at + 3 * n_terms:at + 4 * n_terms]
+    ups = scratch[at + 4 * n_terms:at + 5 * n_terms]
+    downs = scratch[at + 5 * n_terms:at + 6 * n_terms]
+    decay = scratch[at + 6 * n_terms:at + 7 * n_terms]  # exp(-2 K h): see the depth loop
+    at += 7 * n_terms
+    _field_weights(sea, t, weight, rate, scratch[at:at + n_ramps],
+                   scratch[at + n_ramps:at + 2 * n_ramps])
+    harmonic = sea.harmonic
+    for j in range(n_terms):
+        decay[j] = math.exp(-2.0 * terms[j, _KH])
     for i in range(n):
         x0, x1, x2 = x[i, 0], x[i, 1], x[i, 2]
         big_u0 = 0.0
         big_u1 = 0.0
         big_u2 = 0.0
         for f in range(n_fields):
-            wet[f] = False
+            wet[f] = 0.0
             if weight[f] == 0.0 and rate[f] == 0.0:
                 continue
             start, stop = start_of[f], start_of[f + 1]
-            surface = _phases(terms, start, stop, x0, x1, t, cos, sin) + sea.depth
+            surface = _phases(terms, harmonic, start, stop, x0, x1, t, cos, sin) + sea.depth
             if not x2 <= surface:       # above this field's surface (or not a number)
                 continue
-            wet[f] = True
+            wet[f] = 1.0
             z = min(max(x2, 0.0), surface)
-            # p, q: cosh(K z)/cosh(K h) and sinh(K z)/cosh(K h) times 1 + exp(-2 K h).
+            # p, q: cosh(K z)/cosh(K h) and sinh(K z)/cosh(K h) times 1 + exp(-2 K h);
+            # exp(2 a) of a second harmonic as exp(a)^2 of its first term's, and
+            # exp(-K z - K h) as exp(-2 K h) / exp(K z - K h) where that does not underflow.
             h0 = h1 = h2 = v0 = v1 = v2 = 0.0
             for j in range(start, stop):
-                kz = z * terms[j, _K]
-                up = math.exp(kz - terms[j, _KH])
-                down = math.exp(-kz - terms[j, _KH])
+                b = harmonic[j]
+                if b >= 0:
+                    up = ups[b] * ups[b]
+                    down = downs[b] * downs[b]
+                else:
+                    kz = z * terms[j, _K]
+                    up = math.exp(kz - terms[j, _KH])
+                    if decay[j] > 0.0:
+                        down = decay[j] / up
+                    else:
+                        down = math.exp(-kz - terms[j, _KH])
+                ups[j] = up
+                downs[j] = down
                 p[j] = up + down
                 q[j] = up - down
                 pc = p[j] * cos[j]
@@ -249,15 +328,15 @@ def kinematics(sea: Sea, x: np.ndarray, t: float, u: np.ndarray, a: np.ndarray) 
                 v0 = v0 + qs * terms[j, _VERTICAL]
                 v1 = v1 + qs * terms[j, _VERTICAL + 1]
                 v2 = v2 + qs * terms[j, _VERTICAL + 2]
-            u_field[f, 0] = (h0 + v0) + sea.current[f, 0]
-            u_field[f, 1] = (h1 + v1) + sea.current[f, 1]
-            u_field[f, 2] = (h2 + v2) + sea.current[f, 2]
-            big_u0 = big_u0 + weight[f] * u_field[f, 0]
-            big_u1 = big_u1 + weight[f] * u_field[f, 1]
-            big_u2 = big_u2 + weight[f] * u_field[f, 2]
+            u_field[3 * f] = (h0 + v0) + sea.current[f, 0]
+            u_field[3 * f + 1] = (h1 + v1) + sea.current[f, 1]
+            u_field[3 * f + 2] = (h2 + v2) + sea.current[f, 2]
+            big_u0 = big_u0 + weight[f] * u_field[3 * f]
+            big_u1 = big_u1 + weight[f] * u_field[3 * f + 1]
+            big_u2 = big_u2 + weight[f] * u_field[3 * f + 2]
         a0 = a1 = a2 = 0.0
         for f in range(n_fields):
-            if not wet[f]:
+            if wet[f] == 0.0:
                 continue
             # Along U each term's phase changes at kappa . U_h - Omega and its depth
             # function at K U_z: D(p cos)/Dt = (Omega - kappa . U_h) p sin + K U_z q cos,
@@ -276,9 +355,9 @@ def kinematics(sea: Sea, x: np.ndarray, t: float, u: np.ndarray, a: np.ndarray) 
                            + along_v * terms[j, _VERTICAL + 1])
                 f2 = f2 + (along_h * terms[j, _HORIZONTAL + 2]
                            + along_v * terms[j, _VERTICAL + 2])
-            a0 = a0 + (weight[f] * f0 + rate[f] * u_field[f, 0])
-            a1 = a1 + (weight[f] * f1 + rate[f] * u_field[f, 1])
-            a2 = a2 + (weight[f] * f2 + rate[f] * u_field[f, 2])
+            a0 = a0 + (weight[f] * f0 + rate[f] * u_field[3 * f])
+            a1 = a1 + (weight[f] * f1 + rate[f] * u_field[3 * f + 1])
+            a2 = a2 + (weight[f] * f2 + rate[f] * u_field[3 * f + 2])
         u[i, 0] = big_u0
         u[i, 1] = big_u1
         u[i, 2] = big_u2
@@ -298,9 +377,10 @@ def elevation(sea: Sea, x: np.ndarray, t: float, out: np.ndarray) -> None:
     """
     n_fields = sea.current.shape[0]
     n_terms = sea.terms.shape[0]
+    n_ramps = sea.ramps.shape[0]
     weight = np.empty(n_fields)
     rate = np.empty(n_fields)
-    _field_weights(sea, t, weight, rate)
+    _field_weights(sea, t, weight, rate, np.empty(n_ramps), np.empty(n_ramps))
     cos = np.empty(n_terms)
     sin = np.empty(n_terms)
     for i in range(x.shape[0]):
@@ -308,7 +388,7 @@ def elevation(sea: Sea, x: np.ndarray, t: float, out: np.ndarray) -> None:
         for f in range(n_fields):
             if weight[f] == 0.0:
                 continue
-            eta = eta + weight[f] * _phases(sea.terms, sea.field_start[f],
+            eta = eta + weight[f] * _phases(sea.terms, sea.harmonic, sea.field_start[f],
                                             sea.field_start[f + 1], x[i, 0], x[i, 1], t,
                                             cos, sin)
         out[i] = eta

@@ -29,8 +29,8 @@ Reference counts.  Numba counts the references to every array a compiled functio
 holds: on entry it increments the count of every array of its arguments (each array of
 a named tuple too) and decrements them on exit, and a view taken in a loop costs a pair
 per pass, each an atomic operation.  Its pruning removes the pairs of small functions
-only: a right-hand side of §11 (30 masses) spent about 4 of its 13.5 us in them, most of
-its fixed cost (docs/benchmarks.md, "Reference counts off the right-hand side").  A
+only: a right-hand side of §11 (30 masses) spent about 5 of its 13.5 us in them, most of
+its fixed cost (docs/benchmarks.md, "Reference counts off the hot path").  A
 function that only reads and writes the arrays it is given needs none of them: the
 caller holds its arguments alive throughout.  Such functions are compiled with
 ``counted=False`` (numba's ``_nrt=False``): no counting in them at all.  They must not

@@ -108,15 +108,12 @@ $(BIN)/python:
 	@touch $(VENV)/COLCON_IGNORE $(VENV)/AMENT_IGNORE
 
 # Stamps: the dependency install is skipped while the requirement files are unchanged.
-# --no-compile: pip does not byte-compile every installed module (half of the install's
-# time, 50 -> 24 s for requirements-test.txt on 2 cores); Python compiles a module when
-# it is first imported and keeps the result in its __pycache__.
 $(VENV)/.run-deps: requirements.txt | $(BIN)/python
-	$(BIN)/python -m pip install --quiet --no-compile -r requirements.txt
+	$(BIN)/python -m pip install --quiet -r requirements.txt
 	@touch $@
 
 $(VENV)/.test-deps: requirements.txt requirements-test.txt | $(BIN)/python
-	$(BIN)/python -m pip install --quiet --no-compile -r requirements-test.txt
+	$(BIN)/python -m pip install --quiet -r requirements-test.txt
 	@touch $@ $(VENV)/.run-deps
 
 $(VENV)/.bench-deps: $(VENV)/.run-deps

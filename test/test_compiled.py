@@ -5,8 +5,13 @@ A function compiled with ``counted=False`` (numba's ``_nrt=False``) takes no ref
 the arrays it is given, so it must not hand one back: its caller would release a
 reference that was never taken (a double free, not an error message).  numba refuses an
 allocation in such a function at compile time but does not check what it returns; this
-test does, for every such function of the model, on the signatures that the warm-up of
-the default parameter file compiled (the node's and the offline command's).
+test does, for every such function of the model, on the signatures that this process
+holds after the warm-up of the default parameter file (the node's and the offline
+command's).  Which those are depends on numba's cache: compiling afresh (the first run
+after a change of the model) gives every function its signatures, callees included;
+loading the cache gives them to the entry points called from Python only (a callee is
+linked into its caller's cached code), among them the right-hand side and the
+integrator's loop, which are checked in every run.
 """
 
 import importlib
@@ -43,10 +48,12 @@ def holds_array(kind) -> bool:
 
 def test_no_function_without_reference_counts_returns_an_array(compiled_model):
     found = uncounted()
-    # Not vacuous: the hot path is there, and compiled.
-    for name in ('assembly.evaluate', 'jacobian.factor', 'jacobian.solve',
-                 'rosenbrock.advance'):
+    # Not vacuous: the right-hand side and the integrator's loop, entry points called
+    # from Python, hold their signatures however the kernels were loaded.
+    for name in ('assembly.evaluate', 'rosenbrock.advance'):
         assert name in found and found[name].nopython_signatures, name
+    for name in ('jacobian.factor', 'jacobian.solve', 'tension.axial_forces'):
+        assert name in found, name
     for name, dispatcher in found.items():
         for signature in dispatcher.nopython_signatures:
             assert not holds_array(signature.return_type), (name, signature)

@@ -18,10 +18,11 @@ unknowns of the buoy alone (:func:`catenary_pose`, solved by
 a sparse LU solve, :func:`scipy.sparse.linalg.splu`) solves the buoy and the lumped
 masses together; where it stalls, :func:`scipy.optimize.least_squares` takes over
 (trust-region reflective: exact steps on the dense Jacobian up to :data:`DENSE_LIMIT`
-unknowns, LSMR on the sparse one beyond).  Slack segments on the seabed (a heap, or the
-far end of a line held by friction) carry nothing and hold their masses nowhere: their
-directions are singular, and the Newton steps are regularised there (they stay where the
-start put them, which is an equilibrium).
+unknowns, from the same grouped differences as Newton's, LSMR on the sparse one beyond).
+Slack segments on the seabed (a heap, or the far end of a line held by friction) carry
+nothing and hold their masses nowhere: their directions are singular, and the Newton
+steps are regularised there (they stay where the start put them, which is an
+equilibrium).
 
 A prescribed buoy (a vessel, ``buoy.motion: prescribed``) is held where it is: only the
 lines are solved (``hold_buoy``), and the mooring wrench is what the host then feels.
@@ -605,7 +606,14 @@ def solve(model: MooringModel, y_guess: np.ndarray = None, t: float = 0.0,
         _check_submerged(model, g_pos, c, hold_buoy)
         return Equilibrium(model.pack(c, g_pos, masses), residual, nfev)
     if x0.size <= DENSE_LIMIT:
-        options = {'tr_solver': 'exact'}
+        columns = sparse.csc_matrix(pattern)
+        columns.sort_indices()
+        groups = column_groups(columns)
+
+        def jacobian(x):    # the grouped differences of _newton, not one per column
+            return _jacobian(fun, x, fun(x), columns, groups).toarray()
+
+        options = {'tr_solver': 'exact', 'jac': jacobian}
     else:
         options = {'jac_sparsity': pattern, 'tr_solver': 'lsmr',
                    'tr_options': {'atol': 1e-14, 'btol': 1e-14}}

@@ -284,7 +284,8 @@ def wetted_part(buoy: BuoyData, inputs: Inputs, c: np.ndarray, og: np.ndarray, t
     The free surface is the still water level plus the waves' elevation above G, which
     is evaluated only where the buoy's top may reach the lowest trough (``sea.crest``
     below the still water level): deeper, it is wholly wet under any wave, as at the
-    still level.  ``foot`` (1, 3) and ``elevation`` (1,) are scratch (G in N, m; eta, m).
+    still level.  ``foot`` (1, 3) and ``elevation`` (1,) are scratch (G in N, m; eta, m),
+    and so is ``inputs.wave_scratch``, which the kinematics take after it.
     """
     level = buoy.still_level
     top = hydrostatics.half_extent(buoy.shape, buoy.radius, buoy.half_height, abs(c[2, 2]))
@@ -293,7 +294,7 @@ def wetted_part(buoy: BuoyData, inputs: Inputs, c: np.ndarray, og: np.ndarray, t
     if not inputs.sea.calm and top > level - inputs.sea.crest:
         for d in range(3):
             foot[0, d] = c[d, 0] * og[0] + c[d, 1] * og[1] + c[d, 2] * og[2]
-        waves.elevation(inputs.sea, foot, t, elevation)
+        waves.write_elevation(inputs.sea, foot, t, elevation, inputs.wave_scratch)
         level += elevation[0]
     hydrostatics.submerged(buoy.shape, buoy.radius, buoy.half_height, buoy.shape_offset, c,
                            og, level, wet)

@@ -598,7 +598,8 @@ def solve(model: MooringModel, y_guess: np.ndarray = None, t: float = 0.0,
         y_guess = model.initial_state()
     unknowns, x0, fun, scale = _start(model, y_guess, t, hold_buoy)
     pattern = _sparsity(model, unknowns)
-    newton = _newton(fun, x0, pattern)
+    differences = _differences(pattern)
+    newton = _newton(fun, x0, differences)
     if newton is not None:
         x, nfev = newton
         g_pos, c, masses = unknowns.unpack(x)
@@ -606,12 +607,8 @@ def solve(model: MooringModel, y_guess: np.ndarray = None, t: float = 0.0,
         _check_submerged(model, g_pos, c, hold_buoy)
         return Equilibrium(model.pack(c, g_pos, masses), residual, nfev)
     if x0.size <= DENSE_LIMIT:
-        columns = sparse.csc_matrix(pattern)
-        columns.sort_indices()
-        groups = column_groups(columns)
-
         def jacobian(x):    # the grouped differences of _newton, not one per column
-            return _jacobian(fun, x, fun(x), columns, groups).toarray()
+            return _jacobian(fun, x, fun(x), *differences).toarray()
 
         options = {'tr_solver': 'exact', 'jac': jacobian}
     else:
@@ -656,7 +653,7 @@ def _in_a_current(model: MooringModel, y_guess: np.ndarray, t: float, hold_buoy:
                                      model.config.water.gravity))
     try:
         unknowns, start, fun, _ = _start(model, y_guess, t, hold_buoy)
-        if _newton(fun, start, _sparsity(model, unknowns)) is None:
+        if _newton(fun, start, _differences(_sparsity(model, unknowns))) is None:
             return ''
     finally:
         model.set_fluid(fluid)
@@ -724,21 +721,27 @@ def _jacobian(fun, x: np.ndarray, f0: np.ndarray, pattern: sparse.csc_matrix,
     return sparse.csc_matrix((data, pattern.indices, pattern.indptr), shape=pattern.shape)
 
 
-def _newton(fun, x0: np.ndarray, pattern: sparse.spmatrix):
+def _differences(pattern: sparse.spmatrix) -> tuple:
+    """Return the pattern (CSC, sorted) and its :func:`column_groups`, for :func:`_jacobian`."""
+    columns = sparse.csc_matrix(pattern)
+    columns.sort_indices()
+    return columns, column_groups(columns)
+
+
+def _newton(fun, x0: np.ndarray, differences: tuple):
     """
     Return (x, evaluations) from Newton's method with a backtracking line search.
 
-    The Jacobian is a grouped finite difference on the sparsity pattern and each step a
-    sparse LU solve, so a step costs O(number of masses); its diagonal is shifted by
-    :data:`REGULARIZATION` (singular directions: slack segments on the seabed).  Iterates to
+    The Jacobian is a grouped finite difference on the sparsity pattern (``differences``,
+    :func:`_differences`) and each step a sparse LU solve, so a step costs O(number of
+    masses); its diagonal is shifted by :data:`REGULARIZATION` (singular directions:
+    slack segments on the seabed).  Iterates to
     :data:`NEWTON_TARGET`; when a step cannot reduce the residual (a singular Jacobian,
     e.g. slack lines, or round-off near the target), the point reached is returned if
     its residual is within :data:`NEWTON_ACCEPTED`, else None: then the trust-region
     solver takes over.
     """
-    pattern = sparse.csc_matrix(pattern)
-    pattern.sort_indices()
-    groups = column_groups(pattern)
+    pattern, groups = differences
     identity = sparse.identity(x0.size, format='csc')
     x, f = x0.copy(), fun(x0)
     evaluations = 1

@@ -65,14 +65,6 @@ def write_matrix_from_angles(theta: np.ndarray, c: np.ndarray) -> None:
     c[2, 0], c[2, 1], c[2, 2] = -s2, s1 * c2, c1 * c2
 
 
-@helper
-def matrix_from_angles(theta: np.ndarray) -> np.ndarray:
-    """Return C (3, 3) of the space-three 1-2-3 angles ``theta`` (rad), eq. (2.4)."""
-    c = np.empty((3, 3))
-    write_matrix_from_angles(theta, c)
-    return c
-
-
 @helper(counted=False)
 def angle_rates(theta: np.ndarray, omega_b: np.ndarray, out: np.ndarray) -> None:
     """Write d theta / dt (3,) of the 1-2-3 angles into ``out``, eq. (3.1); singular at c2 = 0."""

@@ -5,12 +5,12 @@ The theory, with its labels (W1)-(W5), is in the docstring of :mod:`.waves`.
 
 Compiled form
 -------------
-The physics is written once, in two cached numba kernels (:mod:`.compiled`; plain
-Python under numba's ``NUMBA_DISABLE_JIT=1``): :func:`write_kinematics` (velocity and
-material acceleration; :func:`kinematics` gives it a scratch array) and
-:func:`elevation`.  A compiled right-hand side calls them directly;
+The physics is written once, in two cached numba kernels (:mod:`.compiled`; plain Python
+under numba's ``NUMBA_DISABLE_JIT=1``): :func:`write_kinematics` (velocity and material
+acceleration; :func:`kinematics` gives it a scratch array) and :func:`write_elevation`
+(:func:`elevation` likewise). A compiled right-hand side calls them directly;
 ``kinematics`` and ``elevation`` of :class:`FluidField` and :class:`RampedField` only
-allocate the outputs and call them.  They take a :class:`Sea`, a field flattened into
+allocate the outputs and call them. They take a :class:`Sea`, a field flattened into
 arrays: the term tables of its F constituent fields (a FluidField is one field; a
 RampedField has the fields of ``old`` followed by those of ``new``), the current of each
 field, and R blends (ramps), each of which weighs some fields by r_r(t) and others by
@@ -172,7 +172,7 @@ def _ramp_weight(t_start: float, duration: float, t: float) -> Tuple[float, floa
 
 @kernel
 def scratch_size(sea: Sea) -> int:
-    """Return the length of the scratch array that :func:`write_kinematics` takes for ``sea``."""
+    """Return the scratch length of :func:`write_kinematics` and :func:`write_elevation`."""
     return 7 * sea.terms.shape[0] + 6 * sea.current.shape[0] + 2 * sea.ramps.shape[0]
 
 
@@ -371,18 +371,32 @@ def elevation(sea: Sea, x: np.ndarray, t: float, out: np.ndarray) -> None:
     """
     Write the blended free-surface elevation above the SWL [m] into out (n,).
 
+    :func:`write_elevation` with a scratch array of its own.
+    """
+    write_elevation(sea, x, t, out, np.empty(scratch_size(sea)))
+
+
+@kernel(counted=False)
+def write_elevation(sea: Sea, x: np.ndarray, t: float, out: np.ndarray,
+                    scratch: np.ndarray) -> None:
+    """
+    Write the blended free-surface elevation above the SWL [m] into out (n,).
+
     eta = sum_f w_f eta_f, (W2)-(W3) and (W7), at horizontal positions ``x`` (n, >= 2)
     [m], world frame (columns beyond the second are ignored), time ``t`` [s]; the surface
-    is at z = depth + eta.  ``x`` and ``out`` float64.
+    is at z = depth + eta.  ``x`` and ``out`` float64; ``scratch`` float64
+    (:func:`scratch_size`,), as :func:`write_kinematics`'s, is overwritten.
     """
     n_fields = sea.current.shape[0]
     n_terms = sea.terms.shape[0]
     n_ramps = sea.ramps.shape[0]
-    weight = np.empty(n_fields)
-    rate = np.empty(n_fields)
-    _field_weights(sea, t, weight, rate, np.empty(n_ramps), np.empty(n_ramps))
-    cos = np.empty(n_terms)
-    sin = np.empty(n_terms)
+    weight = scratch[:n_fields]
+    rate = scratch[n_fields:2 * n_fields]
+    cos = scratch[2 * n_fields:2 * n_fields + n_terms]
+    sin = scratch[2 * n_fields + n_terms:2 * n_fields + 2 * n_terms]
+    at = 2 * n_fields + 2 * n_terms
+    _field_weights(sea, t, weight, rate, scratch[at:at + n_ramps],
+                   scratch[at + n_ramps:at + 2 * n_ramps])
     for i in range(x.shape[0]):
         eta = 0.0
         for f in range(n_fields):

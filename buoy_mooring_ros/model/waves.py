@@ -102,11 +102,12 @@ from buoy_mooring_ros.model.wave_kernels import kinematics
 from buoy_mooring_ros.model.wave_kernels import scratch_size
 from buoy_mooring_ros.model.wave_kernels import Sea
 from buoy_mooring_ros.model.wave_kernels import TERM_COLUMNS
+from buoy_mooring_ros.model.wave_kernels import write_elevation
 from buoy_mooring_ros.model.wave_kernels import write_kinematics
 
 __all__ = ['elevation', 'Field', 'FluidField', 'kinematics', 'material_acceleration',
            'RampedField', 'scratch_size', 'Sea', 'TERM_COLUMNS', 'THEORIES', 'wave_number',
-           'WaveComponent', 'write_kinematics']
+           'WaveComponent', 'write_elevation', 'write_kinematics']
 
 
 def material_acceleration(u: np.ndarray, du_dt: np.ndarray, grad_u: np.ndarray) -> np.ndarray:

@@ -123,6 +123,15 @@ def test_the_static_mooring_force_does_not_depend_on_the_sea_s_phase():
     np.testing.assert_allclose(moment, snap.mooring_moment, rtol=0, atol=1e-9 * scale)
 
 
+def _heap(masses: int = 15, push: float = 3000.0) -> MooringModel:
+    """Return config/seabed_friction.yaml pushed ``push`` N towards a2 and a3, still water."""
+    params = parameter_files.load_parameter_file(CONFIG / 'seabed_friction.yaml')
+    params.update({'waves.components': [], 'current': [0.0, 0.0, 0.0],
+                   'external.force': [-push, 0.0, 0.0]})
+    params.update({f'line.{line}.masses': masses for line in params['lines']})
+    return MooringModel(parameters.from_params(params))
+
+
 def test_a_heap_starts_slack_up_to_its_hanging_part():
     """
     The static solve starts a heap slack: no segment beyond its catenary's top tension.
@@ -137,10 +146,7 @@ def test_a_heap_starts_slack_up_to_its_hanging_part():
     hanging part is stretched by its weight, at most V / (E A) with V the catenary's
     vertical force at the top; 1e-9: rounding of lengths of 2 m.
     """
-    params = parameter_files.load_parameter_file(CONFIG / 'seabed_friction.yaml')
-    params.update({'waves.components': [], 'current': [0.0, 0.0, 0.0],
-                   'external.force': [-3000.0, 0.0, 0.0]})
-    model = MooringModel(parameters.from_params(params))
+    model = _heap()
     y = model.initial_state()
     c = model.rotation_matrix(y)
     position, c = equilibrium.catenary_pose(model, c @ model.split(y)[1], c,
@@ -162,3 +168,64 @@ def test_a_heap_starts_slack_up_to_its_hanging_part():
     assert heaps == 2
     solved = equilibrium.solve(model)
     assert solved.residual <= 1e-6 * equilibrium._force_scale(model)   # the solve's own test
+
+
+@pytest.mark.parametrize('masses', [5, 10, 20, 30, 60])
+def test_a_heap_rests_plumb_below_its_buoy_with_any_number_of_masses(masses, monkeypatch):
+    """
+    The heap of :func:`_heap` starts with 5 to 60 masses a line, by Newton's method.
+
+    With 20 and 30 masses a line the solve once failed (1.5 N and 0.017 N left after
+    least squares): the start hung the heap's last mass up to a segment's length above
+    the seabed, beside the touchdown mass instead of above it, and Newton's steps
+    stretched the slack segment between them by a quarter of its length.  The start now
+    hangs the masses plumb (``equilibrium._plumb``), a step stops past the first kink it
+    crosses and a failed line search damps the next step (``equilibrium._newton``).
+
+    Checked: Newton's method converges (least squares does not take over), and the rest state
+    is the frictionless heap's (H = 0 on a2 and a3): their hanging masses lie plumb below
+    the fairlead.  Tolerance: a hanging mass held by a tension T >= 47 N (the least,
+    that of the last hanging mass with 5 masses a line is more) that is off the plumb by
+    d pulls sideways with T d / l; the solve's own acceptance (1e-9 of the 3e3 N force
+    scale, NEWTON_ACCEPTED) bounds that at 3e-6 N, so d <= 3e-6 N * 2 m / 47 N = 1.3e-7 m
+    for every segment, 1e-6 m summed over the hanging masses.
+    """
+    model = _heap(masses)
+    newton, results = equilibrium._newton, []
+    monkeypatch.setattr(equilibrium, '_newton',
+                        lambda *args: results.append(newton(*args)) or results[-1])
+    solved = equilibrium.solve(model)
+    assert len(results) == 1 and results[0] is not None     # no least squares after it
+    assert solved.residual <= equilibrium.NEWTON_ACCEPTED * equilibrium._force_scale(model)
+    snapshot = outputs.snapshot(model, 0.0, solved.state)
+    for name in ('a2', 'a3'):
+        nodes = snapshot.lines[name].nodes
+        hanging = nodes[1:][nodes[1:, 2] > 0.0]
+        assert len(hanging) >= 1, name
+        np.testing.assert_allclose(hanging[:, :2], np.broadcast_to(nodes[0, :2], (len(
+            hanging), 2)), rtol=0, atol=1e-6)
+
+
+@pytest.mark.parametrize('masses', [12, 20])
+def test_nearly_slack_lines_start_from_the_lumped_catenaries(masses, monkeypatch):
+    """
+    Pushed 1.5 kN instead of 3 kN, a2 and a3 are not heaps but nearly slack.
+
+    Their catenaries pull with H = 5.5 N (12 masses a line) and 6.3 N: their 18 m on
+    the seabed are taut by a strain of 3e-7, sideways held by T / l = 2.4 N/m against
+    the 7.4e6 N/m of their axis.  The lumped lines pull 12 N and 14 N more down than
+    their continuous catenaries (at the solved pose), so from the continuous catenaries'
+    buoy pose Newton's steps moved the buoy, and the grounded masses across that weak
+    stiffness, and stalled (and least squares after them: 0.26 N left with 12 masses, in
+    45 s); the solve fails over to a second start, the pose on the lumped lines'
+    catenaries (``equilibrium.catenary_pose(lumped=True)``), from which it converges.
+    Checked: the first Newton iteration fails, the second converges, within the solve's
+    acceptance (NEWTON_ACCEPTED of the force scale).
+    """
+    model = _heap(masses, push=1500.0)
+    newton, results = equilibrium._newton, []
+    monkeypatch.setattr(equilibrium, '_newton',
+                        lambda *args: results.append(newton(*args)) or results[-1])
+    solved = equilibrium.solve(model)
+    assert len(results) == 2 and results[0] is None and results[1] is not None
+    assert solved.residual <= equilibrium.NEWTON_ACCEPTED * equilibrium._force_scale(model)

@@ -315,3 +315,20 @@ def test_a_solve_that_fails_for_another_reason_does_not_blame_the_current():
             REPO / 'config' / 'seabed_friction.yaml', {'buoy.mass': 5000.0, **coarse})))
     assert 'static solve did not converge' in str(refused.value)
     assert 'current' not in str(refused.value)
+
+
+def test_a_buoy_too_heavy_for_its_lines_is_refused_below_the_seabed():
+    """
+    The 5 t buoy of the test above in still water: its rest state is below the seabed.
+
+    Newton's method finds it: G 7.1 m below the seabed (z = 0), hanging from the lines'
+    first masses, pressed 1.1 m into the seabed spring (5.3), which the buoy itself does
+    not touch in the model.  An equilibrium of the equations, but not one to start a buoy
+    from: the solve refuses it and says why, with the net weight (5000 kg less the
+    1812 kg of water its 1.77 m^3 displace, times g: 3.13e4 N).
+    """
+    coarse = {f'line.{line}.masses': 4 for line in ('a1', 'a2', 'a3')}
+    with pytest.raises(equilibrium.EquilibriumError, match=r'below the seabed.*3\.128e\+04 N'):
+        equilibrium.solve(MooringModel(parameter_files.load_system(
+            REPO / 'config' / 'seabed_friction.yaml',
+            {'buoy.mass': 5000.0, 'current': [0.0, 0.0, 0.0], **coarse})))

@@ -13,12 +13,19 @@ The start: each line's elastic catenary with seabed contact (:mod:`seabed_catena
 sections, clump weights and floats, the length on the seabed, a heap), first as six
 unknowns of the buoy alone (:func:`catenary_pose`, solved by
 :func:`scipy.optimize.least_squares`), then the masses on those catenaries
-(:func:`catenary_guess`, :mod:`lumped_catenary`).  From there Newton's method
-(:func:`_newton`: a grouped finite-difference Jacobian on the sparsity pattern, each step
-a sparse LU solve, :func:`scipy.sparse.linalg.splu`) solves the buoy and the lumped
-masses together; where it stalls, :func:`scipy.optimize.least_squares` takes over
-(trust-region reflective: exact steps on the dense Jacobian up to :data:`DENSE_LIMIT`
-unknowns, from the same grouped differences as Newton's, LSMR on the sparse one beyond).
+(:func:`catenary_guess`, :mod:`lumped_catenary`; a heap's hanging part plumb,
+:func:`_plumb`).  From there Newton's method (:func:`_newton`: a grouped
+finite-difference Jacobian on the sparsity pattern, each step a sparse LU solve,
+:func:`scipy.sparse.linalg.splu`) solves the buoy and the lumped masses together.  The
+residual has kinks where a segment goes taut or slack and where a mass lands on the
+seabed; a step stops just past the first one it crosses (:func:`_to_first_kink`), and
+a step whose line search fails is damped (:func:`_line_search`).  Where Newton's method
+stalls all the same, it starts again from the buoy's pose on the lumped lines'
+catenaries (``catenary_pose(lumped=True)``), on which the masses of the start rest;
+then :func:`scipy.optimize.least_squares` takes over (trust-region reflective: exact
+steps on the dense Jacobian up to :data:`DENSE_LIMIT` unknowns, from the same grouped
+differences as Newton's, LSMR on the sparse one beyond).  docs/model.md, "Static solve
+with touchdown", has the cases each of these is for.
 Slack segments on the seabed (a heap, or the far end of a line held by friction) carry
 nothing and hold their masses nowhere: their directions are singular, and the Newton
 steps are regularised there (they stay where the start put them, which is an
@@ -87,6 +94,26 @@ them to their own strain, of the same order for mooring lines at rest)."""
 HEAP_SLACK = 0.9
 """A heap is laid out in a zigzag whose segments are this share of their length: slack,
 so that they carry nothing, as the heap's catenary says."""
+
+
+KINK_OVERSHOOT = 1e-2
+"""How far past a kink a Newton step stops (:func:`_to_first_kink`), as a share of the
+largest residual: the tension or the seabed's push there, so small an error that the step
+still reduces the residual, and for a chain with the residual of a heap's start (45 N) a
+strain of 2.6e-8, beyond the finite differences' (sqrt(eps) of the unknowns: 1.5e-8 on a
+1.5 m segment 1.4 m up), so that they see one side only."""
+
+DAMPING = (1e-8, 1.0)
+"""The least and the largest damping of Newton's steps, relative to the Jacobian's largest
+diagonal entry (:func:`_line_search`): none until a line search fails, then from the
+least, ten times more at each failure, a tenth at each full step; the iteration gives up
+beyond the largest."""
+
+LINE_SEARCH_HALVINGS = 10
+"""Halvings of a Newton step after which its line search fails (a thousandth of it)."""
+
+KINK_SECANTS = 4
+"""Secant corrections of the linearly interpolated crossing of a kink."""
 
 
 class EquilibriumError(RuntimeError):
@@ -168,6 +195,35 @@ def _static_friction(model: MooringModel) -> float:
     return settings.axial if settings.in_equilibrium else 0.0
 
 
+def _points(model: MooringModel, x: np.ndarray, unknowns: _Unknowns, t: float,
+            points: np.ndarray) -> np.ndarray:
+    """Write the line points (P, 3) m of the unknowns ``x`` at ``t`` (s) into ``points``."""
+    layout = model.layout_at(t)
+    g_pos, c, masses = unknowns.unpack(x)
+    points[layout.attachment_index] = g_pos + layout.attachment @ c.T
+    points[layout.mass_index] = masses
+    points[layout.end_index] = model.end_points(t)[0]
+    return points
+
+
+def _kinks(model: MooringModel, x: np.ndarray, unknowns: _Unknowns, t: float,
+           scale: float) -> np.ndarray:
+    """
+    Return where the residual at ``x`` is not smooth, as forces over ``scale`` (N).
+
+    Each changes sign at a kink of the residual: a segment goes taut or slack at zero
+    strain, its elastic tension (6.1) k (chord - l); a mass lands on the seabed or leaves
+    it at zero height, the seabed spring's push (5.3) at that height, k_E z.
+    """
+    layout = model.layout_at(t)
+    points = _points(model, x, unknowns, t, np.empty((layout.n_points, 3)))
+    segment = layout.is_segment
+    chords = np.linalg.norm(np.diff(points, axis=0)[segment], axis=1)
+    tension = layout.stiffness[segment] * (chords - layout.length[segment])
+    push = model.buoy.seabed_stiffness * (points[layout.mass_index] @ UP)
+    return np.concatenate([tension, push]) / scale
+
+
 def _residual(model: MooringModel, x: np.ndarray, unknowns: _Unknowns,
               t: float) -> np.ndarray:
     """
@@ -183,12 +239,9 @@ def _residual(model: MooringModel, x: np.ndarray, unknowns: _Unknowns,
     where nothing turns it (``unknowns``).
     """
     layout, work = model.layout_at(t), model.work     # at the winches' present lengths
-    g_pos, c, masses = unknowns.unpack(x)
-    points = work.points
+    g_pos, c, _ = unknowns.unpack(x)
+    points = _points(model, x, unknowns, t, work.points)
     arms = layout.attachment @ c.T
-    points[layout.attachment_index] = g_pos + arms
-    points[layout.mass_index] = masses
-    points[layout.end_index] = model.end_points(t)[0]
     work.velocities[:] = 0.0
     current = model.fluid.current_at(t)
     work.fluid_velocity[:] = current
@@ -346,9 +399,7 @@ def catenary_guess(model: MooringModel, position: np.ndarray, c: np.ndarray,
     the seabed spring (5.3), where it rests, so that Newton's first step sees the spring.
     """
     layout = model.layout_at(t)
-    weights = layout.point_weight[layout.mass_index].copy()
-    np.add.at(weights, np.searchsorted(layout.mass_index, layout.body_point),
-              layout.body_weight)
+    weights = _mass_weights(layout)
     stiffness = model.buoy.seabed_stiffness
     rest = (-np.maximum(weights, 0.0) / stiffness if stiffness > 0.0
             else np.zeros(weights.size))
@@ -359,7 +410,7 @@ def catenary_guess(model: MooringModel, position: np.ndarray, c: np.ndarray,
             first, last = layout.attachment_index[i], layout.end_index[i]
             guesses.append(_parted_guess(top, model.end_points(t)[0][i],
                                          layout.length[first:last],
-                                         rest[first - 2 * i:last - 2 * i - 1],
+                                         rest[_line_masses(layout, i)],
                                          model.parts[i].segment))
             continue
         s = _arclengths(model, i, t)
@@ -371,30 +422,94 @@ def catenary_guess(model: MooringModel, position: np.ndarray, c: np.ndarray,
             guesses.append(end + fraction[:, None] * (top - end))
             continue
         span, height, direction = _plane(top, end)
-        first, last = layout.attachment_index[i], layout.end_index[i]
-        masses = slice(first - 2 * i, last - 2 * i - 1)      # this line's masses
-        lumped = lumped_catenary.LumpedLine(
-            layout.length[first:last], layout.stiffness[first:last] * layout.length[first:last],
-            weights[masses], _static_friction(model))
-        forces = None if solution.heap else lumped_catenary.solve(
-            lumped, (span, height), solution.grounded_anchor,
-            (solution.horizontal, solution.vertical - layout.point_weight[first]))
-        if forces is not None:
+        masses = _line_masses(layout, i)
+        lumped = _lumped_line(model, i, weights[masses], t)
+        forces = None if solution.heap else _lumped_forces(model, lumped, i, solution,
+                                                           (span, height), t)
+        if solution.heap:
+            z, grounded = _plumb(lumped, height, rest[masses])
+            x = np.where(s <= grounded, s * span / grounded, span)
+        elif forces is not None:
             plane = lumped_catenary.nodes(lumped, *forces, (span, height),
                                           solution.grounded_anchor)[1:-1]
             x, z = plane[:, 0], plane[:, 1]
         else:
             x, z = seabed_catenary.profile(shape, solution, s)
-        if solution.heap:
-            x = np.where(s <= solution.grounded, s * span / solution.grounded, span)
         points = end + np.outer(x, direction) + np.outer(z, UP)
         if solution.heap:
-            points = _zigzag(points, s, solution.grounded, span, direction)
+            points = _zigzag(points, s, grounded, span, direction)
         guesses.append(points)
     points = np.concatenate(guesses)
     on_seabed = points[:, 2] <= GROUNDED * model.config.water.depth
     points[:, 2] = np.where(on_seabed, rest, points[:, 2])
     return points
+
+
+def _mass_weights(layout) -> np.ndarray:
+    """Return the net weights (M,) N of the lumped masses, the point bodies' included."""
+    weights = layout.point_weight[layout.mass_index].copy()
+    np.add.at(weights, np.searchsorted(layout.mass_index, layout.body_point),
+              layout.body_weight)
+    return weights
+
+
+def _line_masses(layout, line: int) -> slice:
+    """Return the slice of ``line``'s masses among all masses (M,) of ``layout``."""
+    return slice(layout.attachment_index[line] - 2 * line, layout.end_index[line] - 2 * line - 1)
+
+
+def _lumped_line(model: MooringModel, line: int, weights: np.ndarray,
+                 t: float) -> lumped_catenary.LumpedLine:
+    """Return ``line`` at ``t`` (s) as a lumped line, its masses' net ``weights`` (N)."""
+    layout = model.layout_at(t)
+    rows = slice(layout.attachment_index[line], layout.end_index[line])
+    return lumped_catenary.LumpedLine(layout.length[rows],
+                                      layout.stiffness[rows] * layout.length[rows], weights,
+                                      _static_friction(model))
+
+
+def _lumped_forces(model: MooringModel, lumped: lumped_catenary.LumpedLine, line: int,
+                   solution: seabed_catenary.Solution, top: tuple, t: float):
+    """
+    Return (H, V_1) N of the lumped ``line`` with its top at ``top`` (x, z) m, or None.
+
+    :func:`lumped_catenary.solve` started from the continuous catenary's ``solution``,
+    whose vertical force at the top includes the line mass lumped at P_0 (it rests on
+    the buoy, so V_1 is that much less); None where it does not reach the end point.
+    """
+    weight = model.layout_at(t).point_weight[model.layout_at(t).attachment_index[line]]
+    return lumped_catenary.solve(lumped, top, solution.grounded_anchor,
+                                 (solution.horizontal, solution.vertical - weight))
+
+
+def _plumb(line: lumped_catenary.LumpedLine, height: float, rest: np.ndarray) -> tuple:
+    """
+    Return the heights (n,) m of a heap's masses and the arclength of its touchdown mass.
+
+    The hanging part of a heap (H = 0) hangs plumb from the top at ``height`` (m, above
+    the end point), each segment stretched by the weight it carries, (6.1) and (D1) of
+    :mod:`lumped_catenary` with H = 0, down to the first mass that would sink below its
+    ``rest`` height (m, on the seabed spring): that one is the touchdown, the masses from it
+    on lie on the seabed (height 0), the segment up to it slack where it is shorter.  The
+    continuous catenary's touchdown is not the lumped one's: by it the last hanging mass
+    hung up to a segment's length above the seabed, carried the weight of the arclength
+    below it, and the touchdown mass lay beside it, not below it (a pendulum whose string
+    is slack, from which Newton's method failed with 20 and 30 masses a line).  The
+    touchdown's arclength is returned from the end point, as :func:`_arclengths`.
+    """
+    n = line.weight.size
+    touchdown = n
+    while True:
+        carried = np.cumsum(line.weight[:touchdown][::-1])[::-1]       # below each segment
+        stretched = line.length[:touchdown] * (1.0 + np.maximum(carried, 0.0) / line.stiffness[
+            :touchdown])
+        z = height - np.cumsum(stretched)
+        below = np.flatnonzero(z < rest[:touchdown])
+        if below.size == 0:
+            break
+        touchdown = int(below[0])
+    heights = np.concatenate([z, np.zeros(n - touchdown)])
+    return heights, float(line.length[touchdown + 1:].sum())
 
 
 def _parted_guess(top: np.ndarray, end: np.ndarray, lengths: np.ndarray, rest: np.ndarray,
@@ -462,8 +577,13 @@ def _zigzag(points: np.ndarray, s: np.ndarray, grounded: float, span: float,
 
 
 def _catenary_force(model: MooringModel, line: int, top: np.ndarray, t: float,
-                    starts: dict) -> np.ndarray:
-    """Return the force (3,) N of ``line`` on its attachment at ``top`` (world), catenary."""
+                    starts: dict, lumped: bool = False) -> np.ndarray:
+    """
+    Return the force (3,) N of ``line`` on its attachment at ``top`` (world), catenary.
+
+    ``lumped``: the lumped line's (:func:`_lumped_forces`, with the line mass lumped at
+    P_0), where it reaches its end point and is not a heap, else the continuous one's.
+    """
     if line in model.parts:     # the weight of the piece on the buoy, hanging from it
         layout = model.layout_at(t)
         first = layout.attachment_index[line]
@@ -480,18 +600,28 @@ def _catenary_force(model: MooringModel, line: int, top: np.ndarray, t: float,
         length = float(model.line_lengths(t)[line])
         return -ea * max(distance / length - 1.0, 0.0) * chord / max(distance, 1e-300)
     starts[line] = (solution.horizontal, solution.vertical)
-    _, _, direction = _plane(top, end)
+    span, height, direction = _plane(top, end)
+    if lumped and not solution.heap:
+        layout = model.layout_at(t)
+        forces = _lumped_forces(model, _lumped_line(
+            model, line, _mass_weights(layout)[_line_masses(layout, line)], t), line, solution,
+            (span, height), t)
+        if forces is not None:
+            weight = layout.point_weight[layout.attachment_index[line]]
+            return -forces[0] * direction - (forces[1] + weight) * UP
     return -solution.horizontal * direction - solution.vertical * UP
 
 
 def catenary_pose(model: MooringModel, position: np.ndarray, c: np.ndarray, scale: float,
-                  t: float = 0.0) -> tuple:
+                  t: float = 0.0, lumped: bool = False) -> tuple:
     """
     Return the buoy pose (G (3,) m, C (3, 3)) in equilibrium with catenary lines.
 
     Each line is replaced by its catenary with seabed contact between its attachment and
     its end point (the force of the whole line on the buoy), so that only the six
     coordinates of the buoy are solved for: the start of the full lumped-mass solve.
+    ``lumped``: the lumped lines' catenaries (:func:`_catenary_force`), on which the
+    masses of :func:`catenary_guess` rest, the second start of :func:`solve`.
     """
     turns = _rotates(model, position, c)
     starts: dict = {}
@@ -501,7 +631,7 @@ def catenary_pose(model: MooringModel, position: np.ndarray, c: np.ndarray, scal
         rot = rotation.rotation_vector_matrix(x[3:]) @ c if turns else c
         force, moment = _buoy_loads(model, g_pos, rot, t)
         for line, arm in enumerate(model.layout.attachment @ rot.T):
-            pull = _catenary_force(model, line, g_pos + arm, t, starts)
+            pull = _catenary_force(model, line, g_pos + arm, t, starts, lumped)
             force = force + pull
             moment = moment + np.cross(arm, pull)
         return np.concatenate([force, moment if turns else []]) / scale
@@ -556,12 +686,13 @@ def _rotates(model: MooringModel, position: np.ndarray, c: np.ndarray) -> bool:
     return buoy.shape != hydrostatics.SPHERE and 0.0 < _wet(model, c, position)[0] < 1.0
 
 
-def _start(model: MooringModel, y_guess: np.ndarray, t: float, hold_buoy: bool) -> tuple:
+def _start(model: MooringModel, y_guess: np.ndarray, t: float, hold_buoy: bool,
+           lumped: bool = False) -> tuple:
     """
     Return the unknowns, their start x0, the residual function of x and its force scale.
 
     The start of :func:`solve`: the buoy's pose with the lines' catenaries
-    (:func:`catenary_pose`, from ``y_guess``), the masses on them
+    (:func:`catenary_pose`, from ``y_guess``, ``lumped`` or not), the masses on them
     (:func:`catenary_guess`); the residual is :func:`_residual` over the force scale.
     """
     c0 = model.rotation_matrix(y_guess)
@@ -570,7 +701,7 @@ def _start(model: MooringModel, y_guess: np.ndarray, t: float, hold_buoy: bool) 
     if not hold_buoy and not model.line_names:
         position = _floating_height(model, position, c0, t)
     if not hold_buoy:
-        position, c0 = catenary_pose(model, position, c0, scale, t)
+        position, c0 = catenary_pose(model, position, c0, scale, t, lumped)
     unknowns = _Unknowns(c0, position, hold_buoy, _rotates(model, position, c0))
     start = catenary_guess(model, position, c0, t).ravel()
     x0 = start if hold_buoy else np.concatenate(
@@ -599,13 +730,13 @@ def solve(model: MooringModel, y_guess: np.ndarray = None, t: float = 0.0,
     unknowns, x0, fun, scale = _start(model, y_guess, t, hold_buoy)
     pattern = _sparsity(model, unknowns)
     differences = _differences(pattern)
-    newton = _newton(fun, x0, differences)
-    if newton is not None:
-        x, nfev = newton
-        g_pos, c, masses = unknowns.unpack(x)
-        residual = float(np.abs(fun(x)).max(initial=0.0) * scale)
-        _check_submerged(model, g_pos, c, hold_buoy)
-        return Equilibrium(model.pack(c, g_pos, masses), residual, nfev)
+    solved = _by_newton(model, unknowns, x0, fun, differences, t)
+    if solved is None and model.line_names and not hold_buoy:
+        second, start, residual, _ = _start(model, y_guess, t, hold_buoy, lumped=True)
+        solved = _by_newton(model, second, start, residual,
+                            _differences(_sparsity(model, second)), t)
+    if solved is not None:
+        return solved
     if x0.size <= DENSE_LIMIT:
         def jacobian(x):    # the grouped differences of _newton, not one per column
             return _jacobian(fun, x, fun(x), *differences).toarray()
@@ -626,8 +757,22 @@ def solve(model: MooringModel, y_guess: np.ndarray = None, t: float = 0.0,
                                f'{residual:.3g} N; {result.message}){alone}'
                                f'{_in_a_current(model, y_guess, t, hold_buoy, x0)}')
     g_pos, c, masses = unknowns.unpack(result.x)
-    _check_submerged(model, g_pos, c, hold_buoy)
+    _check_rest(model, g_pos, c, hold_buoy)
     return Equilibrium(model.pack(c, g_pos, masses), float(residual), int(result.nfev))
+
+
+def _by_newton(model: MooringModel, unknowns: _Unknowns, x0: np.ndarray, fun,
+               differences: tuple, t: float):
+    """Return the :class:`Equilibrium` that Newton's method reaches from ``x0``, or None."""
+    scale = _force_scale(model)
+    newton = _newton(fun, x0, differences, lambda x: _kinks(model, x, unknowns, t, scale))
+    if newton is None:
+        return None
+    x, evaluations = newton
+    g_pos, c, masses = unknowns.unpack(x)
+    residual = float(np.abs(fun(x)).max(initial=0.0) * scale)
+    _check_rest(model, g_pos, c, unknowns.hold)
+    return Equilibrium(model.pack(c, g_pos, masses), residual, evaluations)
 
 
 def _in_a_current(model: MooringModel, y_guess: np.ndarray, t: float, hold_buoy: bool,
@@ -653,8 +798,11 @@ def _in_a_current(model: MooringModel, y_guess: np.ndarray, t: float, hold_buoy:
                                      model.config.water.gravity))
     try:
         unknowns, start, fun, _ = _start(model, y_guess, t, hold_buoy)
-        if _newton(fun, start, _differences(_sparsity(model, unknowns))) is None:
+        if _by_newton(model, unknowns, start, fun, _differences(_sparsity(model, unknowns)),
+                      t) is None:
             return ''
+    except EquilibriumError:      # a rest out of the water or below the seabed: none
+        return ''
     finally:
         model.set_fluid(fluid)
     names = ', '.join(model.line_names[line] for line in lines)
@@ -666,14 +814,19 @@ def _in_a_current(model: MooringModel, y_guess: np.ndarray, t: float, hold_buoy:
             f'puts them')
 
 
-def _check_submerged(model: MooringModel, position: np.ndarray, c: np.ndarray,
-                     held: bool) -> None:
+def _check_rest(model: MooringModel, position: np.ndarray, c: np.ndarray,
+                held: bool) -> None:
     """
-    Raise EquilibriumError if a free buoy with G at ``position`` (3,) m rests out of the water.
+    Raise EquilibriumError if a free buoy, G at ``position`` (3,) m, rests out of place.
 
-    With no wetted part (:mod:`hydrostatics`) nothing holds its weight up but its lines, a
-    rest state that is an equilibrium of the equations (a line hanging it from a point
-    above) but not one the solve should start a buoy from.
+    Out of the water or below the seabed.  With no wetted part (:mod:`hydrostatics`)
+    nothing holds its weight up but its lines, a rest state that is an equilibrium of the
+    equations (a line hanging it from a point above) but not one the solve should start a
+    buoy from.  Below the seabed (z = 0; G deeper than the buoy's radius), which the
+    buoy does not touch in the model, a buoy heavier than its water hangs from its lines'
+    first masses pressed into the seabed spring: an equilibrium of the equations too, but
+    not of a buoy on a seabed (a buoy at the seabed, as a line's end lying on it, may sink
+    into the spring with them).
     """
     if held:
         return
@@ -682,6 +835,11 @@ def _check_submerged(model: MooringModel, position: np.ndarray, c: np.ndarray,
         raise EquilibriumError(
             f'static solve: the buoy rests out of the water, G at z = {position[2]:.4g} m '
             f'(still water level z = {model.buoy.still_level:g} m): only its lines hold it')
+    if position @ UP < -model.buoy.radius:
+        raise EquilibriumError(
+            f'static solve: the buoy rests below the seabed, G at z = {position[2]:.4g} m: '
+            f'its buoyancy and its lines cannot hold up its net weight of '
+            f'{model.buoy.net_weight:.4g} N')
 
 
 def column_groups(pattern: sparse.spmatrix) -> list:
@@ -728,50 +886,115 @@ def _differences(pattern: sparse.spmatrix) -> tuple:
     return columns, column_groups(columns)
 
 
-def _newton(fun, x0: np.ndarray, differences: tuple):
+def _newton(fun, x0: np.ndarray, differences: tuple, kinks=None):
     """
     Return (x, evaluations) from Newton's method with a backtracking line search.
 
     The Jacobian is a grouped finite difference on the sparsity pattern (``differences``,
     :func:`_differences`) and each step a sparse LU solve, so a step costs O(number of
     masses); its diagonal is shifted by :data:`REGULARIZATION` (singular directions:
-    slack segments on the seabed).  Iterates to
-    :data:`NEWTON_TARGET`; when a step cannot reduce the residual (a singular Jacobian,
-    e.g. slack lines, or round-off near the target), the point reached is returned if
-    its residual is within :data:`NEWTON_ACCEPTED`, else None: then the trust-region
-    solver takes over.
+    slack segments on the seabed).  ``kinks(x)``, where given, returns the quantities at
+    whose zeros the residual has a kink (:func:`_kinks`); a step stops just past the first
+    kink it crosses (:func:`_to_first_kink`), where the next Jacobian sees the other side.
+    Iterates to :data:`NEWTON_TARGET`; when a step cannot reduce the residual (a singular
+    Jacobian, e.g. slack lines, or round-off near the target), the point reached is
+    returned if its residual is within :data:`NEWTON_ACCEPTED`, else None: then the
+    trust-region solver takes over.
     """
     pattern, groups = differences
-    identity = sparse.identity(x0.size, format='csc')
     x, f = x0.copy(), fun(x0)
-    evaluations = 1
+    evaluations, damping = 1, 0.0
 
     def reached():
         return (x, evaluations) if np.abs(f).max(initial=0.0) < NEWTON_ACCEPTED else None
 
     for _ in range(NEWTON_ITERATIONS):
-        norm = np.linalg.norm(f)
         if np.abs(f).max(initial=0.0) < NEWTON_TARGET:    # also no unknowns at all
             return x, evaluations
         jac = _jacobian(fun, x, f, pattern, groups)
         evaluations += len(groups)
-        shift = REGULARIZATION * max(float(np.abs(jac.diagonal()).max()), 1e-300)
-        try:
-            step = sparse_linalg.splu(jac + shift * identity).solve(-f)
-        except RuntimeError:
-            return reached()
-        fraction = 1.0
-        while fraction > 1e-3:
-            trial = x + fraction * step
-            f_trial = fun(trial)
-            evaluations += 1
-            if np.linalg.norm(f_trial) < (1.0 - 1e-4 * fraction) * norm:
+        while True:
+            taken = _line_search(fun, x, f, jac, damping, kinks)
+            if taken is None:
+                return reached()
+            trial, f_trial, halvings, spent = taken
+            evaluations += spent
+            if trial is not None:
                 break
-            fraction *= 0.5
-        else:
-            return reached()
+            damping = max(10.0 * damping, DAMPING[0])
+            if damping > DAMPING[1] or reached() is not None:     # or round-off at the end
+                return reached()
         x, f = trial, f_trial
+        if halvings == 0:
+            damping = 0.0 if damping <= DAMPING[0] else 0.1 * damping
     return reached()
+
+
+def _line_search(fun, x: np.ndarray, f: np.ndarray, jac: sparse.csc_matrix, damping: float,
+                 kinks) -> tuple:
+    """
+    Return (x, fun(x), halvings, evaluations) after one damped Newton step, or None.
+
+    The step solves (J + (r - damping) d I) p = -f, d the largest diagonal entry of the
+    Jacobian ``jac`` in magnitude, r :data:`REGULARIZATION`; the forces' Jacobian is
+    negative definite at a stable rest state, so the damping stiffens every direction
+    (towards a step along the forces, as a dynamic relaxation's).  From the fraction
+    that ends just past the step's first kink (:func:`_to_first_kink`, with ``kinks``)
+    it is halved until the residual's norm decreases (Armijo); x and fun(x) are None
+    when it does not within :data:`LINE_SEARCH_HALVINGS`, and the result is None when
+    the matrix is singular.
+    """
+    diagonal = max(float(np.abs(jac.diagonal()).max()), 1e-300)
+    identity = sparse.identity(x.size, format='csc')
+    try:
+        step = sparse_linalg.splu(jac + (REGULARIZATION - damping) * diagonal * identity
+                                  ).solve(-f)
+    except RuntimeError:
+        return None
+    norm = np.linalg.norm(f)
+    fraction = 1.0 if kinks is None else _to_first_kink(
+        kinks, x, step, KINK_OVERSHOOT * np.abs(f).max())
+    for halvings in range(LINE_SEARCH_HALVINGS):
+        trial = x + fraction * step
+        f_trial = fun(trial)
+        if np.linalg.norm(f_trial) < (1.0 - 1e-4 * fraction) * norm:
+            return trial, f_trial, halvings, halvings + 1
+        fraction *= 0.5
+    return None, None, LINE_SEARCH_HALVINGS, LINE_SEARCH_HALVINGS
+
+
+def _to_first_kink(kinks, x: np.ndarray, step: np.ndarray, overshoot: float) -> float:
+    """
+    Return the fraction of the Newton ``step`` from ``x`` that ends just past its first kink.
+
+    The Jacobian at ``x`` knows one side of each kink only: a slack segment has no
+    stiffness in it, a mass above the seabed no seabed spring, so a step that takes a
+    segment taut or a mass into the seabed (or the reverse) follows a linear model that
+    no longer holds beyond (at a heap's touchdown, a slack segment stretched by a quarter
+    of its length).  The step therefore stops where the first of the ``kinks(x)``
+    changes sign, at :data:`KINK_OVERSHOOT` past it, so that the next Jacobian's
+    finite differences see the side it went to; 1.0 when it crosses none.  The crossing
+    is interpolated linearly between both ends of the step, then corrected by secants on
+    that kink's own value.
+    """
+    before, after = kinks(x), kinks(x + step)
+    crossed = np.flatnonzero((np.sign(before) * np.sign(after) < 0.0)
+                             & (np.abs(after) > overshoot / KINK_OVERSHOOT))
+    if crossed.size == 0:
+        return 1.0
+    target = np.sign(after[crossed]) * overshoot
+    fractions = (before[crossed] - target) / (before[crossed] - after[crossed])
+    first = int(np.argmin(fractions))
+    kink, goal = crossed[first], target[first]
+    previous, fraction = (0.0, before[kink]), float(fractions[first])
+    for _ in range(KINK_SECANTS):
+        value = kinks(x + fraction * step)[kink]
+        if abs(value - goal) <= 0.1 * overshoot or value == previous[1]:
+            break
+        previous, fraction = (fraction, value), fraction + (goal - value) * (
+            fraction - previous[0]) / (value - previous[1])
+        fraction = min(max(fraction, 0.0), 1.0)
+    return max(fraction, 1e-9)
 
 
 def _force_scale(model: MooringModel) -> float:

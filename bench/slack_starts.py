@@ -2,7 +2,7 @@
 Which start of the static solve converges on slack lines and heaps.
 
 config/seabed_friction.yaml in still water, pushed by ``--pushes`` (N, towards -x: a2
-and a3 go slack, heaps from about 2.5 kN on), with each number of ``--masses`` a line.
+and a3 go slack, heaps from about 2 kN on), with each number of ``--masses`` a line.
 For each case: whether Newton's method converges from the first start (the buoy's pose
 on the lines' continuous catenaries), from the second (on the lumped lines'
 catenaries), or from neither, where :func:`equilibrium.solve` hands over to least
@@ -36,18 +36,17 @@ def model_of(push: float, masses: int) -> MooringModel:
 
 def converges(model: MooringModel) -> str:
     """Return 'first', 'second' or 'neither': the start from which Newton's method converges."""
-    guess = model.initial_state()
-    for name, lumped in (('first', False), ('second', True)):
-        unknowns, x0, fun, _ = equilibrium._start(model, guess, 0.0, False, lumped)
-        differences = equilibrium._differences(equilibrium._sparsity(model, unknowns))
-        if equilibrium._by_newton(model, unknowns, x0, fun, differences, 0.0) is not None:
+    starts = equilibrium._starts(model, model.initial_state(), 0.0, False)
+    for name, start in zip(('first', 'second'), starts):
+        if equilibrium._by_newton(model, *start, 0.0) is not None:
             return name
     return 'neither'
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
-    parser.add_argument('--pushes', type=float, nargs='+', default=[1500.0, 3000.0, 4500.0])
+    parser.add_argument('--pushes', type=float, nargs='+',
+                        default=[1500.0, 2000.0, 2500.0, 3000.0, 4500.0])
     parser.add_argument('--masses', type=int, nargs='+',
                         default=[5, 8, 12, 16, 20, 25, 30, 35, 40, 50])
     args = parser.parse_args()

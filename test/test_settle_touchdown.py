@@ -184,11 +184,12 @@ def test_a_heap_rests_plumb_below_its_buoy_with_any_number_of_masses(masses, mon
 
     Checked: Newton's method converges (least squares does not take over), and the rest state
     is the frictionless heap's (H = 0 on a2 and a3): their hanging masses lie plumb below
-    the fairlead.  Tolerance: a hanging mass held by a tension T >= 47 N (the least,
-    that of the last hanging mass with 5 masses a line is more) that is off the plumb by
-    d pulls sideways with T d / l; the solve's own acceptance (1e-9 of the 3e3 N force
-    scale, NEWTON_ACCEPTED) bounds that at 3e-6 N, so d <= 3e-6 N * 2 m / 47 N = 1.3e-7 m
-    for every segment, 1e-6 m summed over the hanging masses.
+    the fairlead.  Tolerance: the segment above the k-th hanging mass from the bottom
+    carries at least k w l (w = 33 N/m submerged, l the segment length), so a mass off
+    the plumb line of the one above by d is pulled back by at least w d; the solve's own
+    acceptance (NEWTON_ACCEPTED, 1e-9 of the 3e3 N force scale) bounds that force at
+    3e-6 N, so d <= 9e-8 m a segment, and the offsets add up over at most 30 hanging
+    masses (60 a line) to 2.7e-6 m; 1e-5 m.  (Measured: 5e-12 m.)
     """
     model = _heap(masses)
     newton, results = equilibrium._newton, []
@@ -203,7 +204,7 @@ def test_a_heap_rests_plumb_below_its_buoy_with_any_number_of_masses(masses, mon
         hanging = nodes[1:][nodes[1:, 2] > 0.0]
         assert len(hanging) >= 1, name
         np.testing.assert_allclose(hanging[:, :2], np.broadcast_to(nodes[0, :2], (len(
-            hanging), 2)), rtol=0, atol=1e-6)
+            hanging), 2)), rtol=0, atol=1e-5)
 
 
 @pytest.mark.parametrize('masses', [12, 20])
@@ -229,3 +230,35 @@ def test_nearly_slack_lines_start_from_the_lumped_catenaries(masses, monkeypatch
     solved = equilibrium.solve(model)
     assert len(results) == 2 and results[0] is None and results[1] is not None
     assert solved.residual <= equilibrium.NEWTON_ACCEPTED * equilibrium._force_scale(model)
+
+
+def test_a_heap_whose_masses_all_hang_starts_on_its_catenary():
+    """
+    Three 16 m lines anchored 0.5 m out below the buoy, pushed down 500 N: heaps (H = 0).
+
+    Their lumped masses all hang plumb above the seabed (5 masses 2.7 m apart, the
+    lowest 1.36 m up), while the catenary lays 1.3 m on it: no mass of the plumb layout
+    touches down, and the start once divided by the zero length of its
+    grounded part (ZeroDivisionError; before that, an IndexError in the zigzag).  Now
+    such a heap starts on the catenary's layout: the start is finite, every mass at or
+    above its rest height on the seabed spring.
+    """
+    params = parameter_files.load_parameter_file(CONFIG / 'seabed_friction.yaml')
+    params.update({'waves.components': [], 'current': [0.0, 0.0, 0.0],
+                   'external.force': [0.0, 0.0, -500.0]})
+    ends = {'a1': [0.5, 0.0, 0.0], 'a2': [-0.25, 0.433, 0.0], 'a3': [-0.25, -0.433, 0.0]}
+    for line, end in ends.items():
+        params.update({f'line.{line}.end_point': end, f'line.{line}.length': 16.0,
+                       f'line.{line}.masses': 5})
+    model = MooringModel(parameters.from_params(params))
+    y = model.initial_state()
+    c = model.rotation_matrix(y)
+    position, c = equilibrium.catenary_pose(model, c @ model.split(y)[1], c,
+                                            equilibrium._force_scale(model))
+    heaps = [equilibrium._solve_line(model, i, position + c @ line.attachment, 0.0)[0].heap
+             for i, line in enumerate(model.config.lines)]
+    assert all(heaps), heaps
+    guess = equilibrium.catenary_guess(model, position, c)
+    assert np.all(np.isfinite(guess))
+    rest = -equilibrium._mass_weights(model.layout) / model.buoy.seabed_stiffness
+    assert np.all(guess[:, 2] >= rest - 1e-12)

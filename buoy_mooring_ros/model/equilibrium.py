@@ -42,6 +42,7 @@ friction.
 """
 
 from dataclasses import dataclass
+import itertools
 
 import numpy as np
 from scipy import optimize
@@ -106,11 +107,12 @@ strain of 2.6e-8, beyond the finite differences' (sqrt(eps) of the unknowns: 1.5
 DAMPING = (1e-8, 1.0)
 """The least and the largest damping of Newton's steps, relative to the Jacobian's largest
 diagonal entry (:func:`_line_search`): none until a line search fails, then from the
-least, ten times more at each failure, a tenth at each full step; the iteration gives up
-beyond the largest."""
+least, ten times more at each failure, a tenth at each step taken without halving (whole,
+or up to its first kink); the iteration gives up beyond the largest."""
 
 LINE_SEARCH_HALVINGS = 10
-"""Halvings of a Newton step after which its line search fails (a thousandth of it)."""
+"""Tries of a Newton step's line search, each half the one before (the last 1/512 of the
+fraction it started from), after which it fails."""
 
 KINK_SECANTS = 4
 """Secant corrections of the linearly interpolated crossing of a kink."""
@@ -400,9 +402,7 @@ def catenary_guess(model: MooringModel, position: np.ndarray, c: np.ndarray,
     """
     layout = model.layout_at(t)
     weights = _mass_weights(layout)
-    stiffness = model.buoy.seabed_stiffness
-    rest = (-np.maximum(weights, 0.0) / stiffness if stiffness > 0.0
-            else np.zeros(weights.size))
+    rest = _rest_heights(model, weights)
     guesses = [np.zeros((0, 3))]      # a buoy without lines has no masses
     for i, line in enumerate(model.config.lines):
         top = position + c @ line.attachment
@@ -426,18 +426,23 @@ def catenary_guess(model: MooringModel, position: np.ndarray, c: np.ndarray,
         lumped = _lumped_line(model, i, weights[masses], t)
         forces = None if solution.heap else _lumped_forces(model, lumped, i, solution,
                                                            (span, height), t)
-        if solution.heap:
-            z, grounded = _plumb(lumped, height, rest[masses])
-            x = np.where(s <= grounded, s * span / grounded, span)
+        plumb = _heap_plumb(model, i, lumped, span, height, t) if solution.heap else None
+        if plumb is not None:
+            z, touchdown = plumb
+            on_ground, grounded = np.arange(s.size) >= touchdown, float(s[touchdown])
+            x = np.where(on_ground, s * span / grounded, span)
         elif forces is not None:
             plane = lumped_catenary.nodes(lumped, *forces, (span, height),
                                           solution.grounded_anchor)[1:-1]
             x, z = plane[:, 0], plane[:, 1]
         else:
             x, z = seabed_catenary.profile(shape, solution, s)
+            if solution.heap:   # the lumped heap would not reach its anchor: the catenary's
+                on_ground, grounded = s <= solution.grounded, solution.grounded
+                x = np.where(on_ground, s * span / grounded, span)
         points = end + np.outer(x, direction) + np.outer(z, UP)
         if solution.heap:
-            points = _zigzag(points, s, grounded, span, direction)
+            points = _zigzag(points, s, on_ground, grounded, span, direction)
         guesses.append(points)
     points = np.concatenate(guesses)
     on_seabed = points[:, 2] <= GROUNDED * model.config.water.depth
@@ -451,6 +456,13 @@ def _mass_weights(layout) -> np.ndarray:
     np.add.at(weights, np.searchsorted(layout.mass_index, layout.body_point),
               layout.body_weight)
     return weights
+
+
+def _rest_heights(model: MooringModel, weights: np.ndarray) -> np.ndarray:
+    """Return the heights (m) at which masses of net ``weights`` (N) rest on the seabed (5.3)."""
+    stiffness = model.buoy.seabed_stiffness
+    return (-np.maximum(weights, 0.0) / stiffness if stiffness > 0.0
+            else np.zeros(weights.size))
 
 
 def _line_masses(layout, line: int) -> slice:
@@ -477,14 +489,34 @@ def _lumped_forces(model: MooringModel, lumped: lumped_catenary.LumpedLine, line
     whose vertical force at the top includes the line mass lumped at P_0 (it rests on
     the buoy, so V_1 is that much less); None where it does not reach the end point.
     """
-    weight = model.layout_at(t).point_weight[model.layout_at(t).attachment_index[line]]
+    layout = model.layout_at(t)
+    weight = layout.point_weight[layout.attachment_index[line]]
     return lumped_catenary.solve(lumped, top, solution.grounded_anchor,
                                  (solution.horizontal, solution.vertical - weight))
 
 
+def _heap_plumb(model: MooringModel, line: int, lumped: lumped_catenary.LumpedLine,
+                span: float, height: float, t: float):
+    """
+    Return the heap ``line`` laid plumb (:func:`_plumb`), or None where it cannot be.
+
+    ``lumped`` the line (:func:`_lumped_line`), its top ``span`` and ``height`` (m) from
+    the end point.  None where no mass reaches the seabed, or where the masses from the
+    touchdown on would not reach over the span to the end point (near the onset of a
+    heap the lumped touchdown lies up to a segment higher up the line than the
+    catenary's: the grounded part would be stretched taut, by 2-3 %): then the start
+    takes the continuous catenary's heap.
+    """
+    heights, touchdown = _plumb(lumped, height, _rest_heights(model, lumped.weight))
+    s = _arclengths(model, line, t)
+    if touchdown == s.size or s[touchdown] < span:
+        return None
+    return heights, touchdown
+
+
 def _plumb(line: lumped_catenary.LumpedLine, height: float, rest: np.ndarray) -> tuple:
     """
-    Return the heights (n,) m of a heap's masses and the arclength of its touchdown mass.
+    Return the heights (n,) m of a heap's masses and the index of its touchdown mass.
 
     The hanging part of a heap (H = 0) hangs plumb from the top at ``height`` (m, above
     the end point), each segment stretched by the weight it carries, (6.1) and (D1) of
@@ -495,7 +527,7 @@ def _plumb(line: lumped_catenary.LumpedLine, height: float, rest: np.ndarray) ->
     hung up to a segment's length above the seabed, carried the weight of the arclength
     below it, and the touchdown mass lay beside it, not below it (a pendulum whose string
     is slack, from which Newton's method failed with 20 and 30 masses a line).  The
-    touchdown's arclength is returned from the end point, as :func:`_arclengths`.
+    touchdown is n where every mass hangs.
     """
     n = line.weight.size
     touchdown = n
@@ -508,8 +540,7 @@ def _plumb(line: lumped_catenary.LumpedLine, height: float, rest: np.ndarray) ->
         if below.size == 0:
             break
         touchdown = int(below[0])
-    heights = np.concatenate([z, np.zeros(n - touchdown)])
-    return heights, float(line.length[touchdown + 1:].sum())
+    return np.concatenate([z, np.zeros(n - touchdown)]), touchdown
 
 
 def _parted_guess(top: np.ndarray, end: np.ndarray, lengths: np.ndarray, rest: np.ndarray,
@@ -551,10 +582,10 @@ def _hang(held: np.ndarray, lengths: np.ndarray, rest: np.ndarray,
     return np.array(points).reshape(-1, 3)
 
 
-def _zigzag(points: np.ndarray, s: np.ndarray, grounded: float, span: float,
-            direction: np.ndarray) -> np.ndarray:
+def _zigzag(points: np.ndarray, s: np.ndarray, on_ground: np.ndarray, grounded: float,
+            span: float, direction: np.ndarray) -> np.ndarray:
     """
-    Return ``points`` with the grounded ones (s <= grounded) in a slack zigzag.
+    Return ``points`` with the grounded ones (``on_ground``, (n,) bool) in a slack zigzag.
 
     A heap's grounded part of length ``grounded`` lies over the horizontal ``span`` (m):
     the masses alternate across the line's plane by what makes each segment
@@ -562,7 +593,9 @@ def _zigzag(points: np.ndarray, s: np.ndarray, grounded: float, span: float,
     end point, in the order of the masses: from the buoy), but the one at the touchdown,
     which stays in the plane so that its segment up to the hanging part is not stretched.
     """
-    on_ground = np.flatnonzero(s <= grounded)
+    on_ground = np.flatnonzero(on_ground)
+    if on_ground.size == 0 or grounded <= 0.0:
+        return points
     across = (np.array([-direction[1], direction[0], 0.0]) if span > 0.0
               else np.array([0.0, 1.0, 0.0]))
     squeeze = span / grounded
@@ -582,7 +615,8 @@ def _catenary_force(model: MooringModel, line: int, top: np.ndarray, t: float,
     Return the force (3,) N of ``line`` on its attachment at ``top`` (world), catenary.
 
     ``lumped``: the lumped line's (:func:`_lumped_forces`, with the line mass lumped at
-    P_0), where it reaches its end point and is not a heap, else the continuous one's.
+    P_0, or a heap's hanging masses, :func:`_heap_plumb`) where there is one, else the
+    continuous one's.
     """
     if line in model.parts:     # the weight of the piece on the buoy, hanging from it
         layout = model.layout_at(t)
@@ -601,14 +635,18 @@ def _catenary_force(model: MooringModel, line: int, top: np.ndarray, t: float,
         return -ea * max(distance / length - 1.0, 0.0) * chord / max(distance, 1e-300)
     starts[line] = (solution.horizontal, solution.vertical)
     span, height, direction = _plane(top, end)
-    if lumped and not solution.heap:
+    if lumped:
         layout = model.layout_at(t)
-        forces = _lumped_forces(model, _lumped_line(
-            model, line, _mass_weights(layout)[_line_masses(layout, line)], t), line, solution,
-            (span, height), t)
-        if forces is not None:
-            weight = layout.point_weight[layout.attachment_index[line]]
-            return -forces[0] * direction - (forces[1] + weight) * UP
+        shape = _lumped_line(model, line, _mass_weights(layout)[_line_masses(layout, line)], t)
+        top_weight = layout.point_weight[layout.attachment_index[line]]
+        if solution.heap:       # hanging plumb: the weight of the hanging masses
+            plumb = _heap_plumb(model, line, shape, span, height, t)
+            if plumb is not None:
+                return -(top_weight + shape.weight[:plumb[1]].sum()) * UP
+        else:
+            forces = _lumped_forces(model, shape, line, solution, (span, height), t)
+            if forces is not None:
+                return -forces[0] * direction - (forces[1] + top_weight) * UP
     return -solution.horizontal * direction - solution.vertical * UP
 
 
@@ -727,16 +765,15 @@ def solve(model: MooringModel, y_guess: np.ndarray = None, t: float = 0.0,
     """
     if y_guess is None:
         y_guess = model.initial_state()
-    unknowns, x0, fun, scale = _start(model, y_guess, t, hold_buoy)
+    starts = _starts(model, y_guess, t, hold_buoy)
+    first = next(starts)
+    for start in itertools.chain([first], starts):
+        solved = _by_newton(model, *start, t)
+        if solved is not None:
+            return solved
+    unknowns, x0, fun, scale = first
     pattern = _sparsity(model, unknowns)
     differences = _differences(pattern)
-    solved = _by_newton(model, unknowns, x0, fun, differences, t)
-    if solved is None and model.line_names and not hold_buoy:
-        second, start, residual, _ = _start(model, y_guess, t, hold_buoy, lumped=True)
-        solved = _by_newton(model, second, start, residual,
-                            _differences(_sparsity(model, second)), t)
-    if solved is not None:
-        return solved
     if x0.size <= DENSE_LIMIT:
         def jacobian(x):    # the grouped differences of _newton, not one per column
             return _jacobian(fun, x, fun(x), *differences).toarray()
@@ -761,10 +798,28 @@ def solve(model: MooringModel, y_guess: np.ndarray = None, t: float = 0.0,
     return Equilibrium(model.pack(c, g_pos, masses), float(residual), int(result.nfev))
 
 
-def _by_newton(model: MooringModel, unknowns: _Unknowns, x0: np.ndarray, fun,
-               differences: tuple, t: float):
-    """Return the :class:`Equilibrium` that Newton's method reaches from ``x0``, or None."""
-    scale = _force_scale(model)
+def _starts(model: MooringModel, y_guess: np.ndarray, t: float, hold_buoy: bool):
+    """
+    Yield the starts of :func:`solve` (:func:`_start`), the next one when asked for.
+
+    First the buoy's pose on the lines' continuous catenaries; then, for a free buoy with
+    lines, on the lumped lines' catenaries, on which the masses of the start rest.
+    """
+    yield _start(model, y_guess, t, hold_buoy)
+    if model.line_names and not hold_buoy:
+        yield _start(model, y_guess, t, hold_buoy, lumped=True)
+
+
+def _by_newton(model: MooringModel, unknowns: _Unknowns, x0: np.ndarray, fun, scale: float,
+               t: float):
+    """
+    Return the :class:`Equilibrium` that Newton's method reaches from ``x0``, or None.
+
+    A start of :func:`_starts`: ``unknowns``, ``x0``, the residual ``fun`` over the force
+    ``scale`` (N); raises :class:`EquilibriumError` for a rest state out of place
+    (:func:`_check_rest`).
+    """
+    differences = _differences(_sparsity(model, unknowns))
     newton = _newton(fun, x0, differences, lambda x: _kinks(model, x, unknowns, t, scale))
     if newton is None:
         return None
@@ -780,8 +835,8 @@ def _in_a_current(model: MooringModel, y_guess: np.ndarray, t: float, hold_buoy:
     """
     Return why a failed solve failed when the current is why, else ''.
 
-    That is when the same solve converges without the current (Newton's method from the
-    catenaries, in still water), and lines lie on the seabed at the start ``x0`` (the
+    That is when the same solve converges without the current (Newton's method from its
+    starts, in still water), and lines lie on the seabed at the start ``x0`` (the
     unknowns of the failed solve).  At rest only a line's tension holds the current's
     drag on the part of it on the seabed: the dynamics' friction vanishes with the
     speed, and ``seabed.friction.in_equilibrium`` acts along the line, towards its end
@@ -797,9 +852,8 @@ def _in_a_current(model: MooringModel, y_guess: np.ndarray, t: float, hold_buoy:
     model.set_fluid(waves.FluidField((), 'airy', model.config.water.depth,
                                      model.config.water.gravity))
     try:
-        unknowns, start, fun, _ = _start(model, y_guess, t, hold_buoy)
-        if _by_newton(model, unknowns, start, fun, _differences(_sparsity(model, unknowns)),
-                      t) is None:
+        if not any(_by_newton(model, *start, t) is not None
+                   for start in _starts(model, y_guess, t, hold_buoy)):
             return ''
     except EquilibriumError:      # a rest out of the water or below the seabed: none
         return ''
@@ -822,7 +876,7 @@ def _check_rest(model: MooringModel, position: np.ndarray, c: np.ndarray,
     Out of the water or below the seabed.  With no wetted part (:mod:`hydrostatics`)
     nothing holds its weight up but its lines, a rest state that is an equilibrium of the
     equations (a line hanging it from a point above) but not one the solve should start a
-    buoy from.  Below the seabed (z = 0; G deeper than the buoy's radius), which the
+    buoy from.  Below the seabed (z = 0; G deeper than the buoy's reach), which the
     buoy does not touch in the model, a buoy heavier than its water hangs from its lines'
     first masses pressed into the seabed spring: an equilibrium of the equations too, but
     not of a buoy on a seabed (a buoy at the seabed, as a line's end lying on it, may sink
@@ -835,7 +889,7 @@ def _check_rest(model: MooringModel, position: np.ndarray, c: np.ndarray,
         raise EquilibriumError(
             f'static solve: the buoy rests out of the water, G at z = {position[2]:.4g} m '
             f'(still water level z = {model.buoy.still_level:g} m): only its lines hold it')
-    if position @ UP < -model.buoy.radius:
+    if position @ UP < -model.config.buoy.reach:
         raise EquilibriumError(
             f'static solve: the buoy rests below the seabed, G at z = {position[2]:.4g} m: '
             f'its buoyancy and its lines cannot hold up its net weight of '

@@ -207,21 +207,22 @@ def test_a_heap_rests_plumb_below_its_buoy_with_any_number_of_masses(masses, mon
             hanging), 2)), rtol=0, atol=1e-5)
 
 
-@pytest.mark.parametrize('masses', [12, 20])
+@pytest.mark.parametrize('masses', [16, 30])
 def test_nearly_slack_lines_start_from_the_lumped_catenaries(masses, monkeypatch):
     """
     Pushed 1.5 kN instead of 3 kN, a2 and a3 are not heaps but nearly slack.
 
-    Their catenaries pull with H = 5.5 N (12 masses a line) and 6.3 N: their 18 m on
-    the seabed are taut by a strain of 3e-7, sideways held by T / l = 2.4 N/m against
-    the 7.4e6 N/m of their axis.  The lumped lines pull 12 N and 14 N more down than
-    their continuous catenaries (at the solved pose), so from the continuous catenaries'
-    buoy pose Newton's steps moved the buoy, and the grounded masses across that weak
-    stiffness, and stalled (and least squares after them: 0.26 N left with 12 masses, in
-    45 s); the solve fails over to a second start, the pose on the lumped lines'
-    catenaries (``equilibrium.catenary_pose(lumped=True)``), from which it converges.
-    Checked: the first Newton iteration fails, the second converges, within the solve's
-    acceptance (NEWTON_ACCEPTED of the force scale).
+    At rest they pull with H = 7.3 N (16 masses a line) and 8.5 N: their grounded parts
+    are taut by strains of 4e-7 and 5e-7, sideways held by T / l = 4.1 N/m and 8.7 N/m
+    against the 9.5e6 N/m and 1.7e7 N/m of their axis, and the lumped lines pull 19 N
+    less and 9 N more down than their continuous catenaries.  From the continuous
+    catenaries' buoy pose Newton's steps move the buoy, and the grounded masses across
+    that weak stiffness, and stall; the solve fails over to a second start, the pose on
+    the lumped lines' catenaries (``equilibrium.catenary_pose(lumped=True)``), from which
+    it converges (with 30 iterations a start instead of 150, neither start converged
+    with 30 masses, and least squares failed after 26 s, 0.12 N left).  Checked: the
+    first Newton iteration fails, the second converges, within the solve's acceptance
+    (NEWTON_ACCEPTED of the force scale).
     """
     model = _heap(masses, push=1500.0)
     newton, results = equilibrium._newton, []

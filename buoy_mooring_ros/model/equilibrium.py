@@ -68,8 +68,10 @@ iterative (LSMR) on the sparse Jacobian, which converges more slowly."""
 MAX_EVALUATIONS = 2000
 """Residual evaluations after which the solve is given up."""
 
-NEWTON_ITERATIONS = 30
-"""Newton steps tried before the trust-region solver takes over."""
+NEWTON_ITERATIONS = 150
+"""Newton steps tried from each start before the next start or the trust-region solver.
+Taut moorings converge in under ten; nearly slack lines, whose line searches halve every
+step, took 31 to 150 (bench/slack_starts.py: 1.5 and 2 kN, docs/model.md)."""
 
 NEWTON_TARGET = 1e-12
 """Newton stops when the largest residual, relative to the force scale, is below this."""

@@ -29,7 +29,7 @@ import report  # noqa: E402
 
 from buoy_mooring_ros.interface import parameter_files  # noqa: E402
 from buoy_mooring_ros.interface import parameters  # noqa: E402
-from buoy_mooring_ros.model import equilibrium  # noqa: E402
+from buoy_mooring_ros.model import sparse_newton  # noqa: E402
 from buoy_mooring_ros.simulation import Simulation  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -46,7 +46,7 @@ def lift_mass_limit() -> None:
 @contextlib.contextmanager
 def newton_outcomes():
     """Record, in the list yielded, whether each static solve's Newton iteration converged."""
-    newton = equilibrium._newton
+    newton = sparse_newton.solve
     converged = []
 
     def recorded(*args, **kwargs):
@@ -54,11 +54,11 @@ def newton_outcomes():
         converged.append(result is not None)
         return result
 
-    equilibrium._newton = recorded
+    sparse_newton.solve = recorded
     try:
         yield converged
     finally:
-        equilibrium._newton = newton
+        sparse_newton.solve = newton
 
 
 def measure(path: Path, masses: int) -> list:

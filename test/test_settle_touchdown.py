@@ -16,6 +16,7 @@ from buoy_mooring_ros.interface import parameter_files
 from buoy_mooring_ros.interface import parameters
 from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import outputs
+from buoy_mooring_ros.model import sparse_newton
 from buoy_mooring_ros.model.assembly import MooringModel
 from buoy_mooring_ros.simulation import Simulation
 
@@ -180,7 +181,7 @@ def test_a_heap_rests_plumb_below_its_buoy_with_any_number_of_masses(masses, mon
     the seabed, beside the touchdown mass instead of above it, and Newton's steps
     stretched the slack segment between them by a quarter of its length.  The start now
     hangs the masses plumb (``equilibrium._plumb``), a step stops past the first kink it
-    crosses and a failed line search damps the next step (``equilibrium._newton``).
+    crosses and a failed line search damps the next step (``sparse_newton.solve``).
 
     Checked: Newton's method converges (least squares does not take over), and the rest state
     is the frictionless heap's (H = 0 on a2 and a3): their hanging masses lie plumb below
@@ -192,12 +193,12 @@ def test_a_heap_rests_plumb_below_its_buoy_with_any_number_of_masses(masses, mon
     masses (60 a line) to 2.7e-6 m; 1e-5 m.  (Measured: 5e-12 m.)
     """
     model = _heap(masses)
-    newton, results = equilibrium._newton, []
-    monkeypatch.setattr(equilibrium, '_newton',
+    newton, results = sparse_newton.solve, []
+    monkeypatch.setattr(sparse_newton, 'solve',
                         lambda *args: results.append(newton(*args)) or results[-1])
     solved = equilibrium.solve(model)
     assert len(results) == 1 and results[0] is not None     # no least squares after it
-    assert solved.residual <= equilibrium.NEWTON_ACCEPTED * equilibrium._force_scale(model)
+    assert solved.residual <= sparse_newton.NEWTON_ACCEPTED * equilibrium._force_scale(model)
     snapshot = outputs.snapshot(model, 0.0, solved.state)
     for name in ('a2', 'a3'):
         nodes = snapshot.lines[name].nodes
@@ -225,12 +226,12 @@ def test_nearly_slack_lines_start_from_the_lumped_catenaries(masses, monkeypatch
     (NEWTON_ACCEPTED of the force scale).
     """
     model = _heap(masses, push=1500.0)
-    newton, results = equilibrium._newton, []
-    monkeypatch.setattr(equilibrium, '_newton',
+    newton, results = sparse_newton.solve, []
+    monkeypatch.setattr(sparse_newton, 'solve',
                         lambda *args: results.append(newton(*args)) or results[-1])
     solved = equilibrium.solve(model)
     assert len(results) == 2 and results[0] is None and results[1] is not None
-    assert solved.residual <= equilibrium.NEWTON_ACCEPTED * equilibrium._force_scale(model)
+    assert solved.residual <= sparse_newton.NEWTON_ACCEPTED * equilibrium._force_scale(model)
 
 
 def test_a_heap_whose_masses_all_hang_starts_on_its_catenary():

@@ -14,12 +14,12 @@ sections, clump weights and floats, the length on the seabed, a heap), first as 
 unknowns of the buoy alone (:func:`catenary_pose`, solved by
 :func:`scipy.optimize.least_squares`), then the masses on those catenaries
 (:func:`catenary_guess`, :mod:`lumped_catenary`; a heap's hanging part plumb,
-:func:`_plumb`).  From there Newton's method (:func:`_newton`: a grouped
+:func:`_plumb`).  From there Newton's method (:func:`sparse_newton.solve`: a grouped
 finite-difference Jacobian on the sparsity pattern, each step a sparse LU solve,
 :func:`scipy.sparse.linalg.splu`) solves the buoy and the lumped masses together.  The
 residual has kinks where a segment goes taut or slack and where a mass lands on the
-seabed; a step stops just past the first one it crosses (:func:`_to_first_kink`), and
-a step whose line search fails is damped (:func:`_line_search`).  Where Newton's method
+seabed (:func:`_kinks`); a step stops just past the first one it crosses, and a step
+whose line search fails is damped (:mod:`sparse_newton`).  Where Newton's method
 stalls all the same, it starts again from the buoy's pose on the lumped lines'
 catenaries (``catenary_pose(lumped=True)``), on which the masses of the start rest;
 then :func:`scipy.optimize.least_squares` takes over (trust-region reflective: exact
@@ -47,7 +47,6 @@ import itertools
 import numpy as np
 from scipy import optimize
 from scipy import sparse
-from scipy.sparse import linalg as sparse_linalg
 
 from buoy_mooring_ros.model import assembly
 from buoy_mooring_ros.model import hydrostatics
@@ -55,6 +54,7 @@ from buoy_mooring_ros.model import lumped_catenary
 from buoy_mooring_ros.model import rotation
 from buoy_mooring_ros.model import seabed
 from buoy_mooring_ros.model import seabed_catenary
+from buoy_mooring_ros.model import sparse_newton
 from buoy_mooring_ros.model import waves
 from buoy_mooring_ros.model.assembly import MooringModel
 
@@ -68,24 +68,6 @@ iterative (LSMR) on the sparse Jacobian, which converges more slowly."""
 MAX_EVALUATIONS = 2000
 """Residual evaluations after which the solve is given up."""
 
-NEWTON_ITERATIONS = 150
-"""Newton steps tried from each start before the next start or the trust-region solver.
-Taut moorings converge in under ten; nearly slack lines, whose line searches halve every
-step, took 31 to 150 (bench/slack_starts.py: 1.5 and 2 kN, docs/model.md)."""
-
-NEWTON_TARGET = 1e-12
-"""Newton stops when the largest residual, relative to the force scale, is below this."""
-
-NEWTON_ACCEPTED = 1e-9
-"""Newton's result is taken when its largest relative residual is below this, also when
-a step can no longer reduce it (round-off of the residual near NEWTON_TARGET with many
-masses); above it the trust-region solver takes over."""
-
-REGULARIZATION = 1e-10
-"""Added to the diagonal of Newton's Jacobian, relative to its largest diagonal entry:
-the directions in which nothing holds a mass (slack segments on the seabed) get a step of
-zero, since their residual is zero; the others change by a relative 1e-10."""
-
 GROUNDED = 1e-6
 """An end point within this share of the depth of the seabed is an anchor on it."""
 
@@ -97,27 +79,6 @@ them to their own strain, of the same order for mooring lines at rest)."""
 HEAP_SLACK = 0.9
 """A heap is laid out in a zigzag whose segments are this share of their length: slack,
 so that they carry nothing, as the heap's catenary says."""
-
-
-KINK_OVERSHOOT = 1e-2
-"""How far past a kink a Newton step stops (:func:`_to_first_kink`), as a share of the
-largest residual: the tension or the seabed's push there, so small an error that the step
-still reduces the residual, and for a chain with the residual of a heap's start (45 N) a
-strain of 2.6e-8, beyond the finite differences' (sqrt(eps) of the unknowns: 1.5e-8 on a
-1.5 m segment 1.4 m up), so that they see one side only."""
-
-DAMPING = (1e-8, 1.0)
-"""The least and the largest damping of Newton's steps, relative to the Jacobian's largest
-diagonal entry (:func:`_line_search`): none until a line search fails, then from the
-least, ten times more at each failure, a tenth at each step taken without halving (whole,
-or up to its first kink); the iteration gives up beyond the largest."""
-
-LINE_SEARCH_HALVINGS = 10
-"""Tries of a Newton step's line search, each half the one before (the last 1/512 of the
-fraction it started from), after which it fails."""
-
-KINK_SECANTS = 4
-"""Secant corrections of the linearly interpolated crossing of a kink."""
 
 
 class EquilibriumError(RuntimeError):
@@ -235,7 +196,7 @@ def _residual(model: MooringModel, x: np.ndarray, unknowns: _Unknowns,
 
     In the order of the unknowns (:class:`_Unknowns`: the buoy, then the masses), so that
     each unknown's own equation is on the Jacobian's diagonal, where Newton's
-    regularization goes (:data:`REGULARIZATION`).
+    regularization goes (:data:`sparse_newton.REGULARIZATION`).
 
     The line loads of :func:`assembly.line_loads` at rest in the world frame (current
     drag, no fluid acceleration), the static friction where it is asked for, and the
@@ -775,10 +736,10 @@ def solve(model: MooringModel, y_guess: np.ndarray = None, t: float = 0.0,
             return solved
     unknowns, x0, fun, scale = first
     pattern = _sparsity(model, unknowns)
-    differences = _differences(pattern)
+    differences = sparse_newton.differences(pattern)
     if x0.size <= DENSE_LIMIT:
-        def jacobian(x):    # the grouped differences of _newton, not one per column
-            return _jacobian(fun, x, fun(x), *differences).toarray()
+        def jacobian(x):    # the grouped differences of Newton's, not one per column
+            return sparse_newton.jacobian(fun, x, fun(x), *differences).toarray()
 
         options = {'tr_solver': 'exact', 'jac': jacobian}
     else:
@@ -821,8 +782,8 @@ def _by_newton(model: MooringModel, unknowns: _Unknowns, x0: np.ndarray, fun, sc
     ``scale`` (N); raises :class:`EquilibriumError` for a rest state out of place
     (:func:`_check_rest`).
     """
-    differences = _differences(_sparsity(model, unknowns))
-    newton = _newton(fun, x0, differences, lambda x: _kinks(model, x, unknowns, t, scale))
+    newton = sparse_newton.solve(fun, x0, sparse_newton.differences(_sparsity(model, unknowns)),
+                                 lambda x: _kinks(model, x, unknowns, t, scale))
     if newton is None:
         return None
     x, evaluations = newton
@@ -896,161 +857,6 @@ def _check_rest(model: MooringModel, position: np.ndarray, c: np.ndarray,
             f'static solve: the buoy rests below the seabed, G at z = {position[2]:.4g} m: '
             f'its buoyancy and its lines cannot hold up its net weight of '
             f'{model.buoy.net_weight:.4g} N')
-
-
-def column_groups(pattern: sparse.spmatrix) -> list:
-    """
-    Return groups of columns of ``pattern`` no two of which share a nonzero row.
-
-    Greedy colouring: one finite difference per group gives all its columns (Curtis,
-    Powell & Reid 1974).
-    """
-    columns = sparse.csc_matrix(pattern)
-    used_by_row = [set() for _ in range(columns.shape[0])]
-    groups = []
-    for column in range(columns.shape[1]):
-        rows = columns.indices[columns.indptr[column]:columns.indptr[column + 1]]
-        taken = set().union(*(used_by_row[r] for r in rows))
-        group = next(g for g in range(len(groups) + 1) if g not in taken)
-        if group == len(groups):
-            groups.append([])
-        groups[group].append(column)
-        for r in rows:
-            used_by_row[r].add(group)
-    return [np.array(g) for g in groups]
-
-
-def _jacobian(fun, x: np.ndarray, f0: np.ndarray, pattern: sparse.csc_matrix,
-              groups: list) -> sparse.csc_matrix:
-    """Return the sparse forward-difference Jacobian of ``fun`` at ``x`` (f0 = fun(x))."""
-    steps = np.sqrt(np.finfo(float).eps) * np.maximum(1.0, np.abs(x))
-    data = np.empty(pattern.nnz)
-    for group in groups:
-        shifted = x.copy()
-        shifted[group] += steps[group]
-        change = fun(shifted) - f0
-        for column in group:
-            span = slice(pattern.indptr[column], pattern.indptr[column + 1])
-            data[span] = change[pattern.indices[span]] / steps[column]
-    return sparse.csc_matrix((data, pattern.indices, pattern.indptr), shape=pattern.shape)
-
-
-def _differences(pattern: sparse.spmatrix) -> tuple:
-    """Return the pattern (CSC, sorted) and its :func:`column_groups`, for :func:`_jacobian`."""
-    columns = sparse.csc_matrix(pattern)
-    columns.sort_indices()
-    return columns, column_groups(columns)
-
-
-def _newton(fun, x0: np.ndarray, differences: tuple, kinks=None):
-    """
-    Return (x, evaluations) from Newton's method with a backtracking line search.
-
-    The Jacobian is a grouped finite difference on the sparsity pattern (``differences``,
-    :func:`_differences`) and each step a sparse LU solve, so a step costs O(number of
-    masses); its diagonal is shifted by :data:`REGULARIZATION` (singular directions:
-    slack segments on the seabed).  ``kinks(x)``, where given, returns the quantities at
-    whose zeros the residual has a kink (:func:`_kinks`); a step stops just past the first
-    kink it crosses (:func:`_to_first_kink`), where the next Jacobian sees the other side.
-    Iterates to :data:`NEWTON_TARGET`; when a step cannot reduce the residual (a singular
-    Jacobian, e.g. slack lines, or round-off near the target), the point reached is
-    returned if its residual is within :data:`NEWTON_ACCEPTED`, else None: then the
-    trust-region solver takes over.
-    """
-    pattern, groups = differences
-    x, f = x0.copy(), fun(x0)
-    evaluations, damping = 1, 0.0
-
-    def reached():
-        return (x, evaluations) if np.abs(f).max(initial=0.0) < NEWTON_ACCEPTED else None
-
-    for _ in range(NEWTON_ITERATIONS):
-        if np.abs(f).max(initial=0.0) < NEWTON_TARGET:    # also no unknowns at all
-            return x, evaluations
-        jac = _jacobian(fun, x, f, pattern, groups)
-        evaluations += len(groups)
-        while True:
-            taken = _line_search(fun, x, f, jac, damping, kinks)
-            if taken is None:
-                return reached()
-            trial, f_trial, halvings, spent = taken
-            evaluations += spent
-            if trial is not None:
-                break
-            damping = max(10.0 * damping, DAMPING[0])
-            if damping > DAMPING[1] or reached() is not None:     # or round-off at the end
-                return reached()
-        x, f = trial, f_trial
-        if halvings == 0:
-            damping = 0.0 if damping <= DAMPING[0] else 0.1 * damping
-    return reached()
-
-
-def _line_search(fun, x: np.ndarray, f: np.ndarray, jac: sparse.csc_matrix, damping: float,
-                 kinks) -> tuple:
-    """
-    Return (x, fun(x), halvings, evaluations) after one damped Newton step, or None.
-
-    The step solves (J + (r - damping) d I) p = -f, d the largest diagonal entry of the
-    Jacobian ``jac`` in magnitude, r :data:`REGULARIZATION`; the forces' Jacobian is
-    negative definite at a stable rest state, so the damping stiffens every direction
-    (towards a step along the forces, as a dynamic relaxation's).  From the fraction
-    that ends just past the step's first kink (:func:`_to_first_kink`, with ``kinks``)
-    it is halved until the residual's norm decreases (Armijo); x and fun(x) are None
-    when it does not within :data:`LINE_SEARCH_HALVINGS`, and the result is None when
-    the matrix is singular.
-    """
-    diagonal = max(float(np.abs(jac.diagonal()).max()), 1e-300)
-    identity = sparse.identity(x.size, format='csc')
-    try:
-        step = sparse_linalg.splu(jac + (REGULARIZATION - damping) * diagonal * identity
-                                  ).solve(-f)
-    except RuntimeError:
-        return None
-    norm = np.linalg.norm(f)
-    fraction = 1.0 if kinks is None else _to_first_kink(
-        kinks, x, step, KINK_OVERSHOOT * np.abs(f).max())
-    for halvings in range(LINE_SEARCH_HALVINGS):
-        trial = x + fraction * step
-        f_trial = fun(trial)
-        if np.linalg.norm(f_trial) < (1.0 - 1e-4 * fraction) * norm:
-            return trial, f_trial, halvings, halvings + 1
-        fraction *= 0.5
-    return None, None, LINE_SEARCH_HALVINGS, LINE_SEARCH_HALVINGS
-
-
-def _to_first_kink(kinks, x: np.ndarray, step: np.ndarray, overshoot: float) -> float:
-    """
-    Return the fraction of the Newton ``step`` from ``x`` that ends just past its first kink.
-
-    The Jacobian at ``x`` knows one side of each kink only: a slack segment has no
-    stiffness in it, a mass above the seabed no seabed spring, so a step that takes a
-    segment taut or a mass into the seabed (or the reverse) follows a linear model that
-    no longer holds beyond (at a heap's touchdown, a slack segment stretched by a quarter
-    of its length).  The step therefore stops where the first of the ``kinks(x)``
-    changes sign, at :data:`KINK_OVERSHOOT` past it, so that the next Jacobian's
-    finite differences see the side it went to; 1.0 when it crosses none.  The crossing
-    is interpolated linearly between both ends of the step, then corrected by secants on
-    that kink's own value.
-    """
-    before, after = kinks(x), kinks(x + step)
-    crossed = np.flatnonzero((np.sign(before) * np.sign(after) < 0.0)
-                             & (np.abs(after) > overshoot / KINK_OVERSHOOT))
-    if crossed.size == 0:
-        return 1.0
-    target = np.sign(after[crossed]) * overshoot
-    fractions = (before[crossed] - target) / (before[crossed] - after[crossed])
-    first = int(np.argmin(fractions))
-    kink, goal = crossed[first], target[first]
-    previous, fraction = (0.0, before[kink]), float(fractions[first])
-    for _ in range(KINK_SECANTS):
-        value = kinks(x + fraction * step)[kink]
-        if abs(value - goal) <= 0.1 * overshoot or value == previous[1]:
-            break
-        previous, fraction = (fraction, value), fraction + (goal - value) * (
-            fraction - previous[0]) / (value - previous[1])
-        fraction = min(max(fraction, 0.0), 1.0)
-    return max(fraction, 1e-9)
 
 
 def _force_scale(model: MooringModel) -> float:

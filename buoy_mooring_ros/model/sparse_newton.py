@@ -26,8 +26,9 @@ from scipy.sparse import linalg as sparse_linalg
 NEWTON_ITERATIONS = 150
 """Newton steps tried (from each start of the static solve, before its next start or least
 squares).
-Taut moorings converge in under ten; nearly slack lines, whose line searches halve every
-step, took 31 to 150 (bench/slack_starts.py: 1.5 and 2 kN, docs/model.md)."""
+The files of config/ and bench/cases/ converge in 1 to 18; nearly slack lines, whose line
+searches halve every step, took 31 to 150 (bench/slack_starts.py: 1.5 and 2 kN,
+docs/model.md)."""
 
 NEWTON_TARGET = 1e-12
 """Newton stops when the largest residual, relative to the force scale, is below this."""

@@ -160,10 +160,13 @@ def _static_friction(model: MooringModel) -> float:
     return settings.axial if settings.in_equilibrium else 0.0
 
 
-def _points(model: MooringModel, x: np.ndarray, unknowns: _Unknowns, t: float,
+def _points(model: MooringModel, layout, x: np.ndarray, unknowns: _Unknowns, t: float,
             points: np.ndarray) -> np.ndarray:
-    """Write the line points (P, 3) m of the unknowns ``x`` at ``t`` (s) into ``points``."""
-    layout = model.layout_at(t)
+    """
+    Write the line points (P, 3) m of the unknowns ``x`` at ``t`` (s) into ``points``.
+
+    ``layout``: the model's at ``t`` (``model.layout_at(t)``, which the caller holds).
+    """
     g_pos, c, masses = unknowns.unpack(x)
     points[layout.attachment_index] = g_pos + layout.attachment @ c.T
     points[layout.mass_index] = masses
@@ -181,7 +184,7 @@ def _kinks(model: MooringModel, x: np.ndarray, unknowns: _Unknowns, t: float,
     it at zero height, the seabed spring's push (5.3) at that height, k_E z.
     """
     layout = model.layout_at(t)
-    points = _points(model, x, unknowns, t, np.empty((layout.n_points, 3)))
+    points = _points(model, layout, x, unknowns, t, np.empty((layout.n_points, 3)))
     segment = layout.is_segment
     chords = np.linalg.norm(np.diff(points, axis=0)[segment], axis=1)
     tension = layout.stiffness[segment] * (chords - layout.length[segment])
@@ -205,7 +208,7 @@ def _residual(model: MooringModel, x: np.ndarray, unknowns: _Unknowns,
     """
     layout, work = model.layout_at(t), model.work     # at the winches' present lengths
     g_pos, c, _ = unknowns.unpack(x)
-    points = _points(model, x, unknowns, t, work.points)
+    points = _points(model, layout, x, unknowns, t, work.points)
     arms = layout.attachment @ c.T
     work.velocities[:] = 0.0
     current = model.fluid.current_at(t)
@@ -386,9 +389,9 @@ def catenary_guess(model: MooringModel, position: np.ndarray, c: np.ndarray,
             continue
         span, height, direction = _plane(top, end)
         masses = _line_masses(layout, i)
-        lumped = _lumped_line(model, i, weights[masses], t)
-        forces = None if solution.heap else _lumped_forces(model, lumped, i, solution,
-                                                           (span, height), t)
+        lumped = _lumped_line(model, layout, i, weights[masses])
+        forces = None if solution.heap else _lumped_forces(layout, lumped, i, solution,
+                                                           (span, height))
         plumb = _heap_plumb(model, i, lumped, span, height, t) if solution.heap else None
         if plumb is not None:
             z, touchdown = plumb
@@ -433,26 +436,25 @@ def _line_masses(layout, line: int) -> slice:
     return slice(layout.attachment_index[line] - 2 * line, layout.end_index[line] - 2 * line - 1)
 
 
-def _lumped_line(model: MooringModel, line: int, weights: np.ndarray,
-                 t: float) -> lumped_catenary.LumpedLine:
-    """Return ``line`` at ``t`` (s) as a lumped line, its masses' net ``weights`` (N)."""
-    layout = model.layout_at(t)
+def _lumped_line(model: MooringModel, layout, line: int,
+                 weights: np.ndarray) -> lumped_catenary.LumpedLine:
+    """Return ``line`` of ``layout`` as a lumped line, its masses' net ``weights`` (N)."""
     rows = slice(layout.attachment_index[line], layout.end_index[line])
     return lumped_catenary.LumpedLine(layout.length[rows],
                                       layout.stiffness[rows] * layout.length[rows], weights,
                                       _static_friction(model))
 
 
-def _lumped_forces(model: MooringModel, lumped: lumped_catenary.LumpedLine, line: int,
-                   solution: seabed_catenary.Solution, top: tuple, t: float):
+def _lumped_forces(layout, lumped: lumped_catenary.LumpedLine, line: int,
+                   solution: seabed_catenary.Solution, top: tuple):
     """
     Return (H, V_1) N of the lumped ``line`` with its top at ``top`` (x, z) m, or None.
 
     :func:`lumped_catenary.solve` started from the continuous catenary's ``solution``,
     whose vertical force at the top includes the line mass lumped at P_0 (it rests on
     the buoy, so V_1 is that much less); None where it does not reach the end point.
+    ``layout`` the model's at the time of the solve.
     """
-    layout = model.layout_at(t)
     weight = layout.point_weight[layout.attachment_index[line]]
     return lumped_catenary.solve(lumped, top, solution.grounded_anchor,
                                  (solution.horizontal, solution.vertical - weight))
@@ -600,14 +602,15 @@ def _catenary_force(model: MooringModel, line: int, top: np.ndarray, t: float,
     span, height, direction = _plane(top, end)
     if lumped:
         layout = model.layout_at(t)
-        shape = _lumped_line(model, line, _mass_weights(layout)[_line_masses(layout, line)], t)
+        shape = _lumped_line(model, layout, line,
+                             _mass_weights(layout)[_line_masses(layout, line)])
         top_weight = layout.point_weight[layout.attachment_index[line]]
         if solution.heap:       # hanging plumb: the weight of the hanging masses
             plumb = _heap_plumb(model, line, shape, span, height, t)
             if plumb is not None:
                 return -(top_weight + shape.weight[:plumb[1]].sum()) * UP
         else:
-            forces = _lumped_forces(model, shape, line, solution, (span, height), t)
+            forces = _lumped_forces(layout, shape, line, solution, (span, height))
             if forces is not None:
                 return -forces[0] * direction - (forces[1] + top_weight) * UP
     return -solution.horizontal * direction - solution.vertical * UP

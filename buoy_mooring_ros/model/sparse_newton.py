@@ -174,6 +174,8 @@ def _line_search(fun, x: np.ndarray, f: np.ndarray, jac: sparse.csc_matrix, damp
                                   ).solve(-f)
     except RuntimeError:
         return None
+    if not np.isfinite(step).all():     # singular in floating point (a lone neutral buoy)
+        return None
     norm = np.linalg.norm(f)
     fraction = 1.0 if kinks is None else _to_first_kink(
         kinks, x, step, KINK_OVERSHOOT * np.abs(f).max())

@@ -205,7 +205,7 @@ def _field_weights(sea: Sea, t: float, weight: np.ndarray, rate: np.ndarray,
         rate[f] = dw
 
 
-@helper
+@helper(inline='always')
 def _phases(terms: np.ndarray, harmonic: np.ndarray, start: int, stop: int, x0: float,
             x1: float, t: float, cos: np.ndarray, sin: np.ndarray) -> float:
     """

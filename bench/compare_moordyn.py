@@ -28,8 +28,8 @@ makes an untimed ``--warmup`` run (compilation, caches).  Per case:
    stable dtM is searched (:func:`moordyn_runs.stable_dt` on :data:`STABILITY_SECONDS`
    trials, stable = within :data:`DEVIATION` of the static tension of our reference),
    then one run over the window is made at ``--safety`` times it, fitted to divide the
-   tick (cut by ``--safety`` again, up to :data:`RETRIES` times, if it leaves the
-   reference by more than :data:`DIVERGENCE` of the static tension).  Those runs go by
+   tick (cut by ``--safety`` again, up to :data:`RETRIES` times, if it blows up: a
+   tension :data:`DIVERGENCE` times the reference's largest away from it).  Those runs go by
    decreasing trial speed, and one whose trial ran slower than the fastest accurate
    configuration so far stops at ``--pruned-limit`` wall seconds (a partial window,
    marked; the others at ``--screen-limit``);
@@ -107,11 +107,13 @@ STABILITY_SECONDS = 2.0     # s simulated per trial of the dtM search
 DEVIATION = 0.05
 """A trial of the dtM search that leaves our reference tension by more than this fraction
 of the static tension is unstable."""
-DIVERGENCE = 0.5
-"""Over a window run, MoorDyn is unstable where a tension leaves our reference by more
-than this fraction of the static tension: looser than :data:`DEVIATION` because on §11
-the slack episodes part two stable codes by 5-10 % at the snap peaks, while an explicit
-step past its limit rings at the order of the tension itself."""
+DIVERGENCE = 10.0
+"""Over a window run, MoorDyn has blown up where a tension leaves our reference by more
+than this multiple of the reference's largest tension over the window; the run stops
+there.  Whether a run that did not blow up is accurate is the RMS's to say (step 3).  Half
+the static tension, the cut until 2026-12-24, decided by the timing of one snap on §11
+whether MoorDyn had an accurate configuration at all (two stable codes part by more than
+that at a snap: docs/benchmarks.md, "The kinematics' phases inlined")."""
 RETRIES = 3                 # times dtM is cut by --safety when the window run is unstable
 CONVERGED_SCHEME = 'rk4'
 CONVERGED_DIVISOR = 2.0     # MoorDyn converged: RK4 at its window dtM / this
@@ -312,7 +314,7 @@ def moordyn_window(case: dict, scheme: str, wave_kin: int, dt: float, limit: flo
         try:
             with moordyn_cases.quiet_output():
                 run = md.run(case['ticks'], limit, case['ref'],
-                             DIVERGENCE * case['static_max'])
+                             DIVERGENCE * case['ref_max'])
         finally:
             md.close()
         case['load'].sample()
@@ -414,6 +416,7 @@ def setup_case(name: str, args) -> dict:
                                       name)
     return {'name': name, 'model': model, 'y0': y0, 'seconds': seconds, 'ticks': ticks,
             'ref': ref, 'static': ref[0], 'static_max': float(np.max(ref[0])),
+            'ref_max': float(np.max(ref)),
             'position': position, 'state': state, 'load': report.LoadMonitor(),
             'lines': [line.name for line in model.config.lines]}
 

@@ -369,6 +369,27 @@ class Recorder:
                   f'{count} messages on {topic}')
         return self.messages[topic][start:]
 
+    def wait_quiet(self, topic: str, quiet: float, timeout: float,
+                   node: Optional[NodeProcess] = None) -> int:
+        """
+        Wait until nothing came on ``topic`` for ``quiet`` (s, wall); return the count then.
+
+        For a publisher that should have stopped (a paused or failed node): what it sent
+        before is let arrive first, since messages on different topics are not ordered
+        against each other (an ERROR on /diagnostics may come before the last poses).
+        Fails after ``timeout`` (s) if the topic never goes quiet.
+        """
+        count, since = len(self.messages[topic]), time.monotonic()
+
+        def quiet_for_long_enough():
+            nonlocal count, since
+            if len(self.messages[topic]) != count:
+                count, since = len(self.messages[topic]), time.monotonic()
+            return time.monotonic() - since >= quiet
+
+        self.wait(quiet_for_long_enough, timeout, node, f'{topic} quiet for {quiet:g} s')
+        return count
+
     def clear(self) -> None:
         """Forget the messages received so far."""
         for received in self.messages.values():

@@ -325,23 +325,9 @@ loop integrates for at most loop.WORK_BUDGET, 0.1 s, between two looks at its in
 
 
 QUIET = 0.5
-"""s (wall) without a new message after which those in flight are taken to have arrived: the
+"""s (wall) without a new pose after which those in flight are taken to have arrived: the
 node publishes a pose every tick, many a second as fast as possible, so a node that kept
 publishing while failed would never be quiet this long."""
-
-
-def settled_count(recorder, topic, process):
-    """Wait until no message came on ``topic`` for ``QUIET`` s; return how many came."""
-    count, since = len(recorder.messages[topic]), time.monotonic()
-
-    def quiet():
-        nonlocal count, since
-        if len(recorder.messages[topic]) != count:
-            count, since = len(recorder.messages[topic]), time.monotonic()
-        return time.monotonic() - since >= QUIET
-
-    recorder.wait(quiet, WAIT, process, f'no more messages on {topic} (publishing while failed)')
-    return count
 
 
 def test_divergence_is_error_holds_and_recovers(node):
@@ -371,7 +357,7 @@ def test_divergence_is_error_holds_and_recovers(node):
     diverge()
     # As fast as possible, poses published before the failure may arrive after the ERROR
     # (topics are not ordered against each other): wait until none came for QUIET s.
-    held = settled_count(recorder, '/buoy/pose', process)
+    held = recorder.wait_quiet('/buoy/pose', QUIET, WAIT, process)
     recorder.spin(1.5)
     assert len(recorder.messages['/buoy/pose']) == held, 'poses published while failed'
     times = [{v.key: v.value for v in m.status[0].values}['simulated time (s)']

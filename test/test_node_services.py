@@ -31,6 +31,10 @@ OVERRIDES = {'line.a1.masses': 4, 'real_time_factor': 0.0}
 ROS_ARGS = ['-p', 'line.a1.masses:=4', '-p', 'real_time_factor:=0.0', '-p',
             'publish_clock:=true']
 WAIT = 60.0  # s
+QUIET = 0.5
+"""s (wall) without a new pose after which the poses sent before a pause are taken to have
+arrived: a running node publishes one every tick, many a second, so one that went on
+while paused would never be quiet this long."""
 
 
 def topic_types():
@@ -74,7 +78,7 @@ def test_pause_stops_simulated_time_and_resume_goes_on(node):
     process, probe, recorder = node
     response = service(node, SetBool, 'pause', SetBool.Request(data=True))
     assert response.success and response.message.startswith('paused'), response.message
-    recorder.spin(0.3)
+    recorder.wait_quiet('/buoy/pose', QUIET, WAIT, process)    # poses sent before the pause
     held = latest_stamp(recorder)
     recorder.spin(1.5)
     assert latest_stamp(recorder) == held, 'simulated time went on while paused'
@@ -256,7 +260,7 @@ def test_two_nodes_in_different_namespaces_do_not_interfere():
             response = call(probe, SetBool, '/b1/buoy_mooring/pause', SetBool.Request(data=True),
                             recorder=recorder)
             assert response.success
-            recorder.spin(0.5)
+            recorder.wait_quiet('/b1/buoy/pose', QUIET, WAIT, one)
             held = latest_stamp(recorder, '/b1/buoy/pose')
             running = latest_stamp(recorder, '/b2/buoy/pose')
             recorder.spin(1.5)

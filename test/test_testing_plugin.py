@@ -68,3 +68,22 @@ def test_the_readme_example_runs_as_a_user_would_run_it(repo, tmp_path):
         capture_output=True, text=True, timeout=EXAMPLE_TIMEOUT)
     assert result.returncode == 0, f'{result.stdout}\n{result.stderr}'
     assert '1 passed' in result.stdout, result.stdout
+
+
+def test_wait_quiet_fails_on_a_topic_that_goes_on_and_counts_once_it_stopped():
+    """Recorder.wait_quiet: what the node tests use to let messages in flight arrive."""
+    from std_msgs.msg import String
+
+    with testing.ros_context() as probe:
+        recorder = testing.Recorder(probe, {'/quiet_check': String})
+        publisher = probe.create_publisher(String, '/quiet_check', 10)
+        timer = probe.create_timer(0.02, lambda: publisher.publish(String(data='tick')))
+        # published every 20 ms: never quiet for 0.2 s within the 1 s allowed
+        with pytest.raises(AssertionError, match='/quiet_check quiet for 0.2 s'):
+            recorder.wait_quiet('/quiet_check', 0.2, 1.0)
+        assert recorder.messages['/quiet_check'], 'the publisher reached the recorder'
+        probe.destroy_timer(timer)
+        count = recorder.wait_quiet('/quiet_check', 0.2, 10.0)
+        assert count == len(recorder.messages['/quiet_check'])
+        recorder.spin(0.3)
+        assert len(recorder.messages['/quiet_check']) == count

@@ -377,18 +377,30 @@ class Recorder:
         For a publisher that should have stopped (a paused or failed node): what it sent
         before is let arrive first, since messages on different topics are not ordered
         against each other (an ERROR on /diagnostics may come before the last poses).
-        Fails after ``timeout`` (s) if the topic never goes quiet.
+        Quiet means also that nothing is waiting to be taken once the time is up (a
+        process held off the CPU for longer than ``quiet`` is not quiet).  Fails after
+        ``timeout`` (s) if the topic never goes quiet, or if ``node`` exits.
         """
-        count, since = len(self.messages[topic]), time.monotonic()
-
-        def quiet_for_long_enough():
-            nonlocal count, since
-            if len(self.messages[topic]) != count:
-                count, since = len(self.messages[topic]), time.monotonic()
-            return time.monotonic() - since >= quiet
-
-        self.wait(quiet_for_long_enough, timeout, node, f'{topic} quiet for {quiet:g} s')
-        return count
+        received = self.messages[topic]
+        end = time.monotonic() + timeout
+        count, since = len(received), time.monotonic()
+        while True:
+            self.executor.spin_once(timeout_sec=0.05)
+            now = time.monotonic()
+            if len(received) != count:
+                count, since = len(received), now
+            elif now - since >= quiet:
+                self.executor.spin_once(timeout_sec=0.0)     # what is waiting to be taken
+                if len(received) == count:
+                    return count
+                count, since = len(received), time.monotonic()
+            if now > end:
+                log = node.output() if node is not None else ''
+                raise AssertionError(f'{topic} not quiet for {quiet:g} s within {timeout} s '
+                                     f'({count} messages)\n{log[-3000:]}')
+            if node is not None and not node.running():
+                raise AssertionError(f'node exited while waiting for {topic} to go quiet\n'
+                                     f'{node.output()}')
 
     def clear(self) -> None:
         """Forget the messages received so far."""

@@ -20,6 +20,7 @@ import csv
 import json
 import math
 from pathlib import Path
+import warnings
 
 import numpy as np
 import pytest
@@ -236,8 +237,12 @@ def test_the_static_solve_keeps_a_neutral_buoy_and_refuses_one_in_a_current(drif
     ok, message = sim.settle()
     assert ok, message
     np.testing.assert_array_equal(sim.snapshot().position, START)
-    with pytest.raises(equilibrium.EquilibriumError, match='a buoy without lines rests '
-                                                           'only where its own loads'):
+    # ... and without evaluating anything at a NaN pose on the way (its Newton matrix is
+    # singular in floating point: sparse_newton ends a start on a non-finite step)
+    with warnings.catch_warnings(), pytest.raises(
+            equilibrium.EquilibriumError, match='a buoy without lines rests only where its '
+                                                'own loads'):
+        warnings.simplefilter('error', RuntimeWarning)
         equilibrium.solve(MooringModel(system(drifting, **{'current': [0.2, 0.0, 0.0]})))
 
 

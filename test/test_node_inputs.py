@@ -327,7 +327,12 @@ loop integrates for at most loop.WORK_BUDGET, 0.1 s, between two looks at its in
 QUIET = 0.5
 """s (wall) without a new pose after which those in flight are taken to have arrived: the
 node publishes a pose every tick, many a second as fast as possible, so a node that kept
-publishing while failed would never be quiet this long."""
+publishing while failed would never be quiet this long; the subscription's depth of 10
+bounds what can be in flight (9 poses in the CI run that failed without this wait)."""
+
+QUIET_TIMEOUT = 10.0
+"""s (wall) within which /buoy/pose must go quiet: a node that goes on publishing fails
+the test here, naming the topic, instead of after WAIT."""
 
 
 def test_divergence_is_error_holds_and_recovers(node):
@@ -357,12 +362,16 @@ def test_divergence_is_error_holds_and_recovers(node):
     diverge()
     # As fast as possible, poses published before the failure may arrive after the ERROR
     # (topics are not ordered against each other): wait until none came for QUIET s.
-    held = recorder.wait_quiet('/buoy/pose', QUIET, WAIT, process)
+    held = recorder.wait_quiet('/buoy/pose', QUIET, QUIET_TIMEOUT, process)
     recorder.spin(1.5)
     assert len(recorder.messages['/buoy/pose']) == held, 'poses published while failed'
     times = [{v.key: v.value for v in m.status[0].values}['simulated time (s)']
              for m in recorder.messages['/diagnostics'][-2:]]
     assert len(set(times)) == 1, f'simulated time went on while holding: {times}'
+    # The poses let arrive were of before the failure: none is stamped (publish_clock:
+    # simulated time) after the last good state that the node holds.
+    last = stamp_seconds(recorder.messages['/buoy/pose'][held - 1].header)
+    assert last <= float(times[0]) + 1e-6, (last, times[0])
     for request in range(3):
         start = time.monotonic()
         response = call(probe, SetBool, '/buoy_mooring/pause', SetBool.Request(data=False),

@@ -34,7 +34,10 @@ WAIT = 60.0  # s
 QUIET = 0.5
 """s (wall) without a new pose after which the poses sent before a pause are taken to have
 arrived: a running node publishes one every tick, many a second, so one that went on
-while paused would never be quiet this long."""
+while paused would never be quiet this long; the subscription's depth of 10 bounds what
+can be in flight."""
+QUIET_TIMEOUT = 10.0
+"""s (wall) within which /buoy/pose must go quiet after a pause."""
 
 
 def topic_types():
@@ -78,8 +81,11 @@ def test_pause_stops_simulated_time_and_resume_goes_on(node):
     process, probe, recorder = node
     response = service(node, SetBool, 'pause', SetBool.Request(data=True))
     assert response.success and response.message.startswith('paused'), response.message
-    recorder.wait_quiet('/buoy/pose', QUIET, WAIT, process)    # poses sent before the pause
+    recorder.wait_quiet('/buoy/pose', QUIET, QUIET_TIMEOUT, process)   # sent before the pause
     held = latest_stamp(recorder)
+    paused_at = float(re.search(r't = ([0-9.]+) s', response.message).group(1))
+    # none from after it (the message rounds t to the millisecond)
+    assert held <= paused_at + 5e-4 + 1e-9, (held, response.message)
     recorder.spin(1.5)
     assert latest_stamp(recorder) == held, 'simulated time went on while paused'
     # /diagnostics says so (at 1 Hz; a loaded machine may hold a message for a while).
@@ -260,7 +266,7 @@ def test_two_nodes_in_different_namespaces_do_not_interfere():
             response = call(probe, SetBool, '/b1/buoy_mooring/pause', SetBool.Request(data=True),
                             recorder=recorder)
             assert response.success
-            recorder.wait_quiet('/b1/buoy/pose', QUIET, WAIT, one)
+            recorder.wait_quiet('/b1/buoy/pose', QUIET, QUIET_TIMEOUT, one)
             held = latest_stamp(recorder, '/b1/buoy/pose')
             running = latest_stamp(recorder, '/b2/buoy/pose')
             recorder.spin(1.5)

@@ -78,12 +78,12 @@ def test_wait_quiet_fails_on_a_topic_that_goes_on_and_counts_once_it_stopped():
         recorder = testing.Recorder(probe, {'/quiet_check': String})
         publisher = probe.create_publisher(String, '/quiet_check', 10)
         timer = probe.create_timer(0.02, lambda: publisher.publish(String(data='tick')))
-        # published every 20 ms: never quiet for 0.2 s within the 1 s allowed
-        with pytest.raises(AssertionError, match='/quiet_check quiet for 0.2 s'):
-            recorder.wait_quiet('/quiet_check', 0.2, 1.0)
-        assert recorder.messages['/quiet_check'], 'the publisher reached the recorder'
+        recorder.wait_count('/quiet_check', 1, 30.0)        # matched and flowing
+        # published every 20 ms by the executor that waits: never quiet for 1 s within 3 s
+        # unless this process is held off the CPU for a second
+        with pytest.raises(AssertionError, match='/quiet_check not quiet for 1 s'):
+            recorder.wait_quiet('/quiet_check', 1.0, 3.0)
         probe.destroy_timer(timer)
         count = recorder.wait_quiet('/quiet_check', 0.2, 10.0)
-        assert count == len(recorder.messages['/quiet_check'])
         recorder.spin(0.3)
         assert len(recorder.messages['/quiet_check']) == count

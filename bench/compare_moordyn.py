@@ -28,8 +28,9 @@ makes an untimed ``--warmup`` run (compilation, caches).  Per case:
    stable dtM is searched (:func:`moordyn_runs.stable_dt` on :data:`STABILITY_SECONDS`
    trials, stable = within :data:`DEVIATION` of the static tension of our reference),
    then one run over the window is made at ``--safety`` times it, fitted to divide the
-   tick (cut by ``--safety`` again, up to :data:`RETRIES` times, if it blows up: a
-   tension :data:`DIVERGENCE` times the reference's largest away from it).  Those runs go by
+   tick, made again with dtM cut by ``--safety`` (:data:`RETRIES` runs in all) if it blows
+   up (a tension :data:`DIVERGENCE` times the reference's largest away from it) or covers
+   the window less accurately than step 3 asks, as a user tuning it would.  Those runs go by
    decreasing trial speed, and one whose trial ran slower than the fastest accurate
    configuration so far stops at ``--pruned-limit`` wall seconds (a partial window,
    marked; the others at ``--screen-limit``);
@@ -110,11 +111,12 @@ of the static tension is unstable."""
 DIVERGENCE = 10.0
 """Over a window run, MoorDyn has blown up where a tension leaves our reference by more
 than this multiple of the reference's largest tension over the window; the run stops
-there.  Whether a run that did not blow up is accurate is the RMS's to say (step 3).  Half
+there.  A run that did not blow up but rings (a slack-taut limit cycle at its stability
+limit) is caught by its RMS and made again at a shorter dtM (:func:`moordyn_window`).  Half
 the static tension, the cut until 2026-12-24, decided by the timing of one snap on §11
 whether MoorDyn had an accurate configuration at all (two stable codes part by more than
 that at a snap: docs/benchmarks.md, "The kinematics' phases inlined")."""
-RETRIES = 3                 # times dtM is cut by --safety when the window run is unstable
+RETRIES = 3                 # window runs at most, dtM cut by --safety before each next one
 CONVERGED_SCHEME = 'rk4'
 CONVERGED_DIVISOR = 2.0     # MoorDyn converged: RK4 at its window dtM / this
 SEARCH_PRUNE = 10.0         # the dtM search stops below best trial speed / this
@@ -297,16 +299,24 @@ def moordyn_configs(case: dict, args) -> list:
 
 
 def moordyn_window(case: dict, scheme: str, wave_kin: int, dt: float, limit: float,
-                   retries: int = RETRIES, safety: float = 0.8) -> dict:
+                   retries: int = RETRIES, safety: float = 0.8,
+                   ceiling: float = math.inf) -> dict:
     """
-    Run MoorDyn over the case's window at dtM ``dt`` fitted to the tick (cut if unstable).
+    Run MoorDyn over the case's window at dtM ``dt`` fitted to the tick, cut if it fails.
 
-    Returns ``dt`` (s), ``wall``, ``simulated``, ``stable``, ``throughput`` and
-    ``tensions`` (rows at ticks[1:]).
+    A run fails when it blows up (:data:`DIVERGENCE`) or when it covers the window at an
+    RMS against the reference above ``ceiling`` (N: a run at its stability limit that
+    settles into a slack-taut limit cycle, or one too coarse to be accurate); then dtM is
+    cut by ``safety`` and the run made again, ``retries`` runs in all.  A run stopped by
+    the wall ``limit`` is not made again (a shorter dtM would only be slower).  Returns
+    ``dt`` (s, that of the last run), ``wall``, ``simulated``, ``stable``,
+    ``throughput`` and ``tensions`` (rows at ticks[1:]).
     """
     tick = float(case['ticks'][1] - case['ticks'][0])
     run = None
-    for _ in range(max(1, retries)):
+    for attempt in range(max(1, retries)):
+        if attempt:
+            dt *= safety
         dt = moordyn_runs.fit_dt(dt, tick)
         md = moordyn_runs.MoorDynRun(case['model'], case['position'], dt, scheme, wave_kin,
                                      case['state'], case['name'])
@@ -318,9 +328,9 @@ def moordyn_window(case: dict, scheme: str, wave_kin: int, dt: float, limit: flo
         finally:
             md.close()
         case['load'].sample()
-        if run['stable']:
+        covered = run['simulated'] >= 0.999 * case['seconds']
+        if run['stable'] and not (covered and rms(run['tensions'], case['ref'][1:]) > ceiling):
             break
-        dt *= safety
     run['dt'] = dt
     run['throughput'] = run['simulated'] / run['wall'] if run['wall'] else math.nan
     return run
@@ -379,10 +389,12 @@ def measure_moordyn(case: dict, args) -> dict:
         # accurate one so far cannot become the fastest: a partial window is enough
         hopeful = fastest is None or config['trial_speed'] > fastest['throughput']
         limit = args.screen_limit if hopeful else args.pruned_limit
-        run = moordyn_window(case, config['scheme'], config['wave_kin'],
-                             args.safety * config['limit'], limit, safety=args.safety)
-        moordyn_figures(case, config, run, converged)
         floor = converged.get(config['wave_kin'], {}).get('rms', math.nan)
+        ceiling = (1.0 + args.margin) * floor if math.isfinite(floor) else math.inf
+        run = moordyn_window(case, config['scheme'], config['wave_kin'],
+                             args.safety * config['limit'], limit, safety=args.safety,
+                             ceiling=ceiling)
+        moordyn_figures(case, config, run, converged)
         config['accurate'] = bool(config['full'] and config['rms'] <= (1.0 + args.margin) * floor)
         if config['accurate'] and (fastest is None
                                    or config['throughput'] > fastest['throughput']):

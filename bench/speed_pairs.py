@@ -8,11 +8,12 @@ in the full run of docs/benchmarks.md, aca2 with our kinematics pushed at 1.43 m
 pair every tolerance of ours (``--rtols``, rtol = atol; ``default`` the schema's) runs
 once, then MoorDyn once, each over the case's window from the same start state as in
 the full benchmark, a new Stepper or MoorDyn instance per run; MoorDyn runs the whole
-window whatever its tensions do (no stability cut).  Reported per run: the median
-throughput (simulated s per wall s) over the pairs, the RMS of the buoy-end tensions
-against the full benchmark's reference (the same cache in build/bench), steps and
-right-hand sides of ours, and the median and range over the pairs of ours / MoorDyn;
-the 1-minute load average around the runs.
+window unless it blows up (``compare_moordyn.DIVERGENCE``; until 2026-12-24 its runs
+stopped at half the static tension away from the reference, on §11 at about 36.7 s).
+Reported per run: the median throughput (simulated s per wall s) over the pairs, the RMS
+of the buoy-end tensions against the full benchmark's reference (the same cache in
+build/bench), steps and right-hand sides of ours, and the median and range over the
+pairs of ours / MoorDyn; the 1-minute load average around the runs.
 
 Run from the repository root with ``moordyn`` installed:
 ``python bench/speed_pairs.py --case paper_11 --rtols default 2e-3`` (``--help``).

@@ -328,12 +328,17 @@ def moordyn_window(case: dict, scheme: str, wave_kin: int, dt: float, limit: flo
         finally:
             md.close()
         case['load'].sample()
-        covered = run['simulated'] >= 0.999 * case['seconds']
-        if run['stable'] and not (covered and rms(run['tensions'], case['ref'][1:]) > ceiling):
+        if run['stable'] and not (covers(case, run)
+                                  and rms(run['tensions'], case['ref'][1:]) > ceiling):
             break
     run['dt'] = dt
     run['throughput'] = run['simulated'] / run['wall'] if run['wall'] else math.nan
     return run
+
+
+def covers(case: dict, run: dict) -> bool:
+    """Return True when MoorDyn's ``run`` reached the end of the case's window."""
+    return run['simulated'] >= 0.999 * case['seconds']
 
 
 def moordyn_figures(case: dict, config: dict, run: dict, converged: dict) -> dict:
@@ -342,7 +347,7 @@ def moordyn_figures(case: dict, config: dict, run: dict, converged: dict) -> dic
     own = converged.get(config['wave_kin'])
     config.update(
         dt=run['dt'], throughput=run['throughput'], simulated=run['simulated'],
-        stable=run['stable'], full=run['stable'] and run['simulated'] >= 0.999 * case['seconds'],
+        stable=run['stable'], full=run['stable'] and covers(case, run),
         rms=rms(tensions, case['ref'][1:]),
         rms_converged=rms(tensions, own['tensions']) if own else math.nan,
         tensions=tensions)

@@ -18,7 +18,6 @@ import time
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from buoy_mooring_ros.interface import parameter_files  # noqa: E402
-from buoy_mooring_ros.interface import parameters  # noqa: E402
 from buoy_mooring_ros.model import equilibrium  # noqa: E402
 from buoy_mooring_ros.model.assembly import MooringModel  # noqa: E402
 
@@ -27,11 +26,11 @@ FILE = Path(__file__).resolve().parents[1] / 'config' / 'seabed_friction.yaml'
 
 def model_of(push: float, masses: int) -> MooringModel:
     """Return the file's model pushed ``push`` N towards -x, ``masses`` a line, still water."""
-    params = parameter_files.load_parameter_file(FILE)
-    params.update({'waves.components': [], 'current': [0.0, 0.0, 0.0],
-                   'external.force': [-push, 0.0, 0.0]})
-    params.update({f'line.{line}.masses': masses for line in params['lines']})
-    return MooringModel(parameters.from_params(params))
+    lines = parameter_files.load_parameter_file(FILE)['lines']
+    return MooringModel(parameter_files.load_system(FILE, {
+        'waves.components': [], 'current': [0.0, 0.0, 0.0],
+        'external.force': [-push, 0.0, 0.0],
+        **{f'line.{line}.masses': masses for line in lines}}))
 
 
 def converges(model: MooringModel) -> str:

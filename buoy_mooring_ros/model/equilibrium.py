@@ -396,16 +396,15 @@ def catenary_guess(model: MooringModel, position: np.ndarray, c: np.ndarray,
         if plumb is not None:
             z, touchdown = plumb
             on_ground, grounded = np.arange(s.size) >= touchdown, float(s[touchdown])
-            x = np.where(on_ground, s * span / grounded, span)
         elif forces is not None:
             plane = lumped_catenary.nodes(lumped, *forces, (span, height),
                                           solution.grounded_anchor)[1:-1]
             x, z = plane[:, 0], plane[:, 1]
-        else:
+        else:       # a heap here: the lumped one would not reach its anchor, the catenary's
             x, z = seabed_catenary.profile(shape, solution, s)
-            if solution.heap:   # the lumped heap would not reach its anchor: the catenary's
-                on_ground, grounded = s <= solution.grounded, solution.grounded
-                x = np.where(on_ground, s * span / grounded, span)
+            on_ground, grounded = s <= solution.grounded, solution.grounded
+        if solution.heap:   # the grounded part spread evenly over the span, the rest above
+            x = np.where(on_ground, s * span / grounded, span)
         points = end + np.outer(x, direction) + np.outer(z, UP)
         if solution.heap:
             points = _zigzag(points, s, on_ground, grounded, span, direction)

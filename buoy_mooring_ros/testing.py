@@ -453,7 +453,9 @@ def call(probe, kind, name: str, request, timeout: float = 60.0,
     """Call service ``name`` of type ``kind`` and return the response (fail on timeout)."""
     client = probe.create_client(kind, name)
     try:
-        assert client.wait_for_service(timeout_sec=timeout), f'service {name} not available'
+        # Spun while the service is discovered, so that a recorder loses no message then.
+        _spin_until(probe, client.service_is_ready, timeout, recorder)
+        assert client.service_is_ready(), f'service {name} not available'
         future = client.call_async(request)
         _spin_until(probe, future.done, timeout, recorder)
         assert future.done(), f'no answer from {name} within {timeout} s'

@@ -24,6 +24,7 @@ from buoy_mooring_ros.testing import Recorder
 from buoy_mooring_ros.testing import ros_context
 from buoy_mooring_ros.testing import running_node
 from buoy_mooring_ros.testing import set_parameters
+from buoy_mooring_ros.testing import stamp_seconds
 from buoy_mooring_ros.testing import START_TIMEOUT
 from buoy_mooring_ros.testing import wait_matched
 
@@ -143,6 +144,7 @@ def test_host_moves_the_buoy_and_hands_it_back(node):
     assert np.abs(moved[-1] - target).max() < 1e-3
     assert np.linalg.norm(np.diff(moved, axis=0), axis=1).max() <= 2.0 * 0.02 + 1e-6
     pulled = forces(recorder)[-1]
+    pulled_at = stamp_seconds(recorder.messages['/buoy/mooring_wrench'][-1].header)
     assert pulled[0] < STATIC[0] - 10.0
     recorder.clear()
     set_parameters(probe, '/buoy_mooring', {'buoy.motion': 'free'}, recorder=recorder)
@@ -150,8 +152,12 @@ def test_host_moves_the_buoy_and_hands_it_back(node):
     series = forces(recorder)
     steps = np.abs(np.diff(series, axis=0)).max(axis=1)
     # The buoy, released off its equilibrium, starts to move: the wrench changes smoothly
-    # from the held value (no step larger than the largest later one).
-    assert np.abs(series[0] - pulled).max() <= steps.max() + 1e-6
+    # from the held value (no step larger than the largest later one per tick; a wrench
+    # the probe missed, starved of the CPU, makes the hand-over span more than one tick).
+    ticks = round((stamp_seconds(recorder.messages['/buoy/mooring_wrench'][0].header)
+                   - pulled_at) / 0.02)
+    assert ticks >= 1
+    assert np.abs(series[0] - pulled).max() <= ticks * steps.max() + 1e-6
     assert all(all_finite(m) for m in recorder.messages['/buoy/mooring_wrench'])
 
 

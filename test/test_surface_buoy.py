@@ -20,6 +20,8 @@ from buoy_mooring_ros.interface import parameter_files
 from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import hydrostatics
 from buoy_mooring_ros.model import integrate
+from buoy_mooring_ros.model import outputs
+from buoy_mooring_ros.model import relaxation
 from buoy_mooring_ros.model.assembly import MooringModel
 from buoy_mooring_ros.simulation import Simulation
 
@@ -271,26 +273,60 @@ down the 49.2 m below the fairleads at rest without current, then flat along the
 to the anchors): nothing holds their grounded parts but the seabed."""
 
 
-def test_a_slack_chain_in_a_current_is_refused_with_the_way_round():
+def test_a_slack_chain_in_a_current_starts_where_the_dynamics_bring_it_to_rest():
     """
-    The surface buoy on slack chains in its file's 0.2 m/s current: refused, the way round runs.
+    The surface buoy on slack chains in its file's 0.2 m/s current: at rest after a relaxation.
 
     At rest only a line's tension holds the current's drag on its grounded part
-    (docs/model.md, "A slack chain in a current"), and these lines have too little: the
-    static solve fails, naming the lines on the seabed and the way round.  The way round
-    as the message says: the rest state without current, then the current set once
-    running, ramped in over waves.ramp_time (10 s), in calm water.  The buoy drifts
-    downstream (+x) without a failure of the run: 9.5 m in 60 s (measured; the check
-    asks for 1 m, the sign and more than the slack of a taut mooring).
+    (docs/model.md, "A slack chain in a current"): Newton's method and least squares find
+    no rest state, the same solve does without the current, so the dynamics run from
+    that rest with the current ramped in (model/relaxation.py) until Newton's method
+    converges from the state reached (at 450 s with 4 masses a line, measured).  The
+    buoy has drifted downstream (+x: 24 m from its rest without the current, measured;
+    the check asks for 10 m), and the rest holds: over 20 s in calm water G moves by
+    less than 1e-4 m (measured 1.4e-6 m: Newton's residual is 3e-8 N, the integration's
+    tolerance 5e-5 m).
     """
     path = REPO / 'config' / 'surface_buoy.yaml'
-    coarse = {**SLACK, **{f'line.c{i}.masses': 4 for i in (1, 2, 3)}}   # a quick failure
+    coarse = {**SLACK, **{f'line.c{i}.masses': 4 for i in (1, 2, 3)}, 'waves.spectrum.hs': 0.0}
+    model = MooringModel(parameter_files.load_system(path, coarse))
+    rest = equilibrium.solve(model)
+    assert rest.relaxed > 0.0
+    assert rest.residual <= 1e-6 * equilibrium._force_scale(model)
+    still = equilibrium.solve(MooringModel(parameter_files.load_system(
+        path, {**coarse, 'current': [0.0, 0.0, 0.0]})))
+    drift = (outputs.snapshot(model, 0.0, rest.state).position
+             - outputs.snapshot(model, 0.0, still.state).position)
+    assert drift[0] > 10.0, drift
+
+    run = Simulation(parameter_files.load_system(path, coarse))
+    np.testing.assert_array_equal(run.y0, rest.state)
+    start = run.snapshot().position
+    assert np.abs(run.advance(20.0).position - start).max() < 1e-4
+
+
+def test_a_slack_chain_that_does_not_come_to_rest_in_time_is_refused_with_the_way_round(
+        monkeypatch):
+    """
+    The same with the relaxation cut at 100 s, before it comes to rest: refused, the way round.
+
+    The static solve fails, naming the lines on the seabed, the relaxation's time and the
+    way round.  The way round as the message says: the rest state without current, then
+    the current set once running, ramped in over waves.ramp_time (10 s), in calm water.
+    The buoy drifts downstream (+x) without a failure of the run: 9.5 m in 60 s with 20
+    masses a line (measured; the check asks for 1 m, the sign and more than the slack of
+    a taut mooring).
+    """
+    monkeypatch.setattr(relaxation, 'DURATION', 100.0)
+    path = REPO / 'config' / 'surface_buoy.yaml'
+    coarse = {**SLACK, **{f'line.c{i}.masses': 4 for i in (1, 2, 3)}}
     with pytest.raises(equilibrium.EquilibriumError) as refused:
         equilibrium.solve(MooringModel(parameter_files.load_system(path, coarse)))
     message = str(refused.value)
     assert 'static solve did not converge' in message
     assert 'without the current it converges' in message
     assert 'the current drags lines that lie on the seabed (c1, c2, c3)' in message
+    assert 'nor did the dynamics, the current ramped in, come to rest within 100 s' in message
     assert 'start with current [0, 0, 0] and set the current once running' in message
 
     calm = {**SLACK, 'current': [0.0, 0.0, 0.0], 'waves.spectrum.hs': 0.0}

@@ -24,8 +24,11 @@ stalls all the same, it starts again from the buoy's pose on the lumped lines'
 catenaries (``catenary_pose(lumped=True)``), on which the masses of the start rest;
 then :func:`scipy.optimize.least_squares` takes over (trust-region reflective: exact
 steps on the dense Jacobian up to :data:`DENSE_LIMIT` unknowns, from the same grouped
-differences as Newton's, LSMR on the sparse one beyond).  docs/model.md, "Static solve
-with touchdown", has the cases each of these is for.
+differences as Newton's, LSMR on the sparse one beyond).  Last, where the current is why
+(the same solve converges without it, :func:`_current_blamed`), the dynamics from that
+rest with the current ramped in (:mod:`relaxation`), until a state reached is at rest or
+Newton's method converges from it (:func:`_rest_from`).  docs/model.md, "Static solve
+with touchdown" and "A slack chain in a current", has the cases each of these is for.
 Slack segments on the seabed (a heap, or the far end of a line held by friction) carry
 nothing and hold their masses nowhere: their directions are singular, and the Newton
 steps are regularised there (they stay where the start put them, which is an
@@ -43,6 +46,7 @@ friction.
 
 from dataclasses import dataclass
 import itertools
+from typing import Optional
 
 import numpy as np
 from scipy import optimize
@@ -51,6 +55,7 @@ from scipy import sparse
 from buoy_mooring_ros.model import assembly
 from buoy_mooring_ros.model import hydrostatics
 from buoy_mooring_ros.model import lumped_catenary
+from buoy_mooring_ros.model import relaxation
 from buoy_mooring_ros.model import rotation
 from buoy_mooring_ros.model import seabed
 from buoy_mooring_ros.model import seabed_catenary
@@ -92,6 +97,7 @@ class Equilibrium:
     state: np.ndarray           # model state with all speeds zero
     residual: float             # largest force residual, N
     iterations: int             # residual evaluations
+    relaxed: float = 0.0        # s of dynamics it took to reach, where Newton could not
 
 
 @dataclass(frozen=True)
@@ -726,7 +732,7 @@ def solve(model: MooringModel, y_guess: np.ndarray = None, t: float = 0.0,
     pose and only the lines are solved (a prescribed buoy).  Waves are ignored; current,
     external wrench and end-point positions at time ``t`` (s) are those set on the model.
     Raises :class:`EquilibriumError` if the residual does not fall below 1e-6 of the
-    largest load.
+    largest load (in a current, after the dynamics' relaxation: :mod:`relaxation`).
     """
     if y_guess is None:
         y_guess = model.initial_state()
@@ -755,9 +761,15 @@ def solve(model: MooringModel, y_guess: np.ndarray = None, t: float = 0.0,
         alone = '' if model.line_names else (
             '; a buoy without lines rests only where its own loads cancel: in no current, '
             'under no external load, at a height where its buoyancy equals its weight')
+        blamed = _current_blamed(model, y_guess, t, hold_buoy, x0)
+        relaxed = None if blamed is None or hold_buoy else relaxation.relax(
+            model, blamed[1].state, t, lambda state: _rest_from(model, state, t, scale))
+        if relaxed is not None:
+            rest, seconds = relaxed
+            return Equilibrium(rest.state, rest.residual, rest.iterations, seconds)
         raise EquilibriumError(f'static solve did not converge (largest force residual '
                                f'{residual:.3g} N; {result.message}){alone}'
-                               f'{_in_a_current(model, y_guess, t, hold_buoy, x0)}')
+                               f'{"" if blamed is None else _current_advice(blamed[0])}')
     g_pos, c, masses = unknowns.unpack(result.x)
     _check_rest(model, g_pos, c, hold_buoy)
     return Equilibrium(model.pack(c, g_pos, masses), float(residual), int(result.nfev))
@@ -795,42 +807,85 @@ def _by_newton(model: MooringModel, unknowns: _Unknowns, x0: np.ndarray, fun, sc
     return Equilibrium(model.pack(c, g_pos, masses), residual, evaluations)
 
 
-def _in_a_current(model: MooringModel, y_guess: np.ndarray, t: float, hold_buoy: bool,
-                  x0: np.ndarray) -> str:
+def _current_blamed(model: MooringModel, y_guess: np.ndarray, t: float, hold_buoy: bool,
+                    x0: np.ndarray) -> Optional[tuple]:
     """
-    Return why a failed solve failed when the current is why, else ''.
+    Return (names of the lines on the seabed, rest in still water) when the current is why.
 
     That is when the same solve converges without the current (Newton's method from its
     starts, in still water), and lines lie on the seabed at the start ``x0`` (the
-    unknowns of the failed solve).  At rest only a line's tension holds the current's
-    drag on the part of it on the seabed: the dynamics' friction vanishes with the
-    speed, and ``seabed.friction.in_equilibrium`` acts along the line, towards its end
-    point.  A slack line (much of it on the seabed, hanging nearly straight down from the
-    buoy) may then have no rest state in a current: it sweeps the grounded part along,
-    past the anchor even (docs/model.md, "A slack chain in a current").
+    unknowns of the failed solve); else None.  At rest only a line's tension holds the
+    current's drag on the part of it on the seabed: the dynamics' friction vanishes with
+    the speed, and ``seabed.friction.in_equilibrium`` acts along the line, towards its
+    end point.  A slack line (much of it on the seabed, hanging nearly straight down
+    from the buoy) then has hardly a rest state in a current that Newton's method can
+    reach: it sweeps the grounded part along, past the anchor even (docs/model.md, "A
+    slack chain in a current").
     """
     masses = x0[x0.size - 3 * model.n_masses:].reshape(-1, 3)
     lines = np.unique(model.layout.mass_line[masses[:, 2] <= 0.0])
     if not np.any(model.fluid.current_at(t)) or lines.size == 0:
-        return ''
+        return None
     fluid = model.fluid
     model.set_fluid(waves.FluidField((), 'airy', model.config.water.depth,
                                      model.config.water.gravity))
     try:
-        if not any(_by_newton(model, *start, t) is not None
-                   for start in _starts(model, y_guess, t, hold_buoy)):
-            return ''
+        still = next((solved for solved in (_by_newton(model, *start, t) for start
+                                            in _starts(model, y_guess, t, hold_buoy))
+                      if solved is not None), None)
     except EquilibriumError:      # a rest out of the water or below the seabed: none
-        return ''
+        return None
     finally:
         model.set_fluid(fluid)
-    names = ', '.join(model.line_names[line] for line in lines)
+    if still is None:
+        return None
+    return ', '.join(model.line_names[line] for line in lines), still
+
+
+def _current_advice(names: str) -> str:
+    """Return the end of the refusal when the current is why (:func:`_current_blamed`)."""
     return (f'; without the current it converges: the current drags lines that lie on '
             f'the seabed ({names}), and at rest only their tension holds them there, so a '
-            f'slack line may have no rest state in a current. In the node, start with '
-            f'current [0, 0, 0] and set the current once running (parameter or topic): '
-            f'it ramps in over waves.ramp_time, and the dynamics take the lines where it '
-            f'puts them')
+            f'slack line may have no rest state in a current (nor did the dynamics, the '
+            f'current ramped in, come to rest within {relaxation.DURATION:g} s). In the '
+            f'node, start with current [0, 0, 0] and set the current once running '
+            f'(parameter or topic): it ramps in over waves.ramp_time, and the dynamics '
+            f'take the lines where it puts them')
+
+
+def _rest_from(model: MooringModel, state: np.ndarray, t: float,
+               scale: float) -> Optional[Equilibrium]:
+    """
+    Return the rest state at ``state`` (speeds zero) or Newton's from it, or None.
+
+    A free buoy's state reached by the dynamics (:mod:`relaxation`): at rest when the
+    static residual there is within the solve's tolerance (1e-6 of the force ``scale``,
+    N), else where Newton's method converges from it.
+    """
+    c = model.rotation_matrix(state)
+    _, og, relative, _, _ = model.split(state)
+    position = c @ og
+    layout = model.layout
+    points = relative @ c.T + (position + layout.attachment @ c.T)[layout.mass_line]
+    unknowns = _Unknowns(c, position, False, _rotates(model, position, c))
+    x = np.concatenate([position, np.zeros(3 if unknowns.turns else 0), points.ravel()])
+
+    def fun(x):
+        return _residual(model, x, unknowns, t) / scale
+
+    residual = float(np.abs(fun(x)).max(initial=0.0) * scale)
+    if residual <= 1e-6 * scale:
+        _check_rest(model, position, c, False)
+        return Equilibrium(model.pack(c, position, points), residual, 1)
+    newton = sparse_newton.solve(fun, x, sparse_newton.differences(_sparsity(model, unknowns)),
+                                 lambda x: _kinks(model, x, unknowns, t, scale))
+    if newton is None:
+        return None
+    x, evaluations = newton
+    g_pos, c, masses = unknowns.unpack(x)
+    _check_rest(model, g_pos, c, False)
+    return Equilibrium(model.pack(c, g_pos, masses),
+                       float(np.abs(fun(x)).max(initial=0.0) * scale), evaluations)
 
 
 def _check_rest(model: MooringModel, position: np.ndarray, c: np.ndarray,

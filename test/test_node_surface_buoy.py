@@ -4,9 +4,11 @@ A surface buoy in the node (issue 27): config/surface_buoy.yaml as users start i
 The installed node, started on the shipped file in calm water (its waves taken out, its
 current kept), publishes the buoy afloat where the static solve puts it (the offline
 command's ``equilibrium``), and draws it as its hull, a cylinder of its diameter and
-height (docs/interface.md, "Surface buoys", "markers").
+height (docs/interface.md, "Surface buoys", "markers"); on slack chains too, whose rest
+in the current the solve finds by the dynamics.
 """
 from pathlib import Path
+import time
 
 import numpy as np
 import pytest
@@ -56,4 +58,33 @@ def test_the_node_floats_the_discus_where_the_static_solve_does(tmp_path):
         assert [hull.scale.x, hull.scale.y, hull.scale.z] == [3.0, 3.0, 2.0]
         # its centre 0.4 m above G along the (nearly upright) axis
         assert hull.pose.position.z - position.z == pytest.approx(0.4, abs=0.01)
+        assert process.stop() == 0, process.output()
+
+
+def test_the_node_starts_slack_chains_in_the_current_at_rest(tmp_path):
+    """
+    The calm file on 160 m chains, 4 masses a line: the node starts where the solve does.
+
+    Those chains have no rest state that Newton's method reaches in the current; the
+    static solve takes the one the dynamics come to (docs/model.md, "A slack chain in a
+    current"; offline in test_surface_buoy.py), where the buoy has drifted 24 m
+    downstream.  The node starts from the same solve, and its buoy stays there: its first
+    pose and one 3 s later are the offline solve's within 1e-3 m (Newton's residual there
+    is 3e-8 N; offline, G moves 1.4e-6 m over 60 s).
+    """
+    from geometry_msgs.msg import PoseStamped
+
+    path = calm(tmp_path)
+    text = path.read_text().replace('length: 140.0', 'length: 160.0')
+    path.write_text(text.replace('masses: 20', 'masses: 4'))
+    model = MooringModel(parameter_files.load_system(path, ros_rules=True))
+    rest = outputs.snapshot(model, 0.0, simulation.static_state(model)).position
+    assert rest[0] > 10.0, rest
+    with running_node(path) as process, ros_context() as probe:
+        first = wait_for_message(probe, PoseStamped, '/buoy/pose', process=process)
+        time.sleep(3.0)
+        later = wait_for_message(probe, PoseStamped, '/buoy/pose', process=process)
+        for pose in (first, later):
+            position = pose.pose.position
+            np.testing.assert_allclose([position.x, position.y, position.z], rest, atol=1e-3)
         assert process.stop() == 0, process.output()

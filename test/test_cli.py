@@ -94,7 +94,11 @@ def test_equilibrium_of_10_1_matches_irvine_tensions_at_segment_midpoints(masses
                '--set', f'line.a1.masses={masses}')
     assert done.returncode == 0, done.stderr
     snapshot = json.loads(done.stdout)
-    assert list(snapshot) == ['t', 'buoy', 'lines', 'mooring', 'afloat']
+    assert list(snapshot) == ['t', 'buoy', 'lines', 'mooring', 'afloat', 'solve']
+    # Newton's method converges from the catenaries: no dynamics, a residual within the
+    # solve's tolerance of 1e-6 of its force scale (the net buoyancy, 9.2 kN: 9e-3 N)
+    assert snapshot['solve']['relaxed'] == 0.0
+    assert 0.0 <= snapshot['solve']['residual'] <= 9e-3
     assert list(snapshot['buoy']) == list(BUOY_KEYS)
     nodes = np.array(snapshot['lines']['a1']['nodes'])
     tensions = np.array(snapshot['lines']['a1']['tensions'])

@@ -34,6 +34,7 @@ CONFIG = Path(__file__).resolve().parents[1] / 'config'
 ROS_ARGS = ['-p', 'line.a1.masses:=4', '-p', 'initial_state:=equilibrium',
             '-p', 'buoy.prescribed.timeout:=0.5', '-p', 'publish_clock:=true']
 WAIT = 60.0     # s, wall: longest wait for a condition of simulated time
+TICK = 0.02     # s: a tick of the node at its 50 Hz (wall and simulated time alike)
 STATIC = np.array([-1000.0, 0.0, -9245.709])
 """N: the static mooring force of §10.1, -(H + net buoyancy) (test_paper_10_1.py)."""
 
@@ -100,9 +101,9 @@ def sample(position, frame='world', child='buoy', quaternion=(0.0, 0.0, 0.0, 1.0
 def stream(session, position, seconds: float, **fields) -> None:
     """Publish the same sample at about 50 Hz for ``seconds`` (s, wall)."""
     process, probe, recorder, host = session
-    for _ in range(int(seconds / 0.02)):
+    for _ in range(int(seconds / TICK)):
         host.publish(sample(position, **fields))
-        recorder.spin(0.02)
+        recorder.spin(TICK)
 
 
 def test_held_host_buoy_gives_the_static_wrench_without_a_jump(node):
@@ -132,8 +133,10 @@ def test_host_moves_the_buoy_and_hands_it_back(node):
 
     A jump of the samples is followed at no more than buoy.prescribed.max_speed (2 m/s:
     0.04 m a tick, 1e-6 m for rounding); the horizontal pull grows (the line leans
-    more); the hand-over back to free keeps the state: the first wrench after it is
-    within one tick's change of the last one before it.
+    more); the hand-over back to free keeps the state: the wrench changes across it by
+    no more per tick than it does at most per tick after it (a wrench the probe missed,
+    starved of the CPU, makes a change span more than one tick: each is divided by the
+    ticks between the stamps).
     """
     process, probe, recorder, host = node
     rest = positions(recorder)[-1]
@@ -142,7 +145,7 @@ def test_host_moves_the_buoy_and_hands_it_back(node):
     stream(node, target, 1.5)
     moved = positions(recorder)
     assert np.abs(moved[-1] - target).max() < 1e-3
-    assert np.linalg.norm(np.diff(moved, axis=0), axis=1).max() <= 2.0 * 0.02 + 1e-6
+    assert np.linalg.norm(np.diff(moved, axis=0), axis=1).max() <= 2.0 * TICK + 1e-6
     pulled = forces(recorder)[-1]
     pulled_at = stamp_seconds(recorder.messages['/buoy/mooring_wrench'][-1].header)
     assert pulled[0] < STATIC[0] - 10.0
@@ -150,14 +153,13 @@ def test_host_moves_the_buoy_and_hands_it_back(node):
     set_parameters(probe, '/buoy_mooring', {'buoy.motion': 'free'}, recorder=recorder)
     recorder.wait_count('/buoy/mooring_wrench', 20, WAIT, process)
     series = forces(recorder)
-    steps = np.abs(np.diff(series, axis=0)).max(axis=1)
+    stamps = [stamp_seconds(m.header) for m in recorder.messages['/buoy/mooring_wrench']]
+    ticks = np.round(np.diff([pulled_at] + stamps) / TICK)
+    assert ticks.min() >= 1
+    per_tick = np.abs(np.diff(series, axis=0)).max(axis=1) / ticks[1:]
     # The buoy, released off its equilibrium, starts to move: the wrench changes smoothly
-    # from the held value (no step larger than the largest later one per tick; a wrench
-    # the probe missed, starved of the CPU, makes the hand-over span more than one tick).
-    ticks = round((stamp_seconds(recorder.messages['/buoy/mooring_wrench'][0].header)
-                   - pulled_at) / 0.02)
-    assert ticks >= 1
-    assert np.abs(series[0] - pulled).max() <= ticks * steps.max() + 1e-6
+    # from the held value (no larger change per tick than the largest later one).
+    assert np.abs(series[0] - pulled).max() / ticks[0] <= per_tick.max() + 1e-6
     assert all(all_finite(m) for m in recorder.messages['/buoy/mooring_wrench'])
 
 

@@ -305,6 +305,38 @@ def test_a_slack_chain_in_a_current_starts_where_the_dynamics_bring_it_to_rest()
     assert np.abs(run.advance(20.0).position - start).max() < 1e-4
 
 
+def test_the_relaxation_of_slack_chains_at_20_masses_needs_the_friction_s_damping():
+    """
+    The file's own 20 masses a line: at rest after 800 s, by the residual (measured).
+
+    Without the friction's damping the grounded end of c1 swings for good and the solve
+    refuses after 3000 s (measured, docs/model.md, "A slack chain in a current"); with
+    it the residual of a relaxed state comes within the solve's tolerance, and Newton's
+    method is not needed (the solve's report counts one evaluation).
+    """
+    path = REPO / 'config' / 'surface_buoy.yaml'
+    model = MooringModel(parameter_files.load_system(path, {**SLACK, 'waves.spectrum.hs': 0.0}))
+    rest = equilibrium.solve(model)
+    assert rest.relaxed > 0.0 and rest.iterations == 1
+    assert rest.residual <= 1e-6 * equilibrium._force_scale(model)
+
+
+@pytest.mark.parametrize('own', [False, True])
+def test_the_relaxation_damps_with_the_file_s_friction_or_its_own(own):
+    """relaxation._damped: the file's friction if it has one, else FRICTION; restored."""
+    overrides = {'seabed.friction.transverse': 0.3, 'seabed.friction.axial': 0.2} if own else {}
+    model = MooringModel(parameter_files.load_system(REPO / 'config' / 'surface_buoy.yaml',
+                                                     overrides))
+    before = model.buoy.seabed_friction.copy()
+    with relaxation._damped(model):
+        inside = model.buoy.seabed_friction.copy()
+    np.testing.assert_array_equal(model.buoy.seabed_friction, before)
+    expected = before.copy()
+    if not own:
+        expected[:2] = relaxation.FRICTION
+    np.testing.assert_array_equal(inside, expected)
+
+
 def test_a_slack_chain_that_does_not_come_to_rest_in_time_is_refused_with_the_way_round(
         monkeypatch):
     """
@@ -320,13 +352,19 @@ def test_a_slack_chain_that_does_not_come_to_rest_in_time_is_refused_with_the_wa
     monkeypatch.setattr(relaxation, 'DURATION', 100.0)
     path = REPO / 'config' / 'surface_buoy.yaml'
     coarse = {**SLACK, **{f'line.c{i}.masses': 4 for i in (1, 2, 3)}}
+    model = MooringModel(parameter_files.load_system(path, coarse))
+    fluid, friction = model.fluid, model.buoy.seabed_friction.copy()
     with pytest.raises(equilibrium.EquilibriumError) as refused:
-        equilibrium.solve(MooringModel(parameter_files.load_system(path, coarse)))
+        equilibrium.solve(model)
+    # the relaxation's ramped current and friction are gone again
+    assert model.fluid is fluid
+    np.testing.assert_array_equal(model.buoy.seabed_friction, friction)
     message = str(refused.value)
     assert 'static solve did not converge' in message
     assert 'without the current it converges' in message
     assert 'the current drags lines that lie on the seabed (c1, c2, c3)' in message
-    assert 'nor did the dynamics, the current ramped in, come to rest within 100 s' in message
+    assert ('(the dynamics, the current ramped in, did not come to rest within 100 s)'
+            in message)
     assert 'start with current [0, 0, 0] and set the current once running' in message
 
     calm = {**SLACK, 'current': [0.0, 0.0, 0.0], 'waves.spectrum.hs': 0.0}

@@ -97,7 +97,7 @@ class Equilibrium:
     state: np.ndarray           # model state with all speeds zero
     residual: float             # largest force residual, N
     iterations: int             # residual evaluations
-    relaxed: float = 0.0        # s of dynamics it took to reach, where Newton could not
+    relaxed: float = 0.0        # s of dynamics before it (:mod:`relaxation`), 0: none
 
 
 @dataclass(frozen=True)
@@ -266,14 +266,19 @@ def mooring_wrench(model: MooringModel, state: np.ndarray, t: float = 0.0) -> tu
     same state (:func:`outputs.snapshot`) adds the present waves' drag and any speed of a
     moving (prescribed) buoy.
     """
+    c, position, masses = _world(model, state, t)
+    _residual(model, masses.ravel(), _Unknowns(c, position, True, False), t)   # held
+    return model.work.wrench[:3].copy(), model.work.wrench[3:].copy()
+
+
+def _world(model: MooringModel, state: np.ndarray, t: float) -> tuple:
+    """Return C (3, 3), G (3,) m and the masses (M, 3) m of ``state``, world frame."""
     c = model.rotation_matrix(state)
     _, position_b, relative, _, _ = model.split(state)
     position = c @ position_b
     layout = model.layout_at(t)
     attachment = position + layout.attachment @ c.T
-    masses = attachment[layout.mass_line] + relative @ c.T
-    _residual(model, masses.ravel(), _Unknowns(c, position, True, False), t)   # held
-    return model.work.wrench[:3].copy(), model.work.wrench[3:].copy()
+    return c, position, attachment[layout.mass_line] + relative @ c.T
 
 
 def _sparsity(model: MooringModel, unknowns: _Unknowns) -> sparse.csr_matrix:
@@ -762,14 +767,18 @@ def solve(model: MooringModel, y_guess: np.ndarray = None, t: float = 0.0,
             '; a buoy without lines rests only where its own loads cancel: in no current, '
             'under no external load, at a height where its buoyancy equals its weight')
         blamed = _current_blamed(model, y_guess, t, hold_buoy, x0)
-        relaxed = None if blamed is None or hold_buoy else relaxation.relax(
-            model, blamed[1].state, t, lambda state: _rest_from(model, state, t, scale))
-        if relaxed is not None:
-            rest, seconds = relaxed
-            return Equilibrium(rest.state, rest.residual, rest.iterations, seconds)
+        advice = ''
+        if blamed is not None:
+            names, still = blamed
+            outcome = relaxation.Outcome(None, 0.0, 'not relaxed: a prescribed buoy') \
+                if hold_buoy else relaxation.relax(
+                    model, still.state, t, lambda state: _rest_from(model, state, t, scale))
+            if outcome.rest is not None:
+                return Equilibrium(outcome.rest.state, outcome.rest.residual,
+                                   outcome.rest.iterations, outcome.seconds)
+            advice = _current_advice(names, outcome.why)
         raise EquilibriumError(f'static solve did not converge (largest force residual '
-                               f'{residual:.3g} N; {result.message}){alone}'
-                               f'{"" if blamed is None else _current_advice(blamed[0])}')
+                               f'{residual:.3g} N; {result.message}){alone}{advice}')
     g_pos, c, masses = unknowns.unpack(result.x)
     _check_rest(model, g_pos, c, hold_buoy)
     return Equilibrium(model.pack(c, g_pos, masses), float(residual), int(result.nfev))
@@ -827,8 +836,7 @@ def _current_blamed(model: MooringModel, y_guess: np.ndarray, t: float, hold_buo
     if not np.any(model.fluid.current_at(t)) or lines.size == 0:
         return None
     fluid = model.fluid
-    model.set_fluid(waves.FluidField((), 'airy', model.config.water.depth,
-                                     model.config.water.gravity))
+    model.set_fluid(waves.steady(model.config.water))
     try:
         still = next((solved for solved in (_by_newton(model, *start, t) for start
                                             in _starts(model, y_guess, t, hold_buoy))
@@ -842,15 +850,19 @@ def _current_blamed(model: MooringModel, y_guess: np.ndarray, t: float, hold_buo
     return ', '.join(model.line_names[line] for line in lines), still
 
 
-def _current_advice(names: str) -> str:
-    """Return the end of the refusal when the current is why (:func:`_current_blamed`)."""
+def _current_advice(names: str, why: str) -> str:
+    """
+    Return the end of the refusal when the current is why (:func:`_current_blamed`).
+
+    ``names`` of the lines on the seabed; ``why`` the relaxation found no rest
+    (:class:`relaxation.Outcome`).
+    """
     return (f'; without the current it converges: the current drags lines that lie on '
             f'the seabed ({names}), and at rest only their tension holds them there, so a '
-            f'slack line may have no rest state in a current (nor did the dynamics, the '
-            f'current ramped in, come to rest within {relaxation.DURATION:g} s). In the '
-            f'node, start with current [0, 0, 0] and set the current once running '
-            f'(parameter or topic): it ramps in over waves.ramp_time, and the dynamics '
-            f'take the lines where it puts them')
+            f'slack line may have no rest state in a current ({why}). In the node, start '
+            f'with current [0, 0, 0] and set the current once running (parameter or '
+            f'topic): it ramps in over waves.ramp_time, and the dynamics take the lines '
+            f'where it puts them')
 
 
 def _rest_from(model: MooringModel, state: np.ndarray, t: float,
@@ -860,13 +872,9 @@ def _rest_from(model: MooringModel, state: np.ndarray, t: float,
 
     A free buoy's state reached by the dynamics (:mod:`relaxation`): at rest when the
     static residual there is within the solve's tolerance (1e-6 of the force ``scale``,
-    N), else where Newton's method converges from it.
+    N), else where Newton's method converges from it (:func:`_by_newton`).
     """
-    c = model.rotation_matrix(state)
-    _, og, relative, _, _ = model.split(state)
-    position = c @ og
-    layout = model.layout
-    points = relative @ c.T + (position + layout.attachment @ c.T)[layout.mass_line]
+    c, position, points = _world(model, state, t)
     unknowns = _Unknowns(c, position, False, _rotates(model, position, c))
     x = np.concatenate([position, np.zeros(3 if unknowns.turns else 0), points.ravel()])
 
@@ -877,15 +885,7 @@ def _rest_from(model: MooringModel, state: np.ndarray, t: float,
     if residual <= 1e-6 * scale:
         _check_rest(model, position, c, False)
         return Equilibrium(model.pack(c, position, points), residual, 1)
-    newton = sparse_newton.solve(fun, x, sparse_newton.differences(_sparsity(model, unknowns)),
-                                 lambda x: _kinks(model, x, unknowns, t, scale))
-    if newton is None:
-        return None
-    x, evaluations = newton
-    g_pos, c, masses = unknowns.unpack(x)
-    _check_rest(model, g_pos, c, False)
-    return Equilibrium(model.pack(c, g_pos, masses),
-                       float(np.abs(fun(x)).max(initial=0.0) * scale), evaluations)
+    return _by_newton(model, unknowns, x, fun, scale, t)
 
 
 def _check_rest(model: MooringModel, position: np.ndarray, c: np.ndarray,

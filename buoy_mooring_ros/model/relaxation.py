@@ -11,19 +11,23 @@ caller's test of rest (the static solve's residual, then Newton's method from th
 
 The seabed's friction damps the grounded masses while they move (:mod:`seabed`: the
 damper ``mu c_v V`` of its stick regime) and vanishes at rest, so it changes no rest
-state; without it a grounded mass swept past its anchor swings back and forth for good
-(measured: 3.4 cm with a period of about 90 s after 1800 s).  A model without friction
-is relaxed with :data:`FRICTION` on both coefficients (and its own ``c_v``), which is put
-back afterwards.  The integration uses the model's tolerances: at a looser one (rtol
-1e-3) the integration's own error keeps the near-slack grounded segments chattering and
-the lines never come to rest.
+state.  Without it a grounded mass swept past its anchor can swing back and forth for
+good (config/surface_buoy.yaml on 160 m chains with 20 masses a line: 3.4 cm with a
+period of about 90 s after 1800 s; with 4 masses a line the dynamics come to rest
+without it).  A model without friction is relaxed with :data:`FRICTION` on both
+coefficients (and its own ``c_v``), put back afterwards.  The integration uses the
+model's tolerances: at a looser one (rtol 1e-3) the integration's own error keeps the
+near-slack grounded segments chattering and the lines never come to rest.
 
-Time is frozen at the solve's ``t`` for everything but the current's ramp, so lines with
-moving end points or winches are not relaxed (their rest is not the dynamics' end state).
+The relaxation's time runs from the solve's ``t``: end points and winches must stay as
+they are at ``t`` over it (looked at on every check), since their rest is not the
+dynamics' end state otherwise.  It gives up after :data:`DURATION` of simulated time or
+:data:`WALL_LIMIT` of wall time, whichever comes first.
 """
 
 import contextlib
-from typing import Callable, Iterator, Optional, TypeVar
+import time
+from typing import Any, Callable, Iterator, NamedTuple, Optional
 
 import numpy as np
 
@@ -36,58 +40,76 @@ CHECK_INTERVAL = 50.0
 
 DURATION = 3000.0
 """s of simulated time after which the relaxation gives up.  config/surface_buoy.yaml on
-160 m chains comes to rest in 450 s with 4 masses a line and in 1100 s with 20
+160 m chains comes to rest in 450 s with 4 masses a line and in 800 s with 20
 (docs/model.md, "A slack chain in a current")."""
+
+WALL_LIMIT = 60.0
+"""s of wall time after which the relaxation gives up (a node's start and ``~/settle``
+wait for it), counted from its first step (not the integrator's compilation)."""
 
 FRICTION = 0.5
 """Friction coefficient (transverse and axial) that damps the grounded masses of a model
 without seabed friction while it relaxes."""
 
-Rest = TypeVar('Rest')
+
+class Outcome(NamedTuple):
+    """What :func:`relax` came to."""
+
+    rest: Any               # what ``at_rest`` returned, None if nothing was at rest
+    seconds: float          # s of simulated time run
+    why: str                # why there is no rest ('' when there is)
 
 
 def relax(model: MooringModel, still_rest: np.ndarray, t: float,
-          at_rest: Callable[[np.ndarray], Optional[Rest]]) -> Optional[tuple]:
+          at_rest: Callable[[np.ndarray], Optional[Any]]) -> Outcome:
     """
-    Return (rest, simulated s) of the first state the dynamics reach that is at rest, or None.
+    Run the dynamics from ``still_rest`` into the current until ``at_rest`` finds a rest.
 
-    From ``still_rest``, the rest state without current at time ``t`` (s), the current
-    of the model's fluid at ``t`` is ramped in and the dynamics run; every
-    :data:`CHECK_INTERVAL` after the ramp the state reached, with its velocities set to
-    zero, goes to ``at_rest``, which returns the rest state found from it or None.  None
-    when the end points or the winches move, when nothing is at rest within
-    :data:`DURATION`, or when the integration fails (a state out of bounds).  The model's
-    fluid and friction are restored in every case.
+    ``still_rest`` is the rest state without current at time ``t`` (s); the current of
+    the model's fluid at ``t`` is ramped in and the dynamics run.  Every
+    :data:`CHECK_INTERVAL` from the end of the ramp on, the state reached, with its
+    velocities set to zero, goes to ``at_rest``, which returns the rest found from it or
+    None.  The model's fluid and friction are restored in every case.
     """
-    if not _frozen(model, t):
-        return None
     config = model.config
-    calm = waves.FluidField((), 'airy', config.water.depth, config.water.gravity)
-    flow = waves.FluidField((), 'airy', config.water.depth, config.water.gravity,
-                            current=model.fluid.current_at(t))
+    ramped = waves.RampedField(waves.steady(config.water),
+                               waves.steady(config.water, model.fluid.current_at(t)), t,
+                               config.waves.ramp_time)
     fluid = model.fluid
-    ramped = waves.RampedField(calm, flow, t, config.waves.ramp_time)
-    ramp_end = t + config.waves.ramp_time
+    ends, lengths = model.end_points(t)[0].copy(), model.layout_at(t).length.copy()
+    if np.any(model.end_points(t)[1]):
+        return Outcome(None, 0.0, 'not relaxed: end points move')
+    reached = t
     try:
         with _damped(model):
             model.set_fluid(ramped)
-            stepper = integrate.Stepper(model, still_rest, t)
-            reached = t
+            stepper = integrate.Stepper(model, still_rest, t)   # compiled (or loaded) here
+            deadline = time.monotonic() + WALL_LIMIT
             while reached < t + DURATION:
-                reached = max(reached + CHECK_INTERVAL, ramp_end)
+                if time.monotonic() > deadline:
+                    return Outcome(None, reached - t, f'the dynamics, the current ramped '
+                                   f'in, did not come to rest within {WALL_LIMIT:g} s of '
+                                   f'wall time ({reached - t:g} s simulated)')
+                reached = max(reached + CHECK_INTERVAL, t + config.waves.ramp_time)
                 try:
                     state = stepper.advance_to(reached).copy()
-                except RuntimeError:    # the integration failed (integrate.Stepper._fail)
-                    return None
+                except RuntimeError as error:   # integrate.Stepper._fail
+                    return Outcome(None, reached - t, f'the dynamics, the current ramped '
+                                   f'in, failed: {error}')
+                if not (np.array_equal(model.end_points(reached)[0], ends)
+                        and np.array_equal(model.layout_at(reached).length, lengths)):
+                    return Outcome(None, reached - t, 'not relaxed: end points or winches '
+                                   'move')
                 state[model.n_q:] = 0.0
                 model.set_fluid(fluid)          # the static equations at t, in the current
                 rest = at_rest(state)
                 model.set_fluid(ramped)
                 if rest is not None:
-                    return rest, reached - t
+                    return Outcome(rest, reached - t, '')
     finally:
         model.set_fluid(fluid)
-    return None
+    return Outcome(None, reached - t, f'the dynamics, the current ramped in, did not come '
+                   f'to rest within {DURATION:g} s')
 
 
 @contextlib.contextmanager
@@ -101,13 +123,3 @@ def _damped(model: MooringModel) -> Iterator[None]:
         yield
     finally:
         coefficients[:] = kept
-
-
-def _frozen(model: MooringModel, t: float) -> bool:
-    """Return True when the end points and the winches' lengths stay as at ``t`` (s)."""
-    later = t + DURATION
-    positions, velocities = model.end_points(t)
-    if np.any(velocities) or not np.array_equal(positions, model.end_points(later)[0]):
-        return False
-    lengths = model.layout_at(t).length.copy()
-    return bool(np.array_equal(lengths, model.layout_at(later).length))

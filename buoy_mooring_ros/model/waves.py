@@ -89,6 +89,8 @@ components).  This module holds the theory above and gives the names the rest of
 model uses.
 """
 
+from typing import Sequence
+
 import numpy as np
 
 from buoy_mooring_ros.model.fluid_field import FluidField
@@ -106,8 +108,13 @@ from buoy_mooring_ros.model.wave_kernels import write_elevation
 from buoy_mooring_ros.model.wave_kernels import write_kinematics
 
 __all__ = ['elevation', 'Field', 'FluidField', 'kinematics', 'material_acceleration',
-           'RampedField', 'scratch_size', 'Sea', 'TERM_COLUMNS', 'THEORIES', 'wave_number',
-           'WaveComponent', 'write_elevation', 'write_kinematics']
+           'RampedField', 'scratch_size', 'Sea', 'steady', 'TERM_COLUMNS', 'THEORIES',
+           'wave_number', 'WaveComponent', 'write_elevation', 'write_kinematics']
+
+
+def steady(water, current: Sequence[float] = (0.0, 0.0, 0.0)) -> FluidField:
+    """Return the field of ``current`` (m/s, world) alone in ``water`` (depth, gravity)."""
+    return FluidField((), 'airy', water.depth, water.gravity, current=current)
 
 
 def material_acceleration(u: np.ndarray, du_dt: np.ndarray, grad_u: np.ndarray) -> np.ndarray:

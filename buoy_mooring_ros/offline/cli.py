@@ -88,15 +88,19 @@ def cmd_equilibrium(args) -> int:
     The snapshot has the mooring wrench too (``"mooring": {"force", "moment"}``, the
     lines' force on the buoy at rest and its moment about G,
     :func:`equilibrium.mooring_wrench`): with a prescribed buoy (a vessel), the load the
-    host feels with the buoy held; and the buoy's wetted part (``"afloat"``,
-    :func:`equilibrium.afloat`): a surface buoy's draft and displacement.
+    host feels with the buoy held; the buoy's wetted part (``"afloat"``,
+    :func:`equilibrium.afloat`): a surface buoy's draft and displacement; and the solve's
+    report (``"solve": {"residual", "relaxed"}``: the largest force residual, N, and the
+    simulated s of dynamics that brought it to rest, 0 where it did not take any).
     """
     model = assembly.MooringModel(_system(args))
-    state = simulation.static_state(model)
+    solution = simulation.static_solution(model)
+    state = solution.state
     force, moment = equilibrium.mooring_wrench(model, state)
     print(json.dumps({**outputs.snapshot(model, 0.0, state).to_dict(), 'mooring': {
         'force': force.tolist(), 'moment': moment.tolist()},
-        'afloat': equilibrium.afloat(model, state)}))
+        'afloat': equilibrium.afloat(model, state),
+        'solve': {'residual': solution.residual, 'relaxed': solution.relaxed}}))
     return 0
 
 

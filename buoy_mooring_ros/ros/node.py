@@ -245,7 +245,8 @@ class MooringNode(Node):
             f'{assembly.degrees_of_freedom(sim.model)} degrees of freedom, '
             f'{system.orientation_coordinates} orientation, integrator '
             f'{sim.stepper.method} (rtol {integrator.rtol:g}, atol {integrator.atol:g}), '
-            f'initial state {system.initial_state}; real-time factor '
+            f'initial state {system.initial_state}'
+            f'{" (" + sim.start_note + ")" if sim.start_note else ""}; real-time factor '
             f'{rtf:g}{" (as fast as possible)" if rtf == 0 else ""}, publishing at '
             f'{settings.publish_rate:g} Hz, stamps '
             f'{"simulated time on /clock" if settings.publish_clock else "wall time"}')

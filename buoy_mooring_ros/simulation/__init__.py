@@ -21,8 +21,9 @@ from buoy_mooring_ros.simulation.run import is_finite
 from buoy_mooring_ros.simulation.run import Simulation
 from buoy_mooring_ros.simulation.start import start_state
 from buoy_mooring_ros.simulation.start import StartupError
+from buoy_mooring_ros.simulation.start import static_solution
 from buoy_mooring_ros.simulation.start import static_state
 from buoy_mooring_ros.simulation.step_floor import FLOOR_LIMIT
 
 __all__ = ['FLOOR_LIMIT', 'MOTION_SAMPLE_PERIOD', 'Simulation', 'StartupError',
-           'is_finite', 'start_state', 'static_state']
+           'is_finite', 'start_state', 'static_solution', 'static_state']

@@ -65,6 +65,7 @@ from buoy_mooring_ros.simulation.failures import FailureSchedule
 from buoy_mooring_ros.simulation.failures import next_check
 from buoy_mooring_ros.simulation.host_buoy import HostBuoy
 from buoy_mooring_ros.simulation.host_buoy import MOTION_SAMPLE_PERIOD
+from buoy_mooring_ros.simulation.start import relaxation_note
 from buoy_mooring_ros.simulation.start import start_state
 from buoy_mooring_ros.simulation.step_floor import StepFloor
 
@@ -110,7 +111,8 @@ class Simulation:
         self.system = system
         self.model = assembly.MooringModel(system)
         self._limits = bounds.seabed_limits(system)   # of parameters fixed at start-up
-        self.y0 = start_state(self.model)
+        self.y0, self.start_note = start_state(self.model)
+        """The start state, and '' or how the static solve reached it (start.start_state)."""
         self.stepper = integrate.Stepper(self.model, self.y0)
         self.line_names = [line.name for line in system.lines]
         self.winches = self._start_winches(system)
@@ -506,9 +508,10 @@ class Simulation:
         if held:
             force = equilibrium.mooring_wrench(self.model, result.state, self.t)[0]
             wrench = f', mooring force [{force[0]:.6g}, {force[1]:.6g}, {force[2]:.6g}] N'
+        note = relaxation_note(result)
         return True, (f'settled at t = {self.t:.3f} s: buoy at [{position[0]:.4f}, '
                       f'{position[1]:.4f}, {position[2]:.4f}] m{wrench}, largest force '
-                      f'residual {result.residual:.3g} N')
+                      f'residual {result.residual:.3g} N{"; " + note if note else ""}')
 
     # --------------------------------------------------------- host-driven buoy
     @property

@@ -27,9 +27,9 @@ STATIC_SOLVE_FAILURES = (RuntimeError, ValueError, ArithmeticError)
 factorization, an overflow."""
 
 
-def static_state(model: assembly.MooringModel) -> np.ndarray:
+def static_solution(model: assembly.MooringModel) -> equilibrium.Equilibrium:
     """
-    Return the static equilibrium state of ``model`` (no waves).
+    Return the static equilibrium of ``model`` (no waves) with the solve's report.
 
     A prescribed buoy (``buoy.motion``) is held at its configured pose and only the lines
     are solved.  Raises :class:`~buoy_mooring_ros.model.equilibrium.EquilibriumError`
@@ -41,7 +41,7 @@ def static_state(model: assembly.MooringModel) -> np.ndarray:
     try:
         with np.errstate(all='ignore'), warnings.catch_warnings():
             warnings.simplefilter('ignore', RuntimeWarning)
-            return equilibrium.solve(model, hold_buoy=held).state
+            return equilibrium.solve(model, hold_buoy=held)
     except equilibrium.EquilibriumError:
         raise
     except STATIC_SOLVE_FAILURES as error:
@@ -49,18 +49,34 @@ def static_state(model: assembly.MooringModel) -> np.ndarray:
         raise equilibrium.EquilibriumError(f'static solve failed: {text}') from None
 
 
-def start_state(model: assembly.MooringModel) -> np.ndarray:
+def static_state(model: assembly.MooringModel) -> np.ndarray:
+    """Return the static equilibrium state of ``model`` (:func:`static_solution`)."""
+    return static_solution(model).state
+
+
+def start_state(model: assembly.MooringModel) -> tuple:
     """
-    Return the state that the parameters ask to start from (``initial_state``).
+    Return the state that the parameters ask to start from (``initial_state``) and a note.
 
     ``as_given``: the lines straight and unstretched from the given buoy pose;
-    ``equilibrium``: :func:`static_state`.  A static solve that fails is a bad start-up
-    parameter, for the node and the offline command alike: raises :class:`StartupError`
-    naming ``initial_state``, in one line.
+    ``equilibrium``: :func:`static_solution`.  The note is '' or says how the static
+    solve found its rest where that took the dynamics (:func:`relaxation_note`).  A
+    static solve that fails is a bad start-up parameter, for the node and the offline
+    command alike: raises :class:`StartupError` naming ``initial_state``, in one line.
     """
     if model.config.initial_state != 'equilibrium':
-        return model.initial_state()
+        return model.initial_state(), ''
     try:
-        return static_state(model)
+        solution = static_solution(model)
     except equilibrium.EquilibriumError as error:
         raise StartupError('initial_state', str(error)) from None
+    return solution.state, relaxation_note(solution)
+
+
+def relaxation_note(solution: equilibrium.Equilibrium) -> str:
+    """Return '' or the sentence on the dynamics that brought ``solution`` to rest."""
+    if not solution.relaxed:
+        return ''
+    return (f'the rest state in the current was reached by {solution.relaxed:g} s of the '
+            f'dynamics (largest force residual {solution.residual:.3g} N; docs/model.md, '
+            f'"A slack chain in a current")')

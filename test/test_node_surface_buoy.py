@@ -8,6 +8,7 @@ height (docs/interface.md, "Surface buoys", "markers"); on slack chains too, who
 in the current the solve finds by the dynamics.
 """
 from pathlib import Path
+import re
 import time
 
 import numpy as np
@@ -70,7 +71,10 @@ def test_the_node_starts_slack_chains_in_the_current_at_rest(tmp_path):
     current"; offline in test_surface_buoy.py), where the buoy has drifted 24 m
     downstream.  The node starts from the same solve, and its buoy stays there: its first
     pose and one 3 s later are the offline solve's within 1e-3 m (Newton's residual there
-    is 3e-8 N; offline, G moves 1.4e-6 m over 60 s).
+    is 3e-8 N; offline, G moves 1.4e-6 m over 60 s), and its start-up log says how long
+    the dynamics took to get there (measured: 500 s in the node, 450 s offline from the
+    same file; the two rests agree within the 1e-3 m, why the runs differ was not
+    examined).
     """
     from geometry_msgs.msg import PoseStamped
 
@@ -78,8 +82,9 @@ def test_the_node_starts_slack_chains_in_the_current_at_rest(tmp_path):
     text = path.read_text().replace('length: 140.0', 'length: 160.0')
     path.write_text(text.replace('masses: 20', 'masses: 4'))
     model = MooringModel(parameter_files.load_system(path, ros_rules=True))
-    rest = outputs.snapshot(model, 0.0, simulation.static_state(model)).position
-    assert rest[0] > 10.0, rest
+    solution = simulation.static_solution(model)
+    rest = outputs.snapshot(model, 0.0, solution.state).position
+    assert rest[0] > 10.0 and solution.relaxed > 0.0, (rest, solution.relaxed)
     with running_node(path) as process, ros_context() as probe:
         first = wait_for_message(probe, PoseStamped, '/buoy/pose', process=process)
         time.sleep(3.0)
@@ -87,4 +92,6 @@ def test_the_node_starts_slack_chains_in_the_current_at_rest(tmp_path):
         for pose in (first, later):
             position = pose.pose.position
             np.testing.assert_allclose([position.x, position.y, position.z], rest, atol=1e-3)
+        assert re.search(r'initial state equilibrium \(the rest state in the current was '
+                         r'reached by \d+ s of the dynamics', process.output()), process.output()
         assert process.stop() == 0, process.output()

@@ -6,8 +6,8 @@ solve runs before it finds the rest state in the file's 0.2 m/s current
 (:mod:`buoy_mooring_ros.model.relaxation`), how it found it (the residual within the
 tolerance, or Newton's method from the relaxed state), the residual, the wall time of
 the whole solve (its failed Newton and least-squares starts included), and how far G
-moves over ``--seconds`` of calm water after it.  docs/model.md, "A slack chain in a
-current".
+moves over ``--seconds`` of calm water after it; ``--friction 0`` relaxes without the
+friction's damping.  docs/model.md, "A slack chain in a current".
 
 Run from the repository root: ``python bench/relaxation_start.py`` (``--help``).  The
 first run compiles the model (a minute or two).
@@ -27,6 +27,7 @@ from buoy_mooring_ros.interface import parameter_files  # noqa: E402
 from buoy_mooring_ros.model import equilibrium  # noqa: E402
 from buoy_mooring_ros.model import integrate  # noqa: E402
 from buoy_mooring_ros.model import outputs  # noqa: E402
+from buoy_mooring_ros.model import relaxation  # noqa: E402
 from buoy_mooring_ros.model.assembly import MooringModel  # noqa: E402
 
 FILE = Path(__file__).resolve().parents[1] / 'config' / 'surface_buoy.yaml'
@@ -39,14 +40,23 @@ def main(argv=None) -> int:
     parser.add_argument('--masses', type=int, nargs='+', default=[4, 20])
     parser.add_argument('--seconds', type=float, default=60.0,
                         help='simulated s of calm water after the solve')
+    parser.add_argument('--friction', type=float, default=relaxation.FRICTION,
+                        help='relaxation.FRICTION (0: relax without damping)')
     args = parser.parse_args(argv)
+    relaxation.FRICTION = args.friction
     rows = []
     for masses in args.masses:
         overrides = {**SLACK, **{f'line.c{i}.masses': masses for i in (1, 2, 3)},
                      'waves.spectrum.hs': 0.0}
         model = MooringModel(parameter_files.load_system(FILE, overrides))
         start = time.perf_counter()
-        solution = equilibrium.solve(model)
+        try:
+            solution = equilibrium.solve(model)
+        except equilibrium.EquilibriumError as error:
+            why = str(error).split('; ')[-1].split('. In the node')[0]
+            rows.append([masses, 'refused', why, '',
+                         f'{time.perf_counter() - start:.1f} s', ''])
+            continue
         wall = time.perf_counter() - start
         stepper = integrate.Stepper(model, solution.state)
         before = outputs.snapshot(model, 0.0, solution.state).position

@@ -225,7 +225,7 @@ def main(argv=None) -> None:
           f'{"us/mass":>8}')
     for case in args.cases:
         model = build(case)
-        y0 = start_state(model)[0]
+        y0 = start_state(model)
         models[case] = (model, y0)
         cost = rhs_cost(model, y0)
         print(f'{case:<12} {len(model.config.lines):>5} {model.n_masses:>6} {model.size:>6} '

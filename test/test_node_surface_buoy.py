@@ -71,10 +71,11 @@ def test_the_node_starts_slack_chains_in_the_current_at_rest(tmp_path):
     current"; offline in test_surface_buoy.py), where the buoy has drifted 24 m
     downstream.  The node starts from the same solve, and its buoy stays there: its first
     pose and one 3 s later are the offline solve's within 1e-3 m (Newton's residual there
-    is 3e-8 N; offline, G moves 1.4e-6 m over 60 s), and its start-up log says how long
-    the dynamics took to get there (measured: 500 s in the node, 450 s offline from the
-    same file; the two rests agree within the 1e-3 m, why the runs differ was not
-    examined).
+    is 3e-8 N; offline, G moves about 1e-6 m over 60 s), and its start-up log says how
+    long the dynamics took to get there (measured: 500 s in the node, 450 s offline in
+    the test's environment: its OPENBLAS_CORETYPE, which the node's clean environment
+    drops, picks another BLAS kernel whose rounding the dynamics near rest amplify; the
+    two rests agree within the 1e-3 m).
     """
     from geometry_msgs.msg import PoseStamped
 

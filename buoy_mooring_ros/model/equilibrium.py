@@ -859,7 +859,7 @@ def _current_advice(names: str, why: str) -> str:
     """
     return (f'; without the current it converges: the current drags lines that lie on '
             f'the seabed ({names}), and at rest only their tension holds them there, so a '
-            f'slack line may have no rest state in a current ({why}). In the node, start '
+            f'slack line may have no rest state in a current; {why}. In the node, start '
             f'with current [0, 0, 0] and set the current once running (parameter or '
             f'topic): it ramps in over waves.ramp_time, and the dynamics take the lines '
             f'where it puts them')

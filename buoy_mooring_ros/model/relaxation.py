@@ -40,12 +40,16 @@ CHECK_INTERVAL = 50.0
 
 DURATION = 3000.0
 """s of simulated time after which the relaxation gives up.  config/surface_buoy.yaml on
-160 m chains comes to rest in 450 s with 4 masses a line and in 800 s with 20
-(docs/model.md, "A slack chain in a current")."""
+160 m chains comes to rest after about 450 s with 4 masses a line and 800 s with 20
+(docs/model.md, "A slack chain in a current"; a look or two later or earlier with
+another BLAS kernel: the dynamics near rest amplify rounding)."""
 
 WALL_LIMIT = 60.0
 """s of wall time after which the relaxation gives up (a node's start and ``~/settle``
-wait for it), counted from its first step (not the integrator's compilation)."""
+wait for it), counted from its first step (not the integrator's compilation).  Four to
+six times what that file with 20 masses a line takes (docs/benchmarks.md, "Slack chains
+in a current: the relaxation's cost"); the solve's failed starts before the relaxation
+come on top."""
 
 FRICTION = 0.5
 """Friction coefficient (transverse and axial) that damps the grounded masses of a model
@@ -86,16 +90,16 @@ def relax(model: MooringModel, still_rest: np.ndarray, t: float,
             stepper = integrate.Stepper(model, still_rest, t)   # compiled (or loaded) here
             deadline = time.monotonic() + WALL_LIMIT
             while reached < t + DURATION:
-                if time.monotonic() > deadline:
-                    return Outcome(None, reached - t, f'the dynamics, the current ramped '
-                                   f'in, did not come to rest within {WALL_LIMIT:g} s of '
-                                   f'wall time ({reached - t:g} s simulated)')
                 reached = max(reached + CHECK_INTERVAL, t + config.waves.ramp_time)
                 try:
-                    state = stepper.advance_to(reached).copy()
+                    state = stepper.advance_to(reached, deadline).copy()
                 except RuntimeError as error:   # integrate.Stepper._fail
-                    return Outcome(None, reached - t, f'the dynamics, the current ramped '
-                                   f'in, failed: {error}')
+                    return Outcome(None, stepper.t - t, f'the dynamics, the current '
+                                   f'ramped in: {error}')
+                if stepper.t < reached:         # the deadline came first
+                    return Outcome(None, stepper.t - t, f'the dynamics, the current ramped '
+                                   f'in, did not come to rest within {WALL_LIMIT:g} s of '
+                                   f'wall time, {stepper.t - t:.4g} s simulated')
                 if not (np.array_equal(model.end_points(reached)[0], ends)
                         and np.array_equal(model.layout_at(reached).length, lengths)):
                     return Outcome(None, reached - t, 'not relaxed: end points or winches '

@@ -89,7 +89,7 @@ components).  This module holds the theory above and gives the names the rest of
 model uses.
 """
 
-from typing import Sequence
+from typing import Sequence, TYPE_CHECKING
 
 import numpy as np
 
@@ -107,12 +107,15 @@ from buoy_mooring_ros.model.wave_kernels import TERM_COLUMNS
 from buoy_mooring_ros.model.wave_kernels import write_elevation
 from buoy_mooring_ros.model.wave_kernels import write_kinematics
 
+if TYPE_CHECKING:      # system.py imports this module
+    from buoy_mooring_ros.model.system import WaterConfig
+
 __all__ = ['elevation', 'Field', 'FluidField', 'kinematics', 'material_acceleration',
            'RampedField', 'scratch_size', 'Sea', 'steady', 'TERM_COLUMNS', 'THEORIES',
            'wave_number', 'WaveComponent', 'write_elevation', 'write_kinematics']
 
 
-def steady(water, current: Sequence[float] = (0.0, 0.0, 0.0)) -> FluidField:
+def steady(water: 'WaterConfig', current: Sequence[float] = (0.0, 0.0, 0.0)) -> FluidField:
     """Return the field of ``current`` (m/s, world) alone in ``water`` (depth, gravity)."""
     return FluidField((), 'airy', water.depth, water.gravity, current=current)
 

@@ -8,6 +8,7 @@ catenaries with touchdown).  A solve that fails is a bad start-up parameter for 
 front ends.  Units SI, world frame.
 """
 
+from typing import Tuple
 import warnings
 
 import numpy as np
@@ -54,7 +55,7 @@ def static_state(model: assembly.MooringModel) -> np.ndarray:
     return static_solution(model).state
 
 
-def start_state(model: assembly.MooringModel) -> tuple:
+def start_state(model: assembly.MooringModel) -> Tuple[np.ndarray, str]:
     """
     Return the state that the parameters ask to start from (``initial_state``) and a note.
 

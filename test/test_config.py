@@ -182,15 +182,18 @@ def test_buoy_mass_within_the_densities_of_buoys(density, accepted):
 
 def test_external_load_within_what_the_moorings_hold():
     """
-    |F^0| <= sum E A max_strain + |rho V - M| g; |T^0| <= that times max(R_B, |p|).
+    |F^0| <= sum E A max_strain + |rho V - M| g + rho C_D A_B U^2 / 2; |T^0| <= that R.
 
     §11: three lines of E A = 6.369e8 Pa x pi (0.0099975 m)^2 / 4 = 49 997 N, strain 1,
-    and a sphere of 0.75 m and 1611 kg (net buoyancy 1968 N); attachments at G.
+    and a sphere of 0.75 m and 1611 kg (net buoyancy 1968 N) of C_D 0.2 on its projected
+    area pi R^2, in the fastest current admitted, U = 12 m/s (26.1 kN); R = max(R_B, |p|),
+    the attachments at G.
     """
     flat = params()
     ea = 6.369e8 * math.pi * 0.0099975**2 / 4.0
     buoyancy = abs(1025.0 * 4.0 / 3.0 * math.pi * 0.75**3 - 1611.0) * 9.81
-    force = 3.0 * ea + buoyancy
+    drag = 0.5 * 1025.0 * 0.2 * math.pi * 0.75**2 * 12.0**2
+    force = 3.0 * ea + buoyancy + drag
     system = parameters.from_params(flat)
     largest = limits.load_limits(system.water, system.buoy, system.lines)
     assert largest.force == pytest.approx(force, rel=1e-12)

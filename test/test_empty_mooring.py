@@ -195,6 +195,38 @@ def test_a_neutral_buoy_drifts_with_the_current_as_the_quadratic_drag_law(drifti
     assert current - snap.velocity[0] < 0.3 * current     # the slip at 20 s: 0.28 U
 
 
+def test_a_neutral_buoy_without_lines_is_pushed_as_the_quadratic_drag_law(drifting):
+    """
+    From rest under F along x: (M_0 + A) dv/dt = F - c v |v|, c = rho A_D C_D / 2.
+
+    Then v(t) = V tanh(c V t / (M_0 + A)) with V = sqrt(F / c), the terminal speed, and
+    x(t) = (M_0 + A) / c ln cosh(c V t / (M_0 + A)).  The load limit of a buoy without
+    lines is its drag in the fastest current admitted, rho A_D C_D U^2 / 2 with U = 12 m/s
+    (limits.load_limits; its net buoyancy and lines give nothing here): a force of it is
+    taken, one 0.1 % above it is refused.  Tolerance: a convergence study of this case
+    (tol = rtol = atol 5e-5, 5e-6, 5e-7, 5e-8; outputs every 0.5 s over 20 s) gave largest
+    errors of 0.41, 0.56, 0.87, 0.90 tol in v and 3.6, 5.5, 8.2, 9.0 tol in x (the global
+    error of the integrated speed): the test runs at 5e-6 and allows tol in v, 10 tol in x.
+    """
+    force, tol = 100.0, 5e-6
+    c = 0.5 * DENSITY * DRAG_AREA * DRAG_COEFFICIENT
+    limit = c * 12.0**2
+    system(drifting, **{'external.force': [limit, 0.0, 0.0]})
+    with pytest.raises(ConfigError, match='external.force'):
+        system(drifting, **{'external.force': [limit * 1.001, 0.0, 0.0]})
+    sim = Simulation(system(drifting, **{'external.force': [force, 0.0, 0.0],
+                                         'integrator.rtol': tol, 'integrator.atol': tol}))
+    inertia, speed = NEUTRAL + ADDED_MASS, math.sqrt(force / c)
+    for t in np.arange(0.5, 20.01, 0.5):
+        snap = sim.advance(t)
+        phase = c * speed * t / inertia
+        assert snap.velocity[0] == pytest.approx(speed * math.tanh(phase), abs=tol), t
+        assert snap.position[0] == pytest.approx(inertia / c * math.log(math.cosh(phase)),
+                                                 abs=10.0 * tol), t
+        np.testing.assert_array_equal(snap.velocity[1:], 0.0)
+    assert snap.velocity[0] > 0.9 * speed       # near the terminal speed by 20 s
+
+
 def test_a_prescribed_buoy_without_lines_follows_its_harmonic_motion(drifting):
     """
     ``buoy.prescribed.amplitude`` moves a buoy without lines: G at x_0 + A (1 - cos(2 pi t / T)).

@@ -314,10 +314,11 @@ def test_bad_messages_are_rejected_with_a_warning_and_the_state_goes_on(node):
 
 
 RUNAWAY_TORQUE = 17000.0
-"""N m, about the vertical in the buoy frame: 0.9 x the largest torque that the wrench topic
-takes here (limits.load_limits: 1.89e4 N for the one line of §10.1 times the arm), so it is
-accepted; it spins the buoy up until its surface speed |omega| R_B passes
-bounds.MAX_SPEED (about 8 s of simulated time, measured offline)."""
+"""N m, about the vertical in the buoy frame: below the largest torque that the wrench topic
+takes here (limits.load_limits: 1.35e5 N, the one line of §10.1 and the buoy's drag in a
+12 m/s current, times the arm of 1 m), so it is accepted; it spins the buoy up until its
+surface speed |omega| R_B passes bounds.MAX_SPEED (about 8 s of simulated time, measured
+offline)."""
 
 SERVICE_DEADLINE = 1.0
 """s: docs/interface.md promises an answer within 1 s whatever the integrator does (the

@@ -220,7 +220,7 @@ def test_settle_that_cannot_converge_is_reported_and_the_node_goes_on(node):
         recorder.wait(lambda: publisher.get_subscription_count() > 0, 10.0, process,
                       'wrench subscriber')
         recorder.spin(1.0)   # until the subscriber has matched the publisher too
-        # Down, within the wrench topic's load limit (1.89e4 N here), more than the net
+        # Down, within the wrench topic's load limit (1.35e5 N here), more than the net
         # buoyancy: the buoy leaves the water column through the seabed (ERROR) and no
         # static equilibrium exists (a 1e300 N wrench, used before, is now refused).
         message = WrenchStamped()

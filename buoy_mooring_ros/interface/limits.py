@@ -277,7 +277,10 @@ class LoadLimits:
     Largest external load on the buoy that the moorings hold (:func:`load_limits`).
 
     ``force`` (N): the sum over the lines of E A max_strain of their weakest segment,
-    plus the buoy's net buoyancy |rho_f V_0 - M_0| g.  ``torque`` (N m): ``force`` times
+    plus the buoy's net buoyancy |rho_f V_0 - M_0| g, plus its largest drag in the
+    fastest current admitted, rho_f max_i(C_D^(i) A_B^(i)) U^2 / 2 with U =
+    :data:`MAX_CURRENT` (the drag of eqs. (7.10)-(7.12); without it a neutral buoy
+    without lines could not be pushed at all).  ``torque`` (N m): ``force`` times
     the longest lever, the largest of R_B and the attachment arms |p^alpha|.
     """
 
@@ -290,7 +293,9 @@ def load_limits(water: WaterConfig, buoy: BuoyConfig, lines: Sequence[LineConfig
     """Return the :class:`LoadLimits` of a buoy on its lines."""
     held = sum(float(np.min(line.youngs_modulus * math.pi / 4.0 * line.diameter**2))
                * line.max_strain for line in lines)
-    force = held + abs(water.density * buoy.volume - buoy.mass) * water.gravity
+    drag = 0.5 * water.density * float(np.max(buoy.drag_coefficient * buoy.drag_area)) \
+        * MAX_CURRENT**2
+    force = held + abs(water.density * buoy.volume - buoy.mass) * water.gravity + drag
     arm = max([buoy.radius] + [math.hypot(*line.attachment) for line in lines])
     return LoadLimits(force, force * arm)
 
@@ -306,7 +311,8 @@ def check_external_load(force, torque, limits: LoadLimits,
     force, torque = check_vector(names[0], force), check_vector(names[1], torque)
     for name, value, limit, unit, what in (
             (names[0], force, limits.force, 'N', 'what the lines hold at their max_strain '
-                                                 'plus the net buoyancy'),
+                                                 'plus the net buoyancy and the drag in '
+                                                 'the fastest current'),
             (names[1], torque, limits.torque, 'N m', 'the force limit times the longest '
                                                      'lever arm')):
         size = math.hypot(*value)

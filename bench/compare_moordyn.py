@@ -19,7 +19,10 @@ makes an untimed ``--warmup`` run (compilation, caches).  Per case:
    in ``build/bench``), or for the scaling series our ROS34PW2 at rtol = atol = 1e-9
    (:data:`STIFF_REFERENCE`: DOP853's steps are held to the axial modes there, hours per
    case; ``bench/reference_check.py`` shows the two agree); accuracy is the RMS over
-   ticks and lines of the tension at the buoy end of the lines against it (N);
+   ticks and lines of the tension at the buoy end of the lines against it (N), over the
+   case's accuracy window (:data:`ACCURACY`: the first 10 s on §11, whose sensitivity
+   amplifies any difference of the physics; the whole window on the others), with the
+   RMS over the whole window reported beside it;
 2. MoorDyn at its best, as a user tuning it would (:mod:`moordyn_runs`): every time
    scheme of ``--schemes`` (default: all of MoorDyn 2.7, the implicit ones with each of
    ``--iterations``; RK4 is always run) with each wave kinematics of ``--wave-kin``: 1,
@@ -103,6 +106,16 @@ WINDOW = {'paper_11': 60.0}
 on §11 the slack episodes of line a1 (one per wave period or two, growing with the period
 doubling) cost most of the steps of an adaptive method, so the whole 60 s counts."""
 DEFAULT_WINDOW = 20.0
+ACCURACY = {'paper_11': 10.0}
+"""Simulated seconds from the start over which a run's RMS against the reference is taken
+(others: the whole window; ``--accuracy-seconds`` for all).  §11 amplifies any difference
+of the physics by about e^(0.12 t): a 0.1 % nudge of the buoy's drag coefficient moves our
+converged run by 0.019 N RMS over 5-10 s but 0.48 N over 10-20 s, as much as the default
+tolerances' own error there, and MoorDyn converged and ours part from 0.35 N over 0-5 s
+to 635 N over 45-60 s (docs/benchmarks.md, "Where fine_8x100's steps go, the slope
+remeasured, and §11's sensitivity").  Over 60 s the RMS measures that sensitivity, not
+the integration's accuracy; over the first 10 s it measures the accuracy.  Speed is still
+timed over the whole window, and every run must still cover it."""
 MIN_WINDOW = 20.0       # s: the protocol's shortest window after the waves' ramp
 STABILITY_SECONDS = 2.0     # s simulated per trial of the dtM search
 DEVIATION = 0.05
@@ -135,6 +148,17 @@ def rms(a: np.ndarray, b: np.ndarray) -> float:
     """Return the RMS of a - b over the rows both have (N)."""
     n = min(len(a), len(b))
     return float(np.sqrt(np.mean((a[:n] - b[:n]) ** 2))) if n else math.nan
+
+
+def error(case: dict, tensions: np.ndarray, against: np.ndarray = None) -> float:
+    """
+    Return the RMS (N) of a run's ``tensions`` (rows at ticks[1:]) over the accuracy window.
+
+    Against the case's reference, or the rows of ``against`` (rows at ticks[1:] too).
+    """
+    rows = case['scored']
+    other = case['ref'][1:] if against is None else against
+    return rms(tensions[:rows], other[:rows])
 
 
 def reference(name: str, model: MooringModel, y0: np.ndarray, times: np.ndarray) -> np.ndarray:
@@ -218,7 +242,8 @@ def ours_figures(case: dict, run: dict, label: str, rtol) -> dict:
     walls = np.array(run['tick_walls']) if run['tick_walls'] else np.array([math.nan])
     return {'label': label, 'method': run['method'], 'rtol': rtol,
             'throughput': run['simulated'] / run['wall'] if run['wall'] else math.nan,
-            'simulated': run['simulated'], 'rms': rms(tensions, case['ref'][1:]),
+            'simulated': run['simulated'], 'rms': error(case, tensions),
+            'rms_window': rms(tensions, case['ref'][1:]),
             'nfev': run['nfev'], 'steps': run['steps'], 'note': run['note'],
             'tick_median': float(np.median(walls)), 'tick_p90': float(np.percentile(walls, 90)),
             'full': run['simulated'] >= 0.999 * case['seconds'], 'tensions': tensions}
@@ -329,7 +354,7 @@ def moordyn_window(case: dict, scheme: str, wave_kin: int, dt: float, limit: flo
             md.close()
         case['load'].sample()
         if run['stable'] and not (covers(case, run)
-                                  and rms(run['tensions'], case['ref'][1:]) > ceiling):
+                                  and error(case, run['tensions']) > ceiling):
             break
     run['dt'] = dt
     run['throughput'] = run['simulated'] / run['wall'] if run['wall'] else math.nan
@@ -348,8 +373,8 @@ def moordyn_figures(case: dict, config: dict, run: dict, converged: dict) -> dic
     config.update(
         dt=run['dt'], throughput=run['throughput'], simulated=run['simulated'],
         stable=run['stable'], full=run['stable'] and covers(case, run),
-        rms=rms(tensions, case['ref'][1:]),
-        rms_converged=rms(tensions, own['tensions']) if own else math.nan,
+        rms=error(case, tensions), rms_window=rms(tensions, case['ref'][1:]),
+        rms_converged=error(case, tensions, own['tensions']) if own else math.nan,
         tensions=tensions)
     return config
 
@@ -374,7 +399,7 @@ def measure_moordyn(case: dict, args) -> dict:
                              safety=args.safety)
         converged[config['wave_kin']] = dict(run, scheme=CONVERGED_SCHEME,
                                              reported=config['reported'],
-                                             rms=rms(run['tensions'], case['ref'][1:]))
+                                             rms=error(case, run['tensions']))
         print(f'# {case["name"]} MoorDyn converged (RK4, WaveKin {config["wave_kin"]}, dtM '
               f'{run["dt"]:.3g} s): rms {converged[config["wave_kin"]]["rms"]:.3g} N',
               flush=True)
@@ -427,11 +452,14 @@ def setup_case(name: str, args) -> dict:
         print(f"# {name}: window {seconds:g} s, shorter than the protocol's {MIN_WINDOW:g} s",
               flush=True)
     ticks = np.round(np.arange(0.0, seconds + 0.5 * args.tick, args.tick), 9)
+    accuracy = min(seconds, args.accuracy_seconds if args.accuracy_seconds is not None
+                   else ACCURACY.get(name, seconds))
     ref = reference(name, model, y0, ticks)
     position = outputs.snapshot(model, 0.0, y0).position
     state = moordyn_runs.static_state(model, position, moordyn_cases.CACHE / 'moordyn_state',
                                       name)
     return {'name': name, 'model': model, 'y0': y0, 'seconds': seconds, 'ticks': ticks,
+            'accuracy': accuracy, 'scored': int(np.count_nonzero(ticks[1:] <= accuracy + 1e-9)),
             'ref': ref, 'static': ref[0], 'static_max': float(np.max(ref[0])),
             'ref_max': float(np.max(ref)),
             'position': position, 'state': state, 'load': report.LoadMonitor(),
@@ -512,7 +540,8 @@ def bench_case(name: str, args) -> dict:
     """Measure one case; return its results (see the module docstring)."""
     case = setup_case(name, args)
     model = case['model']
-    result = {'case': name, 'seconds': case['seconds'], 'masses': model.n_masses,
+    result = {'case': name, 'seconds': case['seconds'], 'accuracy': case['accuracy'],
+              'masses': model.n_masses,
               'lines': len(case['lines']), 'rhs_per_mass': rhs_cost(model, case['y0'])
               / model.n_masses, 'method': integrate.resolve_method(model)}
     result.update(measure_moordyn(case, args))
@@ -557,7 +586,8 @@ def headline_table(results: list) -> str:
     head = ['case', 'masses', 'window (s)', 'ours: integrator, sim s / wall s (median)',
             'MoorDyn fastest accurate', 'MoorDyn sim s / wall s (median)',
             'ours / MoorDyn: median (range)', 'pairs', 'load average during the case',
-            'RMS (N): ours / MoorDyn / MoorDyn converged', 'rhs per lumped mass (µs)']
+            'accuracy window (s)', 'RMS over it (N): ours / MoorDyn / MoorDyn converged',
+            'rhs per lumped mass (µs)']
     rows = []
     for res in results:
         line = res['headline']
@@ -571,7 +601,7 @@ def headline_table(results: list) -> str:
             f'auto ({res["method"]}), {fmt(median(line["ours"]["throughputs"]))}'
             + ('' if line['ours']['full'] else f' ({fmt(line["ours"]["simulated"])} s)'),
             config_label(fastest), fmt(median(line['moordyn'])), spread, len(ratios) or
-            len(line['ours']['throughputs']), res['load'],
+            len(line['ours']['throughputs']), res['load'], f'{res["accuracy"]:g}',
             f'{fmt(line["ours"]["rms"])} / {fmt(fastest["rms"]) if fastest else "n/a"} / '
             f'{fmt(floor)}', f'{1e6 * res["rhs_per_mass"]:.2f}'])
     return report.table(head, rows)
@@ -582,7 +612,7 @@ def matched_table(results: list) -> str:
     head = ['case', 'masses', "ours at MoorDyn's accuracy: integrator, rtol = atol",
             'ours sim s / wall s (median)', 'MoorDyn fastest accurate',
             'MoorDyn sim s / wall s (median)', 'ours / MoorDyn: median (range)', 'pairs',
-            'RMS (N): ours / MoorDyn']
+            'RMS over the accuracy window (N): ours / MoorDyn']
     rows = []
     for res in results:
         line, fastest = res.get('matched'), res['fastest']
@@ -605,8 +635,10 @@ def matched_table(results: list) -> str:
 def moordyn_table(results: list) -> str:
     """Return the table of every MoorDyn configuration tried."""
     head = ['case', 'scheme (MoorDyn reports)', 'waves', 'stable dtM limit (s)', 'dtM run (s)',
-            'trial sim s / wall s', 'window sim s / wall s', 'RMS vs our reference (N)',
-            'RMS vs MoorDyn converged (N)', 'accurate', 'note']
+            'trial sim s / wall s', 'window sim s / wall s',
+            'RMS vs our reference over the accuracy window (N)',
+            'RMS vs MoorDyn converged over it (N)', 'RMS vs our reference over the window (N)',
+            'accurate', 'note']
     rows = []
     for res in results:
         fastest = res['fastest']
@@ -617,20 +649,22 @@ def moordyn_table(results: list) -> str:
             if 'dt' not in config:
                 rows.append([res['case'], f'{config["scheme"]} ({config["reported"]})', waves,
                              fmt(config['limit']), '', fmt(config['trial_speed']), '', '', '',
-                             'no', config['note']])
+                             '', 'no', config['note']])
                 continue
             partial = '' if config['full'] else f' ({fmt(config["simulated"])} s)'
             rows.append([res['case'], f'{config["scheme"]}{mark} ({config["reported"]})', waves,
                          fmt(config['limit']), fmt(config['dt']), fmt(config['trial_speed']),
                          fmt(config['throughput']) + partial, fmt(config['rms']),
-                         fmt(config['rms_converged']), 'yes' if config['accurate'] else 'no',
+                         fmt(config['rms_converged']), fmt(config['rms_window']),
+                         'yes' if config['accurate'] else 'no',
                          config['note'] or ('' if config['stable'] else 'unstable')])
     return report.table(head, rows)
 
 
 def sweep_table(results: list) -> str:
     """Return the table of our runs: the default, then the sweep."""
-    head = ['case', 'run', 'method', 'rtol = atol', 'sim s / wall s', 'RMS vs reference (N)',
+    head = ['case', 'run', 'method', 'rtol = atol', 'sim s / wall s',
+            'RMS vs reference over the accuracy window (N)', 'over the window (N)',
             'steps', 'rhs evaluations', 'tick median / p90 (ms)', 'note']
     rows = []
     for res in results:
@@ -639,7 +673,7 @@ def sweep_table(results: list) -> str:
             rows.append([res['case'], figures['label'], figures['method'],
                          'default' if figures['rtol'] is None else f'{figures["rtol"]:g}',
                          fmt(figures['throughput']) + partial, fmt(figures['rms']),
-                         figures['steps'], figures['nfev'],
+                         fmt(figures['rms_window']), figures['steps'], figures['nfev'],
                          f'{1e3 * figures["tick_median"]:.2f} / {1e3 * figures["tick_p90"]:.2f}',
                          figures['note']])
     return report.table(head, rows)
@@ -722,8 +756,9 @@ def markdown(results: list, head: str, margin: float) -> str:
              "### Ours at MoorDyn's accuracy (the fastest of our sweep with an RMS no larger "
              "than MoorDyn's fastest accurate configuration's) against it, ABAB pairs",
              matched_table(results),
-             f'### MoorDyn configurations (accurate: over the whole window, RMS within '
-             f'{margin:.0%} of MoorDyn converged with the same waves)', moordyn_table(results),
+             f'### MoorDyn configurations (accurate: covers the whole window, RMS over the '
+             f'accuracy window within {margin:.0%} of MoorDyn converged with the same waves)',
+             moordyn_table(results),
              '### Ours: default and rtol sweep', sweep_table(results)]
     snap_parts = [snap_tables(res) for res in results]
     if any(snap_parts):
@@ -808,6 +843,9 @@ def parse(argv=None):
                         help='our rtol (= atol) values of the sweep')
     parser.add_argument('--seconds', type=float, default=None,
                         help='simulated seconds of every case (default: 60 on §11, 20)')
+    parser.add_argument('--accuracy-seconds', type=float, default=None,
+                        help='simulated seconds from the start over which the RMS against '
+                             'the reference is taken (default: 10 on §11, the whole window)')
     parser.add_argument('--tick', type=float, default=0.01, help='coupling step (s)')
     parser.add_argument('--warmup', type=float, default=0.5,
                         help='untimed simulated seconds before our first run of a method')

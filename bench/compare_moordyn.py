@@ -41,8 +41,9 @@ makes an untimed ``--warmup`` run (compilation, caches).  Per case:
    the dtM of its window run) sets what MoorDyn can reach at all against our reference
    (the differences of physics listed in ``moordyn_cases.py``); a configuration is
    accurate when it covers the window and its RMS is within ``--margin`` (10 %) of that
-   floor.  MoorDyn's fastest accurate configuration is the fastest of those (MoorDyn
-   converged included);
+   floor (and, over the whole window, within :data:`RINGING` times MoorDyn converged's).
+   MoorDyn's fastest accurate configuration is the fastest of those (MoorDyn converged
+   included);
 4. ours: the default integrator (``integrator.method`` auto at the schema's default
    ``integrator.rtol`` and ``atol``), and the sweep ``--methods`` x ``--rtols``
    (rtol = atol), best of ``--repeats``, a run stopped at ``--limit`` wall seconds
@@ -125,10 +126,20 @@ DIVERGENCE = 10.0
 """Over a window run, MoorDyn has blown up where a tension leaves our reference by more
 than this multiple of the reference's largest tension over the window; the run stops
 there.  A run that did not blow up but rings (a slack-taut limit cycle at its stability
-limit) is caught by its RMS and made again at a shorter dtM (:func:`moordyn_window`).  Half
+limit) is caught by its RMS (over the accuracy window, and over the whole window by
+:data:`RINGING`) and made again at a shorter dtM (:func:`moordyn_window`).  Half
 the static tension, the cut until 2026-12-24, decided by the timing of one snap on §11
 whether MoorDyn had an accurate configuration at all (two stable codes part by more than
 that at a snap: docs/benchmarks.md, "The kinematics' phases inlined")."""
+RINGING = 1.5
+"""A MoorDyn run is accurate only where its RMS against the reference over the whole window
+is at most this multiple of MoorDyn converged's (same waves) as well: the accuracy window
+(:data:`ACCURACY`) may end before a run at its stability limit starts to ring.  On §11 the
+whole window's RMS is the case's sensitivity (MoorDyn converged 333 N), and the stable
+configurations of the runs of 2026-12-24 lay at 0.95-1.15 times it (aca2 at 2 ms 318 N,
+at 1.43 ms 384 N: docs/benchmarks.md, "§11 with MoorDyn's window runs cut only where they
+blow up"); elsewhere the accuracy window is the whole window, and this is looser than
+``--margin``."""
 RETRIES = 3                 # window runs at most, dtM cut by --safety before each next one
 CONVERGED_SCHEME = 'rk4'
 CONVERGED_DIVISOR = 2.0     # MoorDyn converged: RK4 at its window dtM / this
@@ -325,12 +336,13 @@ def moordyn_configs(case: dict, args) -> list:
 
 def moordyn_window(case: dict, scheme: str, wave_kin: int, dt: float, limit: float,
                    retries: int = RETRIES, safety: float = 0.8,
-                   ceiling: float = math.inf) -> dict:
+                   ceiling: float = math.inf, window_ceiling: float = math.inf) -> dict:
     """
     Run MoorDyn over the case's window at dtM ``dt`` fitted to the tick, cut if it fails.
 
     A run fails when it blows up (:data:`DIVERGENCE`) or when it covers the window at an
-    RMS against the reference above ``ceiling`` (N: a run at its stability limit that
+    RMS against the reference above ``ceiling`` over the accuracy window or above
+    ``window_ceiling`` over the whole window (N: a run at its stability limit that
     settles into a slack-taut limit cycle, or one too coarse to be accurate); then dtM is
     cut by ``safety`` and the run made again, ``retries`` runs in all.  A run stopped by
     the wall ``limit`` is not made again (a shorter dtM would only be slower).  Returns
@@ -353,8 +365,9 @@ def moordyn_window(case: dict, scheme: str, wave_kin: int, dt: float, limit: flo
         finally:
             md.close()
         case['load'].sample()
-        if run['stable'] and not (covers(case, run)
-                                  and error(case, run['tensions']) > ceiling):
+        if run['stable'] and not (covers(case, run) and (
+                error(case, run['tensions']) > ceiling
+                or rms(run['tensions'], case['ref'][1:]) > window_ceiling)):
             break
     run['dt'] = dt
     run['throughput'] = run['simulated'] / run['wall'] if run['wall'] else math.nan
@@ -397,9 +410,10 @@ def measure_moordyn(case: dict, args) -> dict:
         dt = moordyn_runs.fit_dt(args.safety * config['limit'], args.tick) / CONVERGED_DIVISOR
         run = moordyn_window(case, CONVERGED_SCHEME, config['wave_kin'], dt, math.inf,
                              safety=args.safety)
-        converged[config['wave_kin']] = dict(run, scheme=CONVERGED_SCHEME,
-                                             reported=config['reported'],
-                                             rms=error(case, run['tensions']))
+        converged[config['wave_kin']] = dict(
+            run, scheme=CONVERGED_SCHEME, reported=config['reported'],
+            rms=error(case, run['tensions']),
+            rms_window=rms(run['tensions'], case['ref'][1:]))
         print(f'# {case["name"]} MoorDyn converged (RK4, WaveKin {config["wave_kin"]}, dtM '
               f'{run["dt"]:.3g} s): rms {converged[config["wave_kin"]]["rms"]:.3g} N',
               flush=True)
@@ -419,13 +433,16 @@ def measure_moordyn(case: dict, args) -> dict:
         # accurate one so far cannot become the fastest: a partial window is enough
         hopeful = fastest is None or config['trial_speed'] > fastest['throughput']
         limit = args.screen_limit if hopeful else args.pruned_limit
-        floor = converged.get(config['wave_kin'], {}).get('rms', math.nan)
+        own = converged.get(config['wave_kin'], {})
+        floor = own.get('rms', math.nan)
         ceiling = (1.0 + args.margin) * floor if math.isfinite(floor) else math.inf
+        window_ceiling = RINGING * own.get('rms_window', math.inf)
         run = moordyn_window(case, config['scheme'], config['wave_kin'],
                              args.safety * config['limit'], limit, safety=args.safety,
-                             ceiling=ceiling)
+                             ceiling=ceiling, window_ceiling=window_ceiling)
         moordyn_figures(case, config, run, converged)
-        config['accurate'] = bool(config['full'] and config['rms'] <= (1.0 + args.margin) * floor)
+        config['accurate'] = bool(config['full'] and config['rms'] <= ceiling
+                                  and config['rms_window'] <= window_ceiling)
         if config['accurate'] and (fastest is None
                                    or config['throughput'] > fastest['throughput']):
             fastest = config
@@ -499,8 +516,9 @@ def matched(case: dict, result: dict, args) -> dict:
     """
     Run ours at MoorDyn's accuracy against MoorDyn's fastest accurate, ABAB (item 6).
 
-    The run of ours is the fastest sweep entry over the whole window whose RMS is at most
-    that of MoorDyn's fastest accurate configuration, if it ran faster than the default;
+    The run of ours is the fastest sweep entry that covered the whole window at an RMS over
+    the accuracy window at most that of MoorDyn's fastest accurate configuration, if it
+    ran faster than the default;
     returns :func:`pairs` of it with ``method`` and ``rtol``, or None.
     """
     fastest, default = result['fastest'], result['headline']['ours']
@@ -664,7 +682,8 @@ def moordyn_table(results: list) -> str:
 def sweep_table(results: list) -> str:
     """Return the table of our runs: the default, then the sweep."""
     head = ['case', 'run', 'method', 'rtol = atol', 'sim s / wall s',
-            'RMS vs reference over the accuracy window (N)', 'over the window (N)',
+            'RMS vs reference over the accuracy window (N)',
+            'RMS vs reference over the window (N)',
             'steps', 'rhs evaluations', 'tick median / p90 (ms)', 'note']
     rows = []
     for res in results:
@@ -757,7 +776,8 @@ def markdown(results: list, head: str, margin: float) -> str:
              "than MoorDyn's fastest accurate configuration's) against it, ABAB pairs",
              matched_table(results),
              f'### MoorDyn configurations (accurate: covers the whole window, RMS over the '
-             f'accuracy window within {margin:.0%} of MoorDyn converged with the same waves)',
+             f'accuracy window within {margin:.0%} of MoorDyn converged with the same waves, '
+             f'and over the whole window within {RINGING:g} times its)',
              moordyn_table(results),
              '### Ours: default and rtol sweep', sweep_table(results)]
     snap_parts = [snap_tables(res) for res in results]
@@ -871,6 +891,8 @@ def parse(argv=None):
     args = parser.parse_args(argv)
     if args.pairs < 1:
         parser.error('--pairs must be at least 1')
+    if args.accuracy_seconds is not None and not args.accuracy_seconds > 0.0:
+        parser.error('--accuracy-seconds must be > 0')
     return args
 
 

@@ -66,7 +66,7 @@ def main(argv=None) -> int:
                         help='window edges (s of simulated time)')
     args = parser.parse_args(argv)
     case = compare_moordyn.setup_case(args.case, types.SimpleNamespace(
-        seconds=args.windows[-1], tick=0.02, warmup=1.0))
+        seconds=args.windows[-1], tick=0.02, warmup=1.0, accuracy_seconds=None))
     ticks, ref = case['ticks'], case['ref']
     edges = list(args.windows)
     edges[-1] += 0.5 * (ticks[1] - ticks[0])

@@ -12,7 +12,8 @@ window unless it blows up (``compare_moordyn.DIVERGENCE``; until 2026-12-24 its 
 stopped at half the static tension away from the reference, on §11 at about 36.7 s).
 Reported per run: the median throughput (simulated s per wall s) over the pairs, the RMS
 of the buoy-end tensions against the full benchmark's reference (the same cache in
-build/bench), steps and right-hand sides of ours, and the median and range over the
+build/bench) over its accuracy window (``compare_moordyn.ACCURACY``, ``--accuracy-seconds``)
+and over the whole window, steps and right-hand sides of ours, and the median and range over the
 pairs of ours / MoorDyn; the 1-minute load average around the runs.
 
 Run from the repository root with ``moordyn`` installed:
@@ -46,6 +47,9 @@ def main(argv=None) -> int:
                         help='untimed simulated seconds first')
     parser.add_argument('--seconds', type=float, default=None,
                         help="simulated seconds (default: the case's window)")
+    parser.add_argument('--accuracy-seconds', type=float, default=None,
+                        help="simulated seconds of the RMS (default: the case's accuracy "
+                             'window, compare_moordyn.ACCURACY)')
     args = parser.parse_args(argv)
     head = report.header('Paired speed (bench/speed_pairs.py)', [sys.argv[0], *sys.argv[1:]])
     print(head, flush=True)
@@ -61,28 +65,30 @@ def main(argv=None) -> int:
             run = compare_moordyn.run_ours(model, y0, ticks, rtol=rtol)
             ours[rtol].append(run['simulated'] / run['wall'])
             tensions = compare_moordyn.buoy_tensions(model, ticks, run['states'])
-            figures[rtol] = (compare_moordyn.rms(tensions, case['ref']), run['steps'],
+            figures[rtol] = (compare_moordyn.error(case, tensions[1:]),
+                             compare_moordyn.rms(tensions, case['ref']), run['steps'],
                              run['nfev'])
             loads.append(os.getloadavg()[0])
         md = compare_moordyn.moordyn_window(case, scheme, wave_kin, dt, math.inf, retries=1)
         theirs.append(md['throughput'])
-        md_rms = compare_moordyn.rms(md['tensions'], case['ref'][1:])
+        md_rms = (compare_moordyn.error(case, md['tensions']),
+                  compare_moordyn.rms(md['tensions'], case['ref'][1:]))
         loads.append(os.getloadavg()[0])
         print('# pair: ' + ', '.join(f'{r or "default"} {ours[r][-1]:.3g}' for r in rtols)
               + f', MoorDyn {theirs[-1]:.3g} s/s', flush=True)
     print(f'\n{args.case}, {case["seconds"]:g} s, {args.pairs} pairs, load average '
           f'{min(loads):.2f}-{max(loads):.2f}\n')
-    print('| run | sim s / wall s (median) | RMS vs reference (N) | steps | rhs | '
-          'ours / MoorDyn: median (range) |')
-    print('|---|---|---|---|---|---|')
+    print(f'| run | sim s / wall s (median) | RMS vs reference over {case["accuracy"]:g} s '
+          '(N) | over the window (N) | steps | rhs | ours / MoorDyn: median (range) |')
+    print('|---|---|---|---|---|---|---|')
     for rtol in rtols:
         ratios = [a / b for a, b in zip(ours[rtol], theirs)]
-        rms, steps, nfev = figures[rtol]
+        scored, whole, steps, nfev = figures[rtol]
         print(f'| ours ROS34PW2 {rtol or "default"} | {np.median(ours[rtol]):.3g} | '
-              f'{rms:.3g} | {steps} | {nfev} | {np.median(ratios):.3g} '
+              f'{scored:.3g} | {whole:.3g} | {steps} | {nfev} | {np.median(ratios):.3g} '
               f'({min(ratios):.3g}-{max(ratios):.3g}) |')
     print(f'| MoorDyn {scheme}, WaveKin {wave_kin}, dtM {dt:g} s | {np.median(theirs):.3g} | '
-          f'{md_rms:.3g} | | | |')
+          f'{md_rms[0]:.3g} | {md_rms[1]:.3g} | | | |')
     return 0
 
 

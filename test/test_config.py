@@ -206,6 +206,27 @@ def test_external_load_within_what_the_moorings_hold():
         assert refusal(beyond).parameter == name
 
 
+@pytest.mark.parametrize('drag_model, coefficient', [('axes', 0.5), ('isotropic', 0.2)])
+def test_external_load_limit_takes_the_drag_along_the_axis_of_most_drag(drag_model,
+                                                                        coefficient):
+    """
+    §11's buoy with C_D (0.2, 0.5, 0.3) on pi R^2: the largest drag is along b_2 (0.5).
+
+    With the isotropic drag model the drag is C_D^(1) A_B^(1) |V| V in every direction
+    (0.2).  The limit of :func:`test_external_load_within_what_the_moorings_hold` with
+    that coefficient, to 1e-12.
+    """
+    flat = params()
+    flat['buoy.drag_coefficient'] = [0.2, 0.5, 0.3]
+    flat['buoy.drag_model'] = drag_model
+    ea = 6.369e8 * math.pi * 0.0099975**2 / 4.0
+    buoyancy = abs(1025.0 * 4.0 / 3.0 * math.pi * 0.75**3 - 1611.0) * 9.81
+    drag = 0.5 * 1025.0 * coefficient * math.pi * 0.75**2 * 12.0**2
+    system = parameters.from_params(flat)
+    largest = limits.load_limits(system.water, system.buoy, system.lines)
+    assert largest.force == pytest.approx(3.0 * ea + buoyancy + drag, rel=1e-12)
+
+
 def test_current_speed_at_most_any_at_sea():
     flat = params()
     flat['current'] = [0.0, 12.0, 0.0]

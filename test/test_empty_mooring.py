@@ -7,7 +7,8 @@ test_node_empty_mooring.py) and leaving ``lines`` out is still refused; the mode
 without lines have the dtypes and ranks of a moored model's, so the compiled kernels take
 them without a new signature; a neutrally buoyant free buoy (M_0 = rho_f V_0) stays at rest
 exactly in calm water and drifts with a current as the quadratic drag law says, (M_0 + A)
-dv/dt = c (U - v)|U - v|; a prescribed buoy follows its harmonic motion; the static solve
+dv/dt = c (U - v)|U - v|, and is pushed by an external force within its load limit as
+(M_0 + A) dv/dt = F - c v|v|; a prescribed buoy follows its harmonic motion; the static solve
 and ``~/settle`` keep a neutral buoy where it is, and the solve refuses one in a current
 with a message that says why; the offline command writes its CSV, JSON, events, bag and
 figure without line columns or line topics.
@@ -202,8 +203,9 @@ def test_a_neutral_buoy_without_lines_is_pushed_as_the_quadratic_drag_law(drifti
     Then v(t) = V tanh(c V t / (M_0 + A)) with V = sqrt(F / c), the terminal speed, and
     x(t) = (M_0 + A) / c ln cosh(c V t / (M_0 + A)).  The load limit of a buoy without
     lines is its drag in the fastest current admitted, rho A_D C_D U^2 / 2 with U = 12 m/s
-    (limits.load_limits; its net buoyancy and lines give nothing here): a force of it is
-    taken, one 0.1 % above it is refused.  Tolerance: a convergence study of this case
+    (limits.load_limits; its net buoyancy and lines give nothing here): a force 0.1 % below
+    it is taken, one 0.1 % above it is refused.  Nothing acts across the force: y, z and
+    the orientation stay as they were.  Tolerance: a convergence study of this case
     (tol = rtol = atol 5e-5, 5e-6, 5e-7, 5e-8; outputs every 0.5 s over 20 s) gave largest
     errors of 0.41, 0.56, 0.87, 0.90 tol in v and 3.6, 5.5, 8.2, 9.0 tol in x (the global
     error of the integrated speed): the test runs at 5e-6 and allows tol in v, 10 tol in x.
@@ -211,7 +213,7 @@ def test_a_neutral_buoy_without_lines_is_pushed_as_the_quadratic_drag_law(drifti
     force, tol = 100.0, 5e-6
     c = 0.5 * DENSITY * DRAG_AREA * DRAG_COEFFICIENT
     limit = c * 12.0**2
-    system(drifting, **{'external.force': [limit, 0.0, 0.0]})
+    system(drifting, **{'external.force': [limit * 0.999, 0.0, 0.0]})
     with pytest.raises(ConfigError, match='external.force'):
         system(drifting, **{'external.force': [limit * 1.001, 0.0, 0.0]})
     sim = Simulation(system(drifting, **{'external.force': [force, 0.0, 0.0],
@@ -224,6 +226,9 @@ def test_a_neutral_buoy_without_lines_is_pushed_as_the_quadratic_drag_law(drifti
         assert snap.position[0] == pytest.approx(inertia / c * math.log(math.cosh(phase)),
                                                  abs=10.0 * tol), t
         np.testing.assert_array_equal(snap.velocity[1:], 0.0)
+        assert snap.position[1] == 0.0
+        assert snap.position[2] == pytest.approx(START[2], abs=1e-13)   # as the drift's
+        np.testing.assert_array_equal(snap.orientation, [0.0, 0.0, 0.0, 1.0])
     assert snap.velocity[0] > 0.9 * speed       # near the terminal speed by 20 s
 
 

@@ -279,9 +279,11 @@ class LoadLimits:
     ``force`` (N): the sum over the lines of E A max_strain of their weakest segment,
     plus the buoy's net buoyancy |rho_f V_0 - M_0| g, plus its largest drag in the
     fastest current admitted, rho_f max_i(C_D^(i) A_B^(i)) U^2 / 2 with U =
-    :data:`MAX_CURRENT` (the drag of eqs. (7.10)-(7.12); without it a neutral buoy
-    without lines could not be pushed at all).  ``torque`` (N m): ``force`` times
-    the longest lever, the largest of R_B and the attachment arms |p^alpha|.
+    :data:`MAX_CURRENT` (the drag of eqs. (7.10)-(7.12), largest along the axis of the
+    largest C_D A; with ``drag_model`` isotropic C_D^(1) A_B^(1) in every direction;
+    without it a neutral buoy without lines could not be pushed at all).  ``torque``
+    (N m): ``force`` times the longest lever, the largest of R_B and the attachment arms
+    |p^alpha|.
     """
 
     force: float
@@ -293,8 +295,9 @@ def load_limits(water: WaterConfig, buoy: BuoyConfig, lines: Sequence[LineConfig
     """Return the :class:`LoadLimits` of a buoy on its lines."""
     held = sum(float(np.min(line.youngs_modulus * math.pi / 4.0 * line.diameter**2))
                * line.max_strain for line in lines)
-    drag = 0.5 * water.density * float(np.max(buoy.drag_coefficient * buoy.drag_area)) \
-        * MAX_CURRENT**2
+    areas = buoy.drag_coefficient * buoy.drag_area
+    largest = areas[0] if buoy.drag_model == 'isotropic' else np.max(areas)
+    drag = 0.5 * water.density * float(largest) * MAX_CURRENT**2
     force = held + abs(water.density * buoy.volume - buoy.mass) * water.gravity + drag
     arm = max([buoy.radius] + [math.hypot(*line.attachment) for line in lines])
     return LoadLimits(force, force * arm)

@@ -306,9 +306,10 @@ GLOBAL_PARAMETERS: tuple = (
     _spec('external.force', 'vector', [0.0, 0.0, 0.0], 'N',
           'external force F^0 on the buoy through G (eq. (8.42)); |F^0| at most what the '
           'moorings can hold: the sum over the lines of E A max_strain (weakest segment) '
-          "plus the net buoyancy |rho_f V_0 - M_0| g plus the buoy's largest drag in a "
-          '12 m/s current, rho_f max_i(C_D^(i) A_B^(i)) 12^2 / 2; a larger steady force '
-          'would stretch the lines beyond max_strain', size=3, runtime=True),
+          "plus the net buoyancy |rho_f V_0 - M_0| g, plus the buoy's largest drag in a "
+          '12 m/s current, rho_f max_i(C_D^(i) A_B^(i)) 12^2 / 2 (isotropic drag: axis 1); '
+          'a larger steady force would stretch the lines beyond max_strain, or push a buoy '
+          'without lines faster than the fastest current', size=3, runtime=True),
     _spec('external.torque', 'vector', [0.0, 0.0, 0.0], 'N m',
           'external torque T^0 on the buoy (eq. (8.43)); |T^0| at most the force limit of '
           'external.force times the largest of R_B and the attachment arms |p^alpha|',

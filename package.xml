@@ -4,8 +4,8 @@
   <name>buoy_mooring_ros</name>
   <version>0.1.0</version>
   <description>
-    Simulates a submerged buoy held by elastic mooring lines (lumped masses, drag, added mass,
-    seabed contact) in waves and current, and publishes its state as a ROS 2 node.
+    Simulates a buoy, submerged or afloat, held by elastic mooring lines (lumped masses, drag,
+    added mass, seabed contact) in waves and current, and publishes its state as a ROS 2 node.
   </description>
   <maintainer email="maintainers@users.noreply.buoymooringros.example">buoy_mooring_ros maintainers</maintainer>
   <license>Apache-2.0</license>

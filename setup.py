@@ -135,7 +135,8 @@ setup(
     zip_safe=False,
     maintainer='buoy_mooring_ros maintainers',
     maintainer_email='maintainers@users.noreply.buoymooringros.example',
-    description='Submerged buoy on lumped-mass mooring lines in waves, as a ROS 2 node.',
+    description='A buoy, submerged or afloat, on lumped-mass mooring lines in waves, as a '
+                'ROS 2 node.',
     license='Apache-2.0',
     cmdclass={'build_py': BuildPyWithKernels, 'develop': DevelopWithKernels},
     entry_points={

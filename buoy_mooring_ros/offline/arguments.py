@@ -50,8 +50,8 @@ def parse_overrides(items: Optional[Sequence[str]]) -> dict:
 
 def build_parser() -> argparse.ArgumentParser:
     """Return the parser of the command line."""
-    parser = _Parser(prog=PROGRAM, description='Simulate a submerged buoy on lumped-mass '
-                     "mooring lines offline, from the node's parameter file.")
+    parser = _Parser(prog=PROGRAM, description='Simulate a buoy, submerged or afloat, on '
+                     "lumped-mass mooring lines offline, from the node's parameter file.")
     commands = parser.add_subparsers(dest='command', required=True, parser_class=_Parser)
     overrides = {'action': 'append', 'metavar': 'KEY=VALUE',
                  'help': 'override a parameter (flat name as in the file, value as YAML); '

@@ -40,12 +40,8 @@ def windowed_rms(ticks: np.ndarray, run: np.ndarray, ref: np.ndarray,
                  edges: list) -> list:
     """Return the RMS (N) of ``run - ref`` over each window [edges[k], edges[k + 1])."""
     n = min(len(run), len(ref))
-    out = []
-    for lo, hi in zip(edges[:-1], edges[1:]):
-        inside = (ticks[:n] >= lo) & (ticks[:n] < hi)
-        out.append(float(np.sqrt(np.mean((run[:n][inside] - ref[:n][inside]) ** 2)))
-                   if inside.any() else math.nan)
-    return out
+    windows = [(ticks[:n] >= lo) & (ticks[:n] < hi) for lo, hi in zip(edges[:-1], edges[1:])]
+    return [compare_moordyn.rms(run[:n][inside], ref[:n][inside]) for inside in windows]
 
 
 def nudged(name: str, overrides: dict) -> tuple:

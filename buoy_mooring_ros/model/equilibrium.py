@@ -716,15 +716,28 @@ def _start(model: MooringModel, y_guess: np.ndarray, t: float, hold_buoy: bool,
         position = _floating_height(model, position, c0, t)
     if not hold_buoy:
         position, c0 = catenary_pose(model, position, c0, scale, t, lumped)
-    unknowns = _Unknowns(c0, position, hold_buoy, _rotates(model, position, c0))
-    start = catenary_guess(model, position, c0, t).ravel()
-    x0 = start if hold_buoy else np.concatenate(
-        [position, np.zeros(3 if unknowns.turns else 0), start])
+    unknowns, x0, fun = _problem(model, c0, position,
+                                 catenary_guess(model, position, c0, t).ravel(), hold_buoy,
+                                 scale, t)
+    return unknowns, x0, fun, scale
+
+
+def _problem(model: MooringModel, c: np.ndarray, position: np.ndarray, masses: np.ndarray,
+             hold_buoy: bool, scale: float, t: float) -> tuple:
+    """
+    Return (unknowns, x, fun) of the static equations at a pose and the masses (3 M,) m.
+
+    ``x`` holds G, the rotation (zero: about ``c``, where the buoy turns) and the masses,
+    or the masses alone for a held buoy; ``fun`` is :func:`_residual` over ``scale`` (N).
+    """
+    unknowns = _Unknowns(c, position, hold_buoy, _rotates(model, position, c))
+    x = masses if hold_buoy else np.concatenate(
+        [position, np.zeros(3 if unknowns.turns else 0), masses])
 
     def fun(x):
         return _residual(model, x, unknowns, t) / scale
 
-    return unknowns, x0, fun, scale
+    return unknowns, x, fun
 
 
 def solve(model: MooringModel, y_guess: np.ndarray = None, t: float = 0.0,
@@ -875,12 +888,7 @@ def _rest_from(model: MooringModel, state: np.ndarray, t: float,
     N), else where Newton's method converges from it (:func:`_by_newton`).
     """
     c, position, points = _world(model, state, t)
-    unknowns = _Unknowns(c, position, False, _rotates(model, position, c))
-    x = np.concatenate([position, np.zeros(3 if unknowns.turns else 0), points.ravel()])
-
-    def fun(x):
-        return _residual(model, x, unknowns, t) / scale
-
+    unknowns, x, fun = _problem(model, c, position, points.ravel(), False, scale, t)
     residual = float(np.abs(fun(x)).max(initial=0.0) * scale)
     if residual <= 1e-6 * scale:
         _check_rest(model, position, c, False)

@@ -272,6 +272,8 @@ SLACK = {f'line.c{i}.length': 160.0 for i in (1, 2, 3)}
 """config/surface_buoy.yaml's chains 20 m longer: 160 m, 0.8 m longer than an "L" (straight
 down the 49.2 m below the fairleads at rest without current, then flat along the 110 m
 to the anchors): nothing holds their grounded parts but the seabed."""
+COARSE = {**SLACK, **{f'line.c{i}.masses': 4 for i in (1, 2, 3)}}
+"""The same with 4 masses a line: the relaxation comes to rest in seconds."""
 
 
 def test_a_slack_chain_in_a_current_starts_where_the_dynamics_bring_it_to_rest():
@@ -289,7 +291,7 @@ def test_a_slack_chain_in_a_current_starts_where_the_dynamics_bring_it_to_rest()
     integration's tolerance 5e-5 m).
     """
     path = REPO / 'config' / 'surface_buoy.yaml'
-    coarse = {**SLACK, **{f'line.c{i}.masses': 4 for i in (1, 2, 3)}, 'waves.spectrum.hs': 0.0}
+    coarse = {**COARSE, 'waves.spectrum.hs': 0.0}
     model = MooringModel(parameter_files.load_system(path, coarse))
     rest = equilibrium.solve(model)
     assert rest.relaxed > 0.0
@@ -324,7 +326,7 @@ def test_the_relaxation_of_slack_chains_at_20_masses_needs_the_friction_s_dampin
 def test_a_relaxation_stopped_by_the_wall_limit_or_a_held_buoy_says_so(monkeypatch):
     """The 4-mass slack chains: a wall limit of 0 s, or a prescribed (held) buoy, refuses."""
     path = REPO / 'config' / 'surface_buoy.yaml'
-    coarse = {**SLACK, **{f'line.c{i}.masses': 4 for i in (1, 2, 3)}, 'waves.spectrum.hs': 0.0}
+    coarse = {**COARSE, 'waves.spectrum.hs': 0.0}
     model = MooringModel(parameter_files.load_system(path, coarse))
     with pytest.raises(equilibrium.EquilibriumError, match='not relaxed: a prescribed buoy'):
         equilibrium.solve(model, hold_buoy=True)
@@ -337,7 +339,7 @@ def test_a_relaxation_stopped_by_the_wall_limit_or_a_held_buoy_says_so(monkeypat
 def test_settle_says_when_the_dynamics_brought_the_rest():
     """Simulation.settle on the 4-mass slack chains: its answer says how long they took."""
     path = REPO / 'config' / 'surface_buoy.yaml'
-    coarse = {**SLACK, **{f'line.c{i}.masses': 4 for i in (1, 2, 3)}, 'waves.spectrum.hs': 0.0}
+    coarse = {**COARSE, 'waves.spectrum.hs': 0.0}
     run = Simulation(parameter_files.load_system(path, coarse))
     assert run.start_note.startswith('the rest state in the current was reached by ')
     run.advance(1.0)
@@ -377,7 +379,7 @@ def test_a_slack_chain_that_does_not_come_to_rest_in_time_is_refused_with_the_wa
     """
     monkeypatch.setattr(relaxation, 'DURATION', 100.0)
     path = REPO / 'config' / 'surface_buoy.yaml'
-    coarse = {**SLACK, **{f'line.c{i}.masses': 4 for i in (1, 2, 3)}}
+    coarse = COARSE
     model = MooringModel(parameter_files.load_system(path, coarse))
     fluid, friction = model.fluid, model.buoy.seabed_friction.copy()
     with pytest.raises(equilibrium.EquilibriumError) as refused:

@@ -49,10 +49,10 @@ it gets our Stokes field and material acceleration, but held over each coupling 
 with a flat free surface (the external kinematics carry no elevation); its line drag and
 fluid inertia act at the nodes with the node's velocity (ours at the segment midpoints,
 lumped half and half); the Rods put their added mass and fluid forces at their two end
-nodes, a rotational added inertia that our buoy does not have (made small by short Rods);
-its structural damping also acts on slack segments (ours only while taut, as the paper's
-(7.5): no difference on the taut scaling series, a difference on §11, whose line a1
-goes slack).
+nodes, a rotational added inertia that our buoy does not have (made small by short Rods).
+Its structural damping also acts on slack segments: ours does so too here
+(:data:`MATCHED`, ``line.<l>.slack_damping``), while the paper's (7.5) damps taut
+segments only.
 """
 import contextlib
 import math
@@ -84,9 +84,23 @@ WAVE_KINDS = {1: 'pushed (WaveKin 1)', 7: 'internal (WaveKin 7)'}
 """The ``WaveKin`` options used, with the names the tables give them."""
 
 
+MATCHED = {'slack_damping': True}
+"""Line parameters that make every case the problem MoorDyn solves (:func:`overrides`).
+
+MoorDyn's structural damping acts on slack segments too; ours only while taut, as the
+paper's (7.5), unless ``line.<l>.slack_damping`` (since 2026-12-24: until then the
+comparison had ours on the paper's convention, docs/benchmarks.md)."""
+
+
+def overrides(name: str) -> dict:
+    """Return the flat overrides of :data:`MATCHED` for every line of case ``name``."""
+    lines = parameter_files.load_parameter_file(CASES[name])['lines']
+    return {f'line.{line}.{key}': value for line in lines for key, value in MATCHED.items()}
+
+
 def load_case(name: str) -> MooringModel:
-    """Return our model of case ``name`` (a key of :data:`CASES`)."""
-    return MooringModel(parameter_files.load_system(CASES[name]))
+    """Return our model of case ``name`` (a key of :data:`CASES`), matched (:data:`MATCHED`)."""
+    return MooringModel(parameter_files.load_system(CASES[name], overrides(name)))
 
 
 def start_state(name: str, model: MooringModel) -> np.ndarray:

@@ -46,8 +46,8 @@ def windowed_rms(ticks: np.ndarray, run: np.ndarray, ref: np.ndarray,
 
 def nudged(name: str, overrides: dict) -> tuple:
     """Return our model of case ``name`` with ``overrides`` and its static start state."""
-    model = MooringModel(parameter_files.load_system(moordyn_cases.CASES[name],
-                                                     overrides=overrides))
+    model = MooringModel(parameter_files.load_system(
+        moordyn_cases.CASES[name], {**moordyn_cases.overrides(name), **overrides}))
     return model, moordyn_cases.start_state(name, model)
 
 

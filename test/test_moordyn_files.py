@@ -109,6 +109,8 @@ def test_hand_written_file_reads_as_the_mapping_says(tmp_path):
     assert flat['line.l3.end_point'] == [-60.0, 0.0, 0.0]
     assert flat['line.l3.length'] == 70.0 and flat['line.l3.masses'] == 4
     assert flat['line.l3.damping'] == pytest.approx(1000.0 / 14.0, rel=RTOL)  # BA / l
+    # MoorDyn's structural damping acts on slack segments too
+    assert flat['line.l3.slack_damping'] is True and flat['line.l2.slack_damping'] is True
     assert flat['line.l3.youngs_modulus'] == pytest.approx(1.0e8 / (math.pi * 0.01 / 4),
                                                            rel=RTOL)
     assert flat['line.l3.drag_tangential'] == 0.4
@@ -409,6 +411,18 @@ def test_export_writes_the_body_cda_forms_moordyn_reads_whole():
 def body_row(text: str) -> list:
     """Return the fields of the one BODIES row of a written MoorDyn file."""
     return text.split('BODIES')[1].splitlines()[3].split()
+
+
+def test_export_says_which_lines_damp_only_while_taut():
+    """The export names the lines that damp only while taut (MoorDyn damps slack ones)."""
+    flat = parameter_files.load_parameter_file(
+        REPO / 'config' / 'paper_11_three_lines_in_waves.yaml')    # C^S 5 N s/m, taut only
+    notes = moordyn.export_notes(parameters.from_params(flat))
+    assert any(note.startswith('structural damping of a1, a2, a3: MoorDyn damps slack')
+               for note in notes), notes
+    flat.update({f'line.{name}.slack_damping': True for name in ('a1', 'a2', 'a3')})
+    notes = moordyn.export_notes(parameters.from_params(flat))
+    assert not any(note.startswith('structural damping') for note in notes), notes
 
 
 def test_export_says_that_failures_are_not_written(tmp_path):

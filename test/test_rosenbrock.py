@@ -86,8 +86,13 @@ def build(name: str, **overrides) -> MooringModel:
     return MooringModel(parameter_files.load_system(CONFIG / f'{name}.yaml', overrides))
 
 
-def jacobians(damping: float) -> tuple:
-    """Return (analytic, central-difference) Jacobians on a perturbed §11 state."""
+def jacobians(damping: float, slack_damping: bool = False, slack: bool = False) -> tuple:
+    """
+    Return (model, analytic, central-difference) Jacobians on a perturbed §11 state.
+
+    ``slack``: a1's first mass moved 5 % of the way to its attachment, which leaves that
+    line's first segment slack by about 0.2 m (its static stretch is about 6 cm).
+    """
     overrides = {'waves.components': [], 'buoy.drag_coefficient': [0.0, 0.0, 0.0],
                  'seabed.stiffness': 0.0}
     neutral = 1025.0 * np.pi / 4 * 0.0099975**2      # kg/m: no net weight
@@ -97,6 +102,7 @@ def jacobians(damping: float) -> tuple:
                           f'line.{name}.added_mass_normal': 0.0,
                           f'line.{name}.mass_per_length': neutral,
                           f'line.{name}.damping': damping,
+                          f'line.{name}.slack_damping': slack_damping,
                           f'line.{name}.masses': 4})
     overrides['line.a1.attachment'] = [0.3, 0.2, -0.5]
     overrides['line.a2.attachment'] = [-0.3, 0.4, -0.5]
@@ -105,6 +111,12 @@ def jacobians(damping: float) -> tuple:
     y = equilibrium.solve(model).state + rng.normal(0.0, 1e-3, model.size)
     y[model.n_q:] += rng.normal(0.0, 0.05, model.n_u)
     y[:4] /= np.linalg.norm(y[:4])      # a unit quaternion, as integrated states are
+    if slack:
+        first = slice(model.n_q - 3 * model.layout.n_masses,
+                      model.n_q - 3 * model.layout.n_masses + 3)     # a1's q_1
+        y[first] *= 0.95
+        model.rhs(0.0, y)
+        assert model.work.tension[0] == 0.0
     analytic = StiffJacobian(model)(0.0, y).toarray()
     numeric = np.empty_like(analytic)
     for i in range(model.size):
@@ -130,6 +142,25 @@ def test_stiff_jacobian_matches_finite_differences_in_the_stiff_rows():
     model, analytic, numeric = jacobians(damping=0.0)
     np.testing.assert_allclose(analytic, numeric, atol=1e-6 * np.abs(numeric).max())
     model, analytic, numeric = jacobians(damping=50.0)
+    speeds = slice(model.n_q, model.size)
+    np.testing.assert_allclose(analytic[:, speeds], numeric[:, speeds],
+                               atol=1e-6 * np.abs(numeric).max())
+
+
+@pytest.mark.parametrize('slack_damping', [False, True])
+def test_the_jacobian_damps_a_slack_segment_as_the_right_hand_side_does(slack_damping):
+    """
+    The velocity columns are exact with a slack segment, damped or not while slack.
+
+    As above with damping (the position columns leave out the damping force's turning),
+    a1's first segment slack: with ``slack_damping`` it is damped in the right-hand side
+    and in the Jacobian, without it in neither; the damping's share in the velocity
+    columns of a mass (C^S / m, about 160 1/s here) is far above the 1e-6 of the largest
+    entry that central differences resolve, so a Jacobian that left it out (or put it in
+    without the right-hand side) fails.
+    """
+    model, analytic, numeric = jacobians(damping=50.0, slack_damping=slack_damping,
+                                         slack=True)
     speeds = slice(model.n_q, model.size)
     np.testing.assert_allclose(analytic[:, speeds], numeric[:, speeds],
                                atol=1e-6 * np.abs(numeric).max())

@@ -246,6 +246,7 @@ def line_config(params: Mapping[str, Any], name: str, buoy: BuoyConfig,
         lumping=get('lumping'), end_point_max_speed=get('end_point_max_speed'),
         max_strain=get('max_strain'), winch=_winch_limits(name, length, get),
         winch_target=get('winch_target'), bodies=bodies,
+        slack_damping=get('slack_damping'),
         failure=_failure(name, segment_length.size, get), **values)
     _check_reach(line, buoy)
     return _check_winch_target(line)

@@ -386,6 +386,11 @@ LINE_PARAMETERS: tuple = (
     _spec('damping', 'segment', 0.0, 'N s/m',
           'structural damping coefficient C^S of each segment (eq. (7.5); paper: not given)',
           minimum=0.0),
+    _spec('slack_damping', 'bool', False, '',
+          "structural damping also while a segment is slack, as MoorDyn's (C^S times the "
+          'stretch rate at any length; what import-moordyn sets): false acts only while '
+          'taut, as eq. (7.5). True removes the jump of the damping force where a segment '
+          'goes taut (docs/model.md, "Structural damping on slack segments")'),
     _spec('drag_normal', 'segment', 1.2, '',
           'normal drag coefficient C_DN (eq. (7.16); paper: not given)', minimum=0.0),
     _spec('drag_tangential', 'segment', 0.01, '',

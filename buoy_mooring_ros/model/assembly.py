@@ -187,8 +187,9 @@ def line_loads(layout: LineLayout, points: np.ndarray, velocities: np.ndarray,
     c_E N s/m.
     """
     tension.segment_geometry(points, work.length, work.tangent)
-    tension.axial_forces(layout.length, layout.stiffness, layout.damping, velocities,
-                         work.length, work.tangent, work.tension, work.on_start)
+    tension.axial_forces(layout.length, layout.stiffness, layout.damping,
+                         layout.slack_damping, velocities, work.length, work.tangent,
+                         work.tension, work.on_start)
     distributed = work.distributed
     for r in range(distributed.shape[0]):
         for d in range(3):

@@ -177,16 +177,18 @@ def empty_factorization(model: MooringModel) -> Factorization:
 
 @helper
 def _segment_blocks(unstretched: np.ndarray, stiffness: np.ndarray, damping: np.ndarray,
-                    length: np.ndarray, tangent: np.ndarray, row: int, slack_as_taut: bool,
-                    stiff: np.ndarray, damp: np.ndarray) -> None:
+                    slack_damping: np.ndarray, length: np.ndarray, tangent: np.ndarray,
+                    row: int, slack_as_taut: bool, stiff: np.ndarray,
+                    damp: np.ndarray) -> None:
     """
     Write K and D (3, 3) of ``row``, see the module docstring.
 
-    ``unstretched``, ``stiffness``, ``damping`` (P - 1,) are the layout's ``length``,
-    ``stiffness`` and ``damping``; ``length`` (P - 1,) and ``tangent`` (P - 1, 3) the
-    present lengths and unit tangents.
+    ``unstretched``, ``stiffness``, ``damping``, ``slack_damping`` (P - 1,) are the
+    layout's ``length``, ``stiffness``, ``damping`` and ``slack_damping``; ``length``
+    (P - 1,) and ``tangent`` (P - 1, 3) the present lengths and unit tangents.
 
-    A slack segment has none, unless ``slack_as_taut``: then it gets the axial blocks
+    A slack segment has the damping block of ``slack_damping`` only, unless
+    ``slack_as_taut``: then it gets the axial blocks
     ``k t t^T`` and ``C^S t t^T`` of a segment just taut, so that W stays implicit in
     the segments that snap taut within a step (what keeps steps far longer than the
     axial period stable; the W-method's order does not depend on the choice).
@@ -196,7 +198,7 @@ def _segment_blocks(unstretched: np.ndarray, stiffness: np.ndarray, damping: np.
     on = taut or slack_as_taut
     ratio = unstretched[row] / length[row] if taut else 1.0
     k = stiffness[row] if on else 0.0
-    cs = damping[row] if on else 0.0
+    cs = damping[row] if on else slack_damping[row]
     for i in range(3):
         for j in range(3):
             outer = t[i] * t[j]
@@ -234,6 +236,7 @@ def linearize(t: float, y: np.ndarray, base_layout: LineLayout, base_blocks: Mas
     stiff, damp, mass = lin.scratch[0], lin.scratch[1], lin.scratch[2]
     mass_inverse = lin.scratch[3]
     unstretched, stiffness, damping = layout.length, layout.stiffness, layout.damping
+    slack_damping = layout.slack_damping
     length, tangent = work.length, work.tangent
     friction = buoy.seabed_friction
     up = c[2]
@@ -258,20 +261,20 @@ def linearize(t: float, y: np.ndarray, base_layout: LineLayout, base_blocks: Mas
         else:
             lin.seabed_damping[j, :, :] = 0.0
             lin.seabed_stiffness[j, :, :] = 0.0
-        _segment_blocks(unstretched, stiffness, damping, length, tangent, blocks.before[j],
-                        slack_as_taut, stiff, damp)
+        _segment_blocks(unstretched, stiffness, damping, slack_damping, length, tangent,
+                        blocks.before[j], slack_as_taut, stiff, damp)
         matmul(mass_inverse, stiff, lin.k_before[j], 1.0, False)
         matmul(mass_inverse, damp, lin.d_before[j], 1.0, False)
-        _segment_blocks(unstretched, stiffness, damping, length, tangent, blocks.after[j],
-                        slack_as_taut, stiff, damp)
+        _segment_blocks(unstretched, stiffness, damping, slack_damping, length, tangent,
+                        blocks.after[j], slack_as_taut, stiff, damp)
         matmul(mass_inverse, stiff, lin.k_after[j], 1.0, False)
         matmul(mass_inverse, damp, lin.d_after[j], 1.0, False)
         p = layout.attachment[layout.mass_line[j]]
         for d in range(3):
             lin.arms[j, d] = p[d] + y[k + 3 + 3 * j + d]
     for line in range(st.first_row.size):
-        _segment_blocks(unstretched, stiffness, damping, length, tangent, st.first_row[line],
-                        slack_as_taut, lin.k1[line], lin.d1[line])
+        _segment_blocks(unstretched, stiffness, damping, slack_damping, length, tangent,
+                        st.first_row[line], slack_as_taut, lin.k1[line], lin.d1[line])
     if not buoy.angles:
         q = y[:4]
         norm = np.sqrt(q[0] ** 2 + q[1] ** 2 + q[2] ** 2 + q[3] ** 2)

@@ -58,6 +58,7 @@ class LineLayout(NamedTuple):
     length: np.ndarray               # (P - 1,) unstretched l_k, m
     stiffness: np.ndarray            # (P - 1,) k = E A_0 / l, N/m (eq. (6.1))
     damping: np.ndarray              # (P - 1,) C^S, N s/m (eq. (7.5))
+    slack_damping: np.ndarray        # (P - 1,) C^S while slack (slack_damping), else 0, N s/m
     volume: np.ndarray               # (P - 1,) pi/4 d^2 l, m^3 (eq. (8.14))
     drag_tangential: np.ndarray      # (P - 1,) 1/2 rho_f A_T C_DT, kg/m (eq. (7.19))
     drag_normal: np.ndarray          # (P - 1,) 1/2 rho_f A_N C_DN, kg/m (eqs. (7.20)-(7.21))
@@ -109,6 +110,7 @@ def _line_rows(line: LineConfig, density: float) -> dict:
         'length': length,
         'stiffness': line.youngs_modulus * area / length,
         'damping': line.damping,
+        'slack_damping': line.damping if line.slack_damping else 0.0,
         'volume': volume,
         'drag_tangential': 0.5 * density * math.pi * line.diameter * length
         * line.drag_tangential,
@@ -147,8 +149,8 @@ def build_layout(config: SystemConfig) -> LineLayout:
     n_points = int((counts + 2).sum())
     rows = max(n_points - 1, 0)      # a buoy without lines: no points and no rows
     per_row = {key: np.zeros(rows) for key in (
-        'length', 'stiffness', 'damping', 'volume', 'drag_tangential', 'drag_normal',
-        'inertia_normal', 'inertia_tangential', 'to_left', 'to_right', 'mass')}
+        'length', 'stiffness', 'damping', 'slack_damping', 'volume', 'drag_tangential',
+        'drag_normal', 'inertia_normal', 'inertia_tangential', 'to_left', 'to_right', 'mass')}
     is_segment = np.zeros(rows, dtype=bool)
     for line, start in zip(config.lines, starts):
         span = slice(start, start + line.masses + 1)

@@ -43,8 +43,8 @@ class Part:
     cause: str
 
 
-PARTED_ROWS = ('stiffness', 'damping', 'drag_normal', 'drag_tangential', 'inertia_normal',
-               'inertia_tangential')
+PARTED_ROWS = ('stiffness', 'damping', 'slack_damping', 'drag_normal', 'drag_tangential',
+               'inertia_normal', 'inertia_tangential')
 """The per-row arrays of the layout that a parted segment has no more (all set to 0)."""
 
 

@@ -194,6 +194,7 @@ class LineConfig:
     #                                 (n + 1,) breaking_load is the line's own
     failure: 'LineFailure' = field(default_factory=lambda: LineFailure())
     bodies: tuple = ()               # PointBodyConfig, in the order of their nodes
+    slack_damping: bool = False      # C^S also while slack (MoorDyn's), else as (7.5)
 
 
 @dataclass(frozen=True)

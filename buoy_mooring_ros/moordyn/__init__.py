@@ -38,6 +38,8 @@ shifted by the depth; units SI):
   UnstrLen / NumSegs), BA = -zeta -> C^S = zeta sqrt(EA Mass/m) (MoorDyn's
   c = zeta l sqrt(E rho) on the area), Cd -> ``drag_normal``, CdAx ->
   ``drag_tangential``, Ca -> ``added_mass_normal``, CaAx -> ``added_mass_tangential``;
+  every line gets ``slack_damping`` true, as MoorDyn's damping acts on slack segments
+  too (the export notes a line that damps only while taut);
 * options: WtrDpth, WtrDnsty (or rho), g; kBot (Pa/m) and cBot (Pa s/m) act on the contact
   area d l of a node: ``seabed.stiffness`` = kBot d l and ``seabed.damping`` = cBot d l,
   with d and l of the segment at the end point of the first line (one value for the

@@ -90,7 +90,8 @@ def _line_params(name: str, chain: List[Tuple[Line, int]], points: Dict[int, Poi
                  notes: List[str]) -> Dict[str, Any]:
     """Return the flat parameters of our line ``name`` but its attachment."""
     prefix = f'line.{name}.'
-    flat = {prefix + 'end_point': _floats(points[chain[-1][1]].position + shift)}
+    flat = {prefix + 'end_point': _floats(points[chain[-1][1]].position + shift),
+            prefix + 'slack_damping': True}     # MoorDyn's damping acts while slack too
     if len(chain) == 1:
         line = chain[0][0]
         if line.segments < 2:

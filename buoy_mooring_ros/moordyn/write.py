@@ -79,6 +79,11 @@ def export_notes(system: SystemConfig) -> List[str]:
         notes.append(f'buoy drag written as six Body CdA* values: {CDA_NOTE}')
     if any(line.lumping != 'half' for line in system.lines):
         notes.append('lumping: paper is ours; MoorDyn lumps each segment half on each end')
+    taut_only = [line.name for line in system.lines
+                 if not line.slack_damping and np.any(line.damping > 0.0)]
+    if taut_only:
+        notes.append(f'structural damping of {", ".join(taut_only)}: MoorDyn damps slack '
+                     f'segments too (line.<l>.slack_damping true), ours only taut ones')
     failing = [line.name for line in system.lines if line.failure.time >= 0.0
                or line.failure.parted or (line.failure.on_break == 'part' and line.rated.any())]
     if failing:

@@ -86,9 +86,9 @@ def build(name: str, **overrides) -> MooringModel:
     return MooringModel(parameter_files.load_system(CONFIG / f'{name}.yaml', overrides))
 
 
-def jacobians(damping: float, slack_damping: bool = False, slack: bool = False) -> tuple:
+def perturbed(damping: float, slack_damping: bool = False, slack: bool = False) -> tuple:
     """
-    Return (model, analytic, central-difference) Jacobians on a perturbed §11 state.
+    Return (model, state): a perturbed §11 state, the non-stiff loads of the lines off.
 
     ``slack``: a1's first mass moved 5 % of the way to its attachment, which leaves that
     line's first segment slack by about 0.2 m (its static stretch is about 6 cm).
@@ -117,6 +117,12 @@ def jacobians(damping: float, slack_damping: bool = False, slack: bool = False) 
         y[first] *= 0.95
         model.rhs(0.0, y)
         assert model.work.tension[0] == 0.0
+    return model, y
+
+
+def jacobians(damping: float, slack_damping: bool = False, slack: bool = False) -> tuple:
+    """Return (model, analytic, central-difference) Jacobians on a :func:`perturbed` state."""
+    model, y = perturbed(damping, slack_damping, slack)
     analytic = StiffJacobian(model)(0.0, y).toarray()
     numeric = np.empty_like(analytic)
     for i in range(model.size):
@@ -145,6 +151,32 @@ def test_stiff_jacobian_matches_finite_differences_in_the_stiff_rows():
     speeds = slice(model.n_q, model.size)
     np.testing.assert_allclose(analytic[:, speeds], numeric[:, speeds],
                                atol=1e-6 * np.abs(numeric).max())
+
+
+def test_slack_damping_damps_a_slack_segment_by_its_stretch_rate():
+    """
+    With ``slack_damping`` a slack segment's ends get -/+ C^S (rate) t, eq. (7.5) slack.
+
+    a1's first segment is slack (:func:`perturbed`): the two right-hand sides differ by
+    that force alone, which on a1's first mass (a mass block m I here: no added mass) is
+    an acceleration of -C^S ((v_1 - v_0) . t_1) t_1 / m_1, to round-off of the terms that
+    both share (1e-9 of the largest acceleration).
+    """
+    taut_only, y = perturbed(damping=50.0, slack=True)
+    damped, _ = perturbed(damping=50.0, slack_damping=True, slack=True)
+    difference = damped.rhs(0.0, y) - taut_only.rhs(0.0, y)
+    work = damped.work
+    t = work.tangent[0]
+    rate = (work.velocities[1] - work.velocities[0]) @ t
+    assert abs(rate) > 1e-3          # the perturbed speeds stretch or shorten it
+    first = slice(damped.n_q + 6, damped.n_q + 9)
+    expected = -50.0 * rate * t / damped.layout.point_mass[1]
+    scale = np.abs(damped.rhs(0.0, y)).max()
+    np.testing.assert_allclose(difference[first], expected, atol=1e-9 * scale)
+    others = np.ones(damped.size, bool)
+    others[first] = False
+    others[damped.n_q:damped.n_q + 6] = False        # the buoy takes the other end's force
+    np.testing.assert_array_equal(difference[others], 0.0)
 
 
 @pytest.mark.parametrize('slack_damping', [False, True])

@@ -28,6 +28,9 @@ every ``section.<s>.segments`` multiplied):
    range of our T over the run.  The largest distance of each code's buoy from the
    motion at the ticks is printed as a check of the coupling.
 
+Ours damps slack segments as MoorDyn does (``moordyn_cases.MATCHED``; ``--paper-damping``:
+taut ones only, the paper's (7.5) and the files' own).
+
 Run: ``PYTHONPATH=$PWD .venv/bin/python bench/moordyn_dynamics.py [--cases taut seabed]
 [--factors 1 2 4]`` (default factors per case, :data:`CASES`).  Prints Markdown.
 """
@@ -76,11 +79,19 @@ DT_FRACTION = 0.25      # of the RK2 estimate, as moordyn_statics (0.5 ends in a
 SHOWN = 7               # history rows printed per case
 
 
-def flat_params(case: dict, factor: float) -> dict:
-    """Return the flat parameters of ``case`` with the masses per line times ``factor``."""
+def flat_params(case: dict, factor: float, matched: bool = True) -> dict:
+    """
+    Return the flat parameters of ``case`` with the masses per line times ``factor``.
+
+    ``matched``: every line with ``moordyn_cases.MATCHED`` (MoorDyn's damping of slack
+    segments), else the file's own (the paper's convention).
+    """
     flat = parameter_files.load_parameter_files([case['file']], 'buoy_mooring',
                                                 ros_rules=True)
     flat.update(case['set'])
+    if matched:
+        flat.update({f'line.{line}.{key}': value for line in flat['lines']
+                     for key, value in moordyn_cases.MATCHED.items()})
     for key in list(flat):
         if key.startswith('line.') and key.endswith(('.masses', '.segments')):
             scaled = flat[key] * factor
@@ -149,10 +160,10 @@ def run_moordyn(system: SystemConfig, motion: prescribed.HarmonicMotion,
             'wall': time.perf_counter() - start}
 
 
-def compare(name: str, factor: float, tick: float) -> dict:
+def compare(name: str, factor: float, tick: float, matched: bool = True) -> dict:
     """Run case ``name`` with the masses times ``factor`` in both codes; return the figures."""
     case = CASES[name]
-    system = parameters.from_params(flat_params(case, factor))
+    system = parameters.from_params(flat_params(case, factor, matched))
     ticks = np.round(np.arange(0.0, case['seconds'] + 0.5 * tick, tick), 9)
     ours = run_ours(system, ticks)
     motion = prescribed.HarmonicMotion(ours['start'], system.prescribed.amplitude,
@@ -229,13 +240,16 @@ def main(argv: list = None) -> int:
                         help='mass factors for every case (default: per case)')
     parser.add_argument('--tick', type=float, default=0.02, help='coupling and record step (s)')
     parser.add_argument('--plot', type=Path, help='PNG of the histories')
+    parser.add_argument('--paper-damping', action='store_true',
+                        help="ours damps taut segments only, as the paper's (7.5) (default: "
+                             'slack ones too, as MoorDyn: moordyn_cases.MATCHED)')
     args = parser.parse_args(argv)
     print(report.header('MoorDyn dynamics (bench/moordyn_dynamics.py)', [sys.argv[0], *(
         argv if argv is not None else sys.argv[1:])]))
     results = []
     for name in args.cases:
         for factor in args.factors or CASES[name]['factors']:
-            results.append(compare(name, factor, args.tick))
+            results.append(compare(name, factor, args.tick, not args.paper_damping))
             print(f'# {name} x {factor:g} done', file=sys.stderr, flush=True)
             print(history_table(results[-1]) + '\n', flush=True)
     head = ['case', 'masses per line', 'range of T (N)', 'T_MD(0) / T(0) - 1',

@@ -178,13 +178,13 @@ def reference(name: str, model: MooringModel, y0: np.ndarray, times: np.ndarray)
 
     DOP853 at rtol 1e-9 (:data:`REFERENCE`), on the scaling series ROS34PW2 at 1e-9
     (:data:`STIFF_REFERENCE`, stepped tick by tick like every run of ours).  The cache is
-    keyed by the method, the case file's text and overrides (:func:`moordyn_cases.overrides`),
-    the start state and the times.
+    keyed by the method, the case file's text, the model's damping of slack segments
+    (:data:`moordyn_cases.MATCHED`), the start state and the times.
     """
     settings = STIFF_REFERENCE if name in SCALING else REFERENCE
     digest = hashlib.sha256(moordyn_cases.CASES[name].read_bytes())
-    digest.update(repr(sorted(moordyn_cases.overrides(name).items())).encode())
-    if settings is STIFF_REFERENCE:     # (the DOP853 keys stay those of earlier caches)
+    digest.update(model.layout.slack_damping.tobytes())     # the damping convention
+    if settings is STIFF_REFERENCE:
         digest.update(settings['method'].encode())
     digest.update(np.ascontiguousarray(y0, dtype=float).tobytes())
     digest.update(np.ascontiguousarray(times, dtype=float).tobytes())

@@ -92,10 +92,14 @@ paper's (7.5), unless ``line.<l>.slack_damping`` (since 2026-12-24: until then t
 comparison had ours on the paper's convention, docs/benchmarks.md)."""
 
 
+def matched(lines: list) -> dict:
+    """Return the flat overrides of :data:`MATCHED` for every one of the ``lines`` (names)."""
+    return {f'line.{line}.{key}': value for line in lines for key, value in MATCHED.items()}
+
+
 def overrides(name: str) -> dict:
     """Return the flat overrides of :data:`MATCHED` for every line of case ``name``."""
-    lines = parameter_files.load_parameter_file(CASES[name])['lines']
-    return {f'line.{line}.{key}': value for line in lines for key, value in MATCHED.items()}
+    return matched(parameter_files.load_parameter_file(CASES[name])['lines'])
 
 
 def load_case(name: str) -> MooringModel:

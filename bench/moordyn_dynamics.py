@@ -90,8 +90,7 @@ def flat_params(case: dict, factor: float, matched: bool = True) -> dict:
                                                 ros_rules=True)
     flat.update(case['set'])
     if matched:
-        flat.update({f'line.{line}.{key}': value for line in flat['lines']
-                     for key, value in moordyn_cases.MATCHED.items()})
+        flat.update(moordyn_cases.matched(flat['lines']))
     for key in list(flat):
         if key.startswith('line.') and key.endswith(('.masses', '.segments')):
             scaled = flat[key] * factor

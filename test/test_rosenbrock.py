@@ -91,7 +91,7 @@ def perturbed(damping: float, slack_damping: bool = False, slack: bool = False) 
     Return (model, state): a perturbed §11 state, the non-stiff loads of the lines off.
 
     ``slack``: a1's first mass moved 5 % of the way to its attachment, which leaves that
-    line's first segment slack by about 0.2 m (its static stretch is about 6 cm).
+    line's first segment slack by about 0.14 m (its static stretch is about 6 cm).
     """
     overrides = {'waves.components': [], 'buoy.drag_coefficient': [0.0, 0.0, 0.0],
                  'seabed.stiffness': 0.0}
@@ -166,7 +166,7 @@ def test_slack_damping_damps_a_slack_segment_by_its_stretch_rate():
     damped, _ = perturbed(damping=50.0, slack_damping=True, slack=True)
     difference = damped.rhs(0.0, y) - taut_only.rhs(0.0, y)
     work = damped.work
-    t = work.tangent[0]
+    t = work.tangent[0].copy()
     rate = (work.velocities[1] - work.velocities[0]) @ t
     assert abs(rate) > 1e-3          # the perturbed speeds stretch or shorten it
     first = slice(damped.n_q + 6, damped.n_q + 9)

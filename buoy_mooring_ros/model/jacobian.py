@@ -24,8 +24,9 @@ relative to its start)::
 
     K = k ((1 - l / L) [I] + (l / L) t t^T),      D = C^S t t^T;
 
-a slack segment contributes nothing.  Lumped mass j sits between the rows S_j (before it)
-and S_{j+1} (after it), so its force changes by ``K_j dY_{j-1} - (K_j + K_{j+1}) dY_j +
+a slack segment contributes nothing (only D, on a line with ``slack_damping``: MoorDyn's
+damping at any length, :mod:`tension`).  Lumped mass j sits between the rows S_j (before
+it) and S_{j+1} (after it), so its force changes by ``K_j dY_{j-1} - (K_j + K_{j+1}) dY_j +
 K_{j+1} dY_{j+1}`` (and likewise with D for the velocities); that is divided by its 3x3
 mass block (9.25).  Points depend on the state as in (2.13) and (7.2): a mass at
 ``OG + p + q_j`` moving with ``u_j``, the attachment at ``OG + p`` moving with

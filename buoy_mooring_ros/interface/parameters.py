@@ -81,6 +81,9 @@ def _check_names(params: Mapping[str, Any], lines: Sequence[str]) -> None:
                 raise ConfigError(name, f'unknown {parts[2]} "{parts[3]}" of line '
                                         f'{parts[1]} (line.{parts[1]}.{group}: '
                                         f'{", ".join(listed) or "none"})')
+            if parts[2] == 'section' and line_parameter_name(parts[1], parts[4]) in known:
+                raise ConfigError(name, 'a key of the line, not of its sections: set '
+                                        f'{line_parameter_name(parts[1], parts[4])}')
         if (parts[0] == 'line' and len(parts) == 3 and parts[2] in _LINE
                 and params.get(line_parameter_name(parts[1], 'sections'))):
             raise ConfigError(name, f'given per section (line.{parts[1]}.sections is set)')

@@ -857,7 +857,7 @@ def parse(argv=None):
     parser.add_argument('--wave-kin', nargs='+', type=int, default=[1, 7],
                         choices=sorted(moordyn_cases.WAVE_KINDS),
                         help='MoorDyn wave kinematics: 1 ours pushed each tick, 7 its own')
-    parser.add_argument('--methods', nargs='*', default=['ROS34PW2', 'ROS2', 'RK45'],
+    parser.add_argument('--methods', nargs='*', default=['ROS34PW2', 'ROS3PW', 'ROS2', 'RK45'],
                         choices=['auto', *integrate.SOLVERS],
                         help='our integrators of the rtol sweep (none: no sweep)')
     parser.add_argument('--rtols', nargs='+', type=float,

@@ -1,8 +1,9 @@
 """
 The compiled Rosenbrock-W integrators and the stiff Jacobian they use.
 
-ROS2 and ROS34PW2 must keep their order with the approximate Jacobian (W-methods), damp
-what they cannot resolve (L-stable), solve W exactly through its block structure, and,
+ROS2, ROS34PW2 and ROS3PW must keep their order with the approximate Jacobian (W-methods),
+ROS2 and ROS34PW2 damp what they cannot resolve (L-stable; at a floor ROS3PW steps as
+ROS34PW2), they solve W exactly through its block structure, and,
 with :class:`StiffJacobian`, be accurate on the paper's cases at the step sizes of the
 waves.
 """
@@ -40,7 +41,7 @@ def fixed_steps(model: MooringModel, y0: np.ndarray, scheme: str, count: int,
 
 
 @pytest.mark.needs_jit
-@pytest.mark.parametrize('scheme, order', [('ROS2', 2), ('ROS34PW2', 3)])
+@pytest.mark.parametrize('scheme, order', [('ROS2', 2), ('ROS34PW2', 3), ('ROS3PW', 3)])
 def test_order_with_the_approximate_jacobian(scheme, order):
     """
     Fixed steps, halved three times: the error falls by 2^order with the stiff Jacobian.
@@ -49,8 +50,8 @@ def test_order_with_the_approximate_jacobian(scheme, order):
     Jacobian that leaves out drag, fluid inertia, gravity and the turning terms.  §10.2
     (soft lines) from equilibrium with the buoy pushed, 1 s in 25 to 200 steps, against
     DOP853 at 1e-12; the ratio must lie within 10 % of 2^order (measured: ROS2 4.01-4.09,
-    ROS34PW2 7.96-7.99; the next term of the error series is O(h)).  Tolerances of 1e3
-    accept every step.
+    ROS34PW2 7.96-7.99, ROS3PW 8.21-8.69; the next term of the error series is O(h)).
+    Tolerances of 1e3 accept every step.
     """
     model = build('paper_10_2_three_lines')
     y0 = equilibrium.solve(model).state
@@ -79,6 +80,27 @@ def test_bounded_cost_steps_are_stable_through_snaps():
                          rtol=1e6, atol=1e6, min_step=0.05)
     assert np.all(np.isfinite(solver.y))
     assert np.abs(solver.y[model.n_q:]).max() < 5.0
+
+
+def test_a_floor_steps_ros3pw_as_ros34pw2():
+    """
+    With a floor ROS3PW, which is not L-stable, takes ROS34PW2's steps; without, its own.
+
+    §11 from equilibrium, 1 s with a 20 ms floor: the states are those of ROS34PW2 with
+    the same floor to the last bit.  The floor lifted, the next second is ROS3PW's: three
+    right-hand sides a step (one for each of its two later stages and the one at the
+    step's end; a step retried for an old Jacobian costs more, so at least three).
+    """
+    model = build('paper_11_three_lines_in_waves')
+    y0 = equilibrium.solve(model).state
+    floored = integrate.Stepper(model, y0, method='ROS3PW', min_step=0.02)
+    l_stable = integrate.Stepper(model, y0, method='ROS34PW2', min_step=0.02)
+    np.testing.assert_array_equal(floored.advance_to(1.0), l_stable.advance_to(1.0))
+    floored.set_min_step(0.0)
+    nfev, steps = floored.nfev, floored.n_steps
+    floored.advance_to(2.0)
+    per_step = (floored.nfev - nfev) / (floored.n_steps - steps)
+    assert 3.0 <= per_step < 3.5, per_step
 
 
 def build(name: str, **overrides) -> MooringModel:

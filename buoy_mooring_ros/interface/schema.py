@@ -319,9 +319,11 @@ GLOBAL_PARAMETERS: tuple = (
           runtime=True),
     _spec('integrator.method', 'string', 'auto', '',
           'time integrator: auto (ROS34PW2), ROS34PW2 or ROS2 (linearly implicit '
-          'Rosenbrock-W, orders 3 and 2, compiled) or a scipy.integrate solver name',
-          choices=('auto', 'ROS2', 'ROS34PW2', 'RK45', 'RK23', 'DOP853', 'Radau', 'BDF',
-                   'LSODA')),
+          'Rosenbrock-W, orders 3 and 2, L-stable, compiled), ROS3PW (order 3, three '
+          'stages, not L-stable: for offline runs of taut and soft lines; not for seabed '
+          "friction, and steps at a floor are ROS34PW2's) or a scipy.integrate solver name",
+          choices=('auto', 'ROS2', 'ROS34PW2', 'ROS3PW', 'RK45', 'RK23', 'DOP853', 'Radau',
+                   'BDF', 'LSODA')),
     _spec('integrator.rtol', 'double', 5.0e-5, '', 'relative tolerance',
           minimum=0.0, exclusive_minimum=True),
     _spec('integrator.atol', 'double', 5.0e-5, '', 'absolute tolerance (m, m/s, rad)',
@@ -329,7 +331,7 @@ GLOBAL_PARAMETERS: tuple = (
     _spec('integrator.max_step', 'double', 0.0, 's',
           'largest integrator step; 0 means unlimited', minimum=0.0),
     _spec('integrator.min_step', 'double', 0.0, 's',
-          'bounded cost (ROS2, ROS34PW2): a step at this floor is accepted with an error '
+          'bounded cost (ROS2, ROS34PW2, ROS3PW): a step at this floor is accepted with an error '
           'estimate up to 100 x the tolerance, and no step is shorter unless that limit '
           'makes the floor yield (steps counted on /diagnostics); 0 means none (the node '
           'then sets the floor from integrator.realtime_budget while it paces against the '

@@ -29,7 +29,8 @@ from buoy_mooring_ros.model.assembly import MooringModel
 
 SOLVERS = {'RK45': integrate.RK45, 'RK23': integrate.RK23, 'DOP853': integrate.DOP853,
            'Radau': integrate.Radau, 'BDF': integrate.BDF, 'LSODA': integrate.LSODA,
-           'ROS2': rosenbrock.Rosenbrock, 'ROS34PW2': rosenbrock.Rosenbrock}
+           'ROS2': rosenbrock.Rosenbrock, 'ROS34PW2': rosenbrock.Rosenbrock,
+           'ROS3PW': rosenbrock.Rosenbrock}
 
 
 def jacobian_sparsity(model: MooringModel) -> sparse.csr_matrix:
@@ -230,20 +231,30 @@ class Stepper:
             self._state.scalars[rosenbrock.HAVE_JACOBIAN] = 0.0
 
     def set_min_step(self, min_step: float) -> None:
-        """Set the bounded-cost floor ``min_step`` (s, 0 for none) from the next step on."""
+        """
+        Set the bounded-cost floor ``min_step`` (s, 0 for none) from the next step on.
+
+        A method that is not L-stable (ROS3PW) steps with ROS34PW2 while a floor is set
+        (:func:`rosenbrock.tableau`); the factorization of W, which depends on the
+        method's gamma, is then made again.
+        """
         self.min_step = float(min_step)
         if self.compiled:
             self._controls = self._controls._replace(min_step=self.min_step)
+            tableau = rosenbrock.tableau(self.method, self.min_step)
+            if tableau is not self._tableau:
+                self._tableau = tableau
+                self._state.scalars[rosenbrock.LU_H] = -1.0
 
     def _start_solver(self) -> None:
         if self.compiled:
             options = self._options
-            self._tableau = rosenbrock.METHODS[self.method]
+            self._tableau = rosenbrock.tableau(self.method, self.min_step)
             self._controls = rosenbrock.Controls(
                 float(options['rtol']), float(options['atol']),
                 float(options.get('max_step', np.inf)), self.min_step)
-            self._state = rosenbrock.solver_state(self.model, self._tableau, self.t, self.y,
-                                                  self._controls, self._structure)
+            self._state = rosenbrock.solver_state(self.model, self.t, self.y, self._controls,
+                                                  self._structure)
             self._counted = (0, 0, 0, 0)
             self._compile()
         else:

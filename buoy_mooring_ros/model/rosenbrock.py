@@ -15,6 +15,12 @@ eqs. (7.25)-(7.26)), with W = I/(gamma h) - J::
   second order, L-stable, gamma = 1 + 1/sqrt(2); embedded first order.
 * ROS34PW2 (Rang & Angermann 2005, BIT 45): four stages, third order, L-stable,
   gamma = 0.4358665215; embedded second order.
+* ROS3PW (Rang & Angermann 2005): three stages, third order, strongly A-stable but not
+  L-stable (R(infinity) = 0.73), gamma = 0.7886751346; embedded second order.  Three
+  right-hand sides a step instead of four; stiff components it cannot resolve decay by
+  only 0.73 a step, so it is for offline runs of taut and soft moorings
+  (docs/model.md, "Time integration"), and a floor (``min_step``) steps with ROS34PW2
+  instead (:func:`tableau`).
 
 (About 440 lines: the two tableaus, the stages and the step control are one compiled loop.)
 
@@ -146,7 +152,7 @@ class SolverState(NamedTuple):
     error: np.ndarray       # (n,) scratch
     point: np.ndarray       # (n,) scratch
     rhs: np.ndarray         # (n,) scratch
-    stages: np.ndarray      # (s, n)
+    stages: np.ndarray      # (MAX_STAGES, n): the first s rows are the method's stages
     lin: Linearization
     fac: Factorization
     structure: Structure
@@ -195,8 +201,38 @@ def _ros34pw2() -> Tableau:
     return Tableau(gamma, 3, a, c, m, m_hat, alpha)
 
 
-METHODS = {'ROS2': _ros2(), 'ROS34PW2': _ros34pw2()}
-"""ROS2 (Verwer et al. 1999) and ROS34PW2 (Rang & Angermann 2005), see the module."""
+def _ros3pw() -> Tableau:
+    gamma = 7.8867513459481287e-01
+    a, c, m, m_hat, alpha = transformed(
+        gamma,
+        np.array([[0.0, 0.0, 0.0],
+                  [1.5773502691896257e+00, 0.0, 0.0],
+                  [0.5, 0.0, 0.0]]),
+        np.array([[gamma, 0.0, 0.0],
+                  [-1.5773502691896257e+00, gamma, 0.0],
+                  [-6.7075317547305480e-01, -1.7075317547305482e-01, gamma]]),
+        np.array([1.0566243270259355e-01, 4.9038105676657971e-02, 8.4529946162074843e-01]),
+        np.array([-1.7863279495408180e-01, 1.0 / 3.0, 8.4529946162074843e-01]))
+    return Tableau(gamma, 3, a, c, m, m_hat, alpha)
+
+
+METHODS = {'ROS2': _ros2(), 'ROS34PW2': _ros34pw2(), 'ROS3PW': _ros3pw()}
+"""ROS2 (Verwer et al. 1999), ROS34PW2 and ROS3PW (Rang & Angermann 2005), see the module."""
+L_STABLE = ('ROS2', 'ROS34PW2')
+"""The methods whose stability function vanishes at infinity (what a floor needs)."""
+MAX_STAGES = max(method.m.size for method in METHODS.values())
+
+
+def tableau(scheme: str, min_step: float) -> Tableau:
+    """
+    Return the tableau that steps ``scheme`` with the floor ``min_step`` (s, 0: none).
+
+    With a floor the steps must damp what they cannot resolve (the module docstring,
+    bounded cost): a scheme that is not L-stable (ROS3PW) then steps with ROS34PW2.
+    """
+    if min_step > 0.0 and scheme not in L_STABLE:
+        return METHODS['ROS34PW2']
+    return METHODS[scheme]
 
 
 # -------------------------------------------------------------------- kernels
@@ -389,12 +425,14 @@ def initial_step(y: np.ndarray, f: np.ndarray, rtol: float, atol: float,
     return float(min(h, max_step))
 
 
-def solver_state(model: MooringModel, tab: Tableau, t: float, y: np.ndarray,
-                 ctl: Controls, structure: Optional[Structure] = None) -> SolverState:
+def solver_state(model: MooringModel, t: float, y: np.ndarray, ctl: Controls,
+                 structure: Optional[Structure] = None) -> SolverState:
     """
     Return a fresh :class:`SolverState` of ``model`` at (``t`` s, ``y``).
 
-    ``structure``: the model's :func:`jacobian.structure`, if already computed.
+    ``structure``: the model's :func:`jacobian.structure`, if already computed.  Room for
+    the stages of every method (:data:`MAX_STAGES`), so that a floor set or lifted during
+    a run may change the tableau (:func:`tableau`).
     """
     n = model.size
     y = np.array(y, dtype=float)
@@ -407,7 +445,7 @@ def solver_state(model: MooringModel, tab: Tableau, t: float, y: np.ndarray,
     scalars[LU_H] = -1.0
     return SolverState(scalars=scalars, y=y, f=f, y_old=y.copy(), f_old=f.copy(),
                        y_new=np.zeros(n), error=np.zeros(n), point=np.zeros(n),
-                       rhs=np.zeros(n), stages=np.zeros((tab.m.size, n)),
+                       rhs=np.zeros(n), stages=np.zeros((MAX_STAGES, n)),
                        lin=jacobian.empty_linearization(model),
                        fac=jacobian.empty_factorization(model),
                        structure=jacobian.structure(model) if structure is None
@@ -452,9 +490,9 @@ class Rosenbrock(OdeSolver):
                  vectorized=False, **extraneous):
         super().__init__(fun, t0, y0, t_bound, vectorized)
         self.model = model
-        self.tableau = METHODS[scheme]
+        self.tableau = tableau(scheme, float(min_step))
         self.controls = Controls(float(rtol), float(atol), float(max_step), float(min_step))
-        self.state = solver_state(model, self.tableau, t0, self.y, self.controls)
+        self.state = solver_state(model, t0, self.y, self.controls)
         if first_step is not None:
             self.state.scalars[H] = first_step
         self.y = self.state.y

@@ -2,22 +2,25 @@
 Ours at a few tolerances against one fixed MoorDyn configuration, in ABAB pairs.
 
 The short form of ``bench/compare_moordyn.py`` for measuring a change of the integrator:
-no search of MoorDyn's schemes and time steps, the configuration is given
-(``--moordyn SCHEME WAVE_KIN DTM``, by default the fastest accurate configuration of §11
-in the full run of docs/benchmarks.md, aca2 with our kinematics pushed at 1.43 ms).  Per
-pair every tolerance of ours (``--rtols``, rtol = atol; ``default`` the schema's) runs
-once, then MoorDyn once, each over the case's window from the same start state as in
-the full benchmark, a new Stepper or MoorDyn instance per run; MoorDyn runs the whole
-window unless it blows up (``compare_moordyn.DIVERGENCE``; until 2026-12-24 its runs
-stopped at half the static tension away from the reference, on §11 at about 36.7 s).
-Reported per run: the median throughput (simulated s per wall s) over the pairs, the RMS
-of the buoy-end tensions against the full benchmark's reference (the same cache in
-build/bench) over its accuracy window (``compare_moordyn.ACCURACY``, ``--accuracy-seconds``)
-and over the whole window, steps and right-hand sides of ours, and the median and range over the
-pairs of ours / MoorDyn; the 1-minute load average around the runs.
+no search of MoorDyn's schemes and time steps, the configuration is given (``--moordyn
+SCHEME WAVE_KIN DTM``, by default the fastest accurate configuration of §11 in the full
+run of docs/benchmarks.md, aca2 with our kinematics pushed at 1.43 ms).  Per pair every
+tolerance of ours (``--rtols``, rtol = atol; ``default`` the schema's) runs once, then
+MoorDyn once (an entry ``METHOD:RTOL``, e.g. ``ROS3PW:2.5e-3``, runs that integrator of
+ours; a bare one ``integrator.method`` auto, i.e. ROS34PW2), each over the case's window
+from the same start state as in the full benchmark, a new Stepper or MoorDyn instance
+per run; MoorDyn runs the whole window unless it blows up
+(``compare_moordyn.DIVERGENCE``; until 2026-12-24 its runs stopped at half the static
+tension away from the reference, on §11 at about 36.7 s). Reported per run: the median
+throughput (simulated s per wall s) over the pairs, the RMS of the buoy-end tensions
+against the full benchmark's reference (the same cache in build/bench) over its accuracy
+window (``compare_moordyn.ACCURACY``, ``--accuracy-seconds``) and over the whole window,
+steps and right-hand sides of ours, and the median and range over the pairs of ours /
+MoorDyn; the 1-minute load average around the runs.
 
 Run from the repository root with ``moordyn`` installed:
-``python bench/speed_pairs.py --case paper_11 --rtols default 2e-3`` (``--help``).
+``python bench/speed_pairs.py --case paper_11 --rtols default 2e-3 ROS3PW:2.5e-3``
+(``--help``).
 """
 import argparse
 import math
@@ -32,6 +35,17 @@ import compare_moordyn  # noqa: E402
 import moordyn_cases  # noqa: E402
 import numpy as np  # noqa: E402
 import report  # noqa: E402
+
+
+def run_of(entry: str) -> tuple:
+    """Return (method or None for auto, rtol or None for the default) of a ``--rtols`` entry."""
+    method, _, rtol = entry.rpartition(':')
+    return method or None, None if rtol == 'default' else float(rtol)
+
+
+def label(run: tuple) -> str:
+    """Return the table's name of a run of :func:`run_of`."""
+    return f'{run[0] or "ROS34PW2"} {run[1] or "default"}'
 
 
 def main(argv=None) -> int:
@@ -55,14 +69,14 @@ def main(argv=None) -> int:
     print(head, flush=True)
     case = compare_moordyn.setup_case(args.case, args)
     model, y0, ticks = case['model'], case['y0'], case['ticks']
-    rtols = [None if r == 'default' else float(r) for r in args.rtols]
+    rtols = [run_of(entry) for entry in args.rtols]
     compare_moordyn.warm_up(model, y0, args)
     scheme, wave_kin, dt = args.moordyn[0], int(args.moordyn[1]), float(args.moordyn[2])
     ours = {rtol: [] for rtol in rtols}
     figures, theirs, loads = {}, [], [os.getloadavg()[0]]
     for _ in range(args.pairs):
         for rtol in rtols:
-            run = compare_moordyn.run_ours(model, y0, ticks, rtol=rtol)
+            run = compare_moordyn.run_ours(model, y0, ticks, method=rtol[0], rtol=rtol[1])
             ours[rtol].append(run['simulated'] / run['wall'])
             tensions = compare_moordyn.buoy_tensions(model, ticks, run['states'])
             figures[rtol] = (compare_moordyn.error(case, tensions[1:]),
@@ -74,7 +88,7 @@ def main(argv=None) -> int:
         md_rms = (compare_moordyn.error(case, md['tensions']),
                   compare_moordyn.rms(md['tensions'], case['ref'][1:]))
         loads.append(os.getloadavg()[0])
-        print('# pair: ' + ', '.join(f'{r or "default"} {ours[r][-1]:.3g}' for r in rtols)
+        print('# pair: ' + ', '.join(f'{label(r)} {ours[r][-1]:.3g}' for r in rtols)
               + f', MoorDyn {theirs[-1]:.3g} s/s', flush=True)
     print(f'\n{args.case}, {case["seconds"]:g} s, {args.pairs} pairs, load average '
           f'{min(loads):.2f}-{max(loads):.2f}\n')
@@ -84,7 +98,7 @@ def main(argv=None) -> int:
     for rtol in rtols:
         ratios = [a / b for a, b in zip(ours[rtol], theirs)]
         scored, whole, steps, nfev = figures[rtol]
-        print(f'| ours ROS34PW2 {rtol or "default"} | {np.median(ours[rtol]):.3g} | '
+        print(f'| ours {label(rtol)} | {np.median(ours[rtol]):.3g} | '
               f'{scored:.3g} | {whole:.3g} | {steps} | {nfev} | {np.median(ratios):.3g} '
               f'({min(ratios):.3g}-{max(ratios):.3g}) |')
     print(f'| MoorDyn {scheme}, WaveKin {wave_kin}, dtM {dt:g} s | {np.median(theirs):.3g} | '

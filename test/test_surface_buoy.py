@@ -308,6 +308,24 @@ def test_a_slack_chain_in_a_current_starts_where_the_dynamics_bring_it_to_rest()
     assert np.abs(run.advance(20.0).position - start).max() < 1e-4
 
 
+def test_the_relaxation_steps_with_ros34pw2_whatever_the_run_s_method():
+    """
+    With ``integrator.method: ROS3PW`` the relaxation comes to the same rest.
+
+    ROS3PW is not L-stable, and on the friction's stick regime (a stiff damper) it gave
+    up after 20000 steps for 50 s (docs/model.md, "Time integration"): the relaxation
+    steps with relaxation.METHOD, so the start is that of the default method to the
+    last bit (the same steps from the same state).
+    """
+    path = REPO / 'config' / 'surface_buoy.yaml'
+    coarse = {**COARSE, 'waves.spectrum.hs': 0.0}
+    default = equilibrium.solve(MooringModel(parameter_files.load_system(path, coarse)))
+    chosen = equilibrium.solve(MooringModel(parameter_files.load_system(
+        path, {**coarse, 'integrator.method': 'ROS3PW'})))
+    assert chosen.relaxed > 0.0
+    np.testing.assert_array_equal(chosen.state, default.state)
+
+
 def test_the_relaxation_of_slack_chains_at_20_masses_needs_the_friction_s_damping():
     """
     The file's own 20 masses a line: at rest after about 800 s, by the residual (measured).

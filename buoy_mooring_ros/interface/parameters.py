@@ -31,6 +31,7 @@ from buoy_mooring_ros.interface.schema import (
     LINE_PARAMETERS, ParameterSpec)
 from buoy_mooring_ros.model import hydrostatics
 from buoy_mooring_ros.model import layout
+from buoy_mooring_ros.model import rosenbrock
 from buoy_mooring_ros.model import rotation
 from buoy_mooring_ros.model import spectrum as spectra
 from buoy_mooring_ros.model.events import EventThresholds
@@ -261,6 +262,12 @@ def from_params(params: Mapping[str, Any], motion: Optional[MotionTable] = None
     current = check_current('current', get('current'))
     force, torque = check_external_load(get('external.force'), get('external.torque'),
                                         load_limits(water, buoy, line_configs))
+    method = get('integrator.method')
+    if method in rosenbrock.METHODS and method not in rosenbrock.L_STABLE and (
+            get('seabed.friction.transverse') > 0.0 or get('seabed.friction.axial') > 0.0):
+        raise ConfigError('integrator.method', f'{method} is not '
+                          'L-stable and cannot step the stick regime of seabed friction '
+                          '(seabed.friction.transverse or axial > 0): use auto (ROS34PW2)')
     for name in FRONT_END_PARAMETERS:
         get(name)
     for name in ('world_frame', 'buoy_frame'):

@@ -320,8 +320,9 @@ GLOBAL_PARAMETERS: tuple = (
     _spec('integrator.method', 'string', 'auto', '',
           'time integrator: auto (ROS34PW2), ROS34PW2 or ROS2 (linearly implicit '
           'Rosenbrock-W, orders 3 and 2, L-stable, compiled), ROS3PW (order 3, three '
-          'stages, not L-stable: for offline runs of taut and soft lines; not for seabed '
-          "friction, and steps at a floor are ROS34PW2's) or a scipy.integrate solver name",
+          'stages, not L-stable: for offline runs of taut and soft lines; refused with '
+          "seabed friction, and steps at a floor are ROS34PW2's) or a scipy.integrate "
+          'solver name',
           choices=('auto', 'ROS2', 'ROS34PW2', 'ROS3PW', 'RK45', 'RK23', 'DOP853', 'Radau',
                    'BDF', 'LSODA')),
     _spec('integrator.rtol', 'double', 5.0e-5, '', 'relative tolerance',

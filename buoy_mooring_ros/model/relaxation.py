@@ -17,7 +17,10 @@ period of about 90 s after 1800 s; with 4 masses a line the dynamics come to res
 without it).  A model without friction is relaxed with :data:`FRICTION` on both
 coefficients (and its own ``c_v``), put back afterwards.  The integration uses the
 model's tolerances: at a looser one (rtol 1e-3) the integration's own error keeps the
-near-slack grounded segments chattering and the lines never come to rest.
+near-slack grounded segments chattering and the lines never come to rest.  Its method is
+always :data:`METHOD`, whatever ``integrator.method``: the friction's stick regime is a
+stiff damper, which a method that is not L-stable (ROS3PW) steps through only in tens of
+thousands of steps (docs/model.md, "Time integration").
 
 The relaxation's time runs from the solve's ``t``: end points and winches must stay as
 they are at ``t`` over it (looked at on every check), since their rest is not the
@@ -35,6 +38,8 @@ from buoy_mooring_ros.model import integrate
 from buoy_mooring_ros.model import waves
 from buoy_mooring_ros.model.assembly import MooringModel
 
+METHOD = 'ROS34PW2'
+"""The integrator of the relaxation: compiled and L-stable."""
 CHECK_INTERVAL = 50.0
 """s of simulated time between two looks at the state reached."""
 
@@ -87,7 +92,8 @@ def relax(model: MooringModel, still_rest: np.ndarray, t: float,
     try:
         with _damped(model):
             model.set_fluid(ramped)
-            stepper = integrate.Stepper(model, still_rest, t)   # compiled (or loaded) here
+            # compiled (or loaded) here
+            stepper = integrate.Stepper(model, still_rest, t, method=METHOD)
             deadline = time.monotonic() + WALL_LIMIT
             while reached < t + DURATION:
                 reached = max(reached + CHECK_INTERVAL, t + config.waves.ramp_time)

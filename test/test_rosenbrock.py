@@ -1,8 +1,8 @@
 """
 The compiled Rosenbrock-W integrators and the stiff Jacobian they use.
 
-ROS2, ROS34PW2 and ROS3PW must keep their order with the approximate Jacobian (W-methods),
-ROS2 and ROS34PW2 damp what they cannot resolve (L-stable; at a floor ROS3PW steps as
+ROS2 and ROS34PW2 must keep their order with the approximate Jacobian (W-methods; ROS3PW
+its W-order 2) and damp what they cannot resolve (L-stable; at a floor ROS3PW steps as
 ROS34PW2), they solve W exactly through its block structure, and,
 with :class:`StiffJacobian`, be accurate on the paper's cases at the step sizes of the
 waves.
@@ -19,6 +19,7 @@ from buoy_mooring_ros.model import equilibrium
 from buoy_mooring_ros.model import integrate
 from buoy_mooring_ros.model import jacobian
 from buoy_mooring_ros.model import outputs
+from buoy_mooring_ros.model import rosenbrock
 from buoy_mooring_ros.model.assembly import MooringModel
 from buoy_mooring_ros.model.jacobian import StiffJacobian
 from buoy_mooring_ros.model.rosenbrock import Rosenbrock
@@ -41,8 +42,9 @@ def fixed_steps(model: MooringModel, y0: np.ndarray, scheme: str, count: int,
 
 
 @pytest.mark.needs_jit
-@pytest.mark.parametrize('scheme, order', [('ROS2', 2), ('ROS34PW2', 3), ('ROS3PW', 3)])
-def test_order_with_the_approximate_jacobian(scheme, order):
+@pytest.mark.parametrize('scheme, lowest, highest',
+                         [('ROS2', 2, 2), ('ROS34PW2', 3, 3), ('ROS3PW', 2, 3)])
+def test_order_with_the_approximate_jacobian(scheme, lowest, highest):
     """
     Fixed steps, halved three times: the error falls by 2^order with the stiff Jacobian.
 
@@ -50,7 +52,9 @@ def test_order_with_the_approximate_jacobian(scheme, order):
     Jacobian that leaves out drag, fluid inertia, gravity and the turning terms.  §10.2
     (soft lines) from equilibrium with the buoy pushed, 1 s in 25 to 200 steps, against
     DOP853 at 1e-12; the ratio must lie within 10 % of 2^order (measured: ROS2 4.01-4.09,
-    ROS34PW2 7.96-7.99, ROS3PW 8.21-8.69; the next term of the error series is O(h)).
+    ROS34PW2 7.96-7.99; the next term of the error series is O(h)).  ROS3PW is of order
+    3 with the exact Jacobian and 2 with any other: its ratio lies between, within 10 %
+    of 4 and 8 (measured 8.21-8.69, the terms of the Jacobian's defect are small here).
     Tolerances of 1e3 accept every step.
     """
     model = build('paper_10_2_three_lines')
@@ -61,7 +65,7 @@ def test_order_with_the_approximate_jacobian(scheme, order):
     errors = [np.abs(fixed_steps(model, y0, scheme, count, 1.0, rtol=1e3, atol=1e3).y
                      - reference).max() for count in (50, 100, 200)]
     for coarse, fine in zip(errors, errors[1:]):
-        assert abs(coarse / fine / 2**order - 1.0) < 0.1, errors
+        assert 0.9 * 2**lowest < coarse / fine < 1.1 * 2**highest, errors
 
 
 def test_bounded_cost_steps_are_stable_through_snaps():
@@ -80,6 +84,22 @@ def test_bounded_cost_steps_are_stable_through_snaps():
                          rtol=1e6, atol=1e6, min_step=0.05)
     assert np.all(np.isfinite(solver.y))
     assert np.abs(solver.y[model.n_q:]).max() < 5.0
+
+
+def test_the_stiff_limits_of_the_methods():
+    """
+    R(infinity): 0 for ROS2 and ROS34PW2 (L-stable), 1 - sqrt(3) for ROS3PW.
+
+    Rang & Angermann (2005) give R(infinity) = 1 - sqrt(3) (-0.732) for ROS3PW and its
+    embedded method alike, and 0 for ROS34PW2 with 0.48 in magnitude for its embedded
+    method; the tableaus' coefficients are printed to 16-17 digits, so 1e-12.
+    """
+    limits = {name: rosenbrock.stiff_limit(tab) for name, tab in rosenbrock.METHODS.items()}
+    assert abs(limits['ROS2']) < 1e-12 and abs(limits['ROS34PW2']) < 1e-12, limits
+    assert abs(limits['ROS3PW'] - (1.0 - np.sqrt(3.0))) < 1e-12, limits
+    embedded = rosenbrock.METHODS['ROS3PW']._replace(m=rosenbrock.METHODS['ROS3PW'].m_hat)
+    assert abs(rosenbrock.stiff_limit(embedded) - (1.0 - np.sqrt(3.0))) < 1e-12
+    assert rosenbrock.L_STABLE == ('ROS2', 'ROS34PW2')
 
 
 def test_a_floor_steps_ros3pw_as_ros34pw2():

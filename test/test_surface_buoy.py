@@ -314,7 +314,7 @@ def test_the_relaxation_steps_with_ros34pw2_whatever_the_run_s_method():
 
     ROS3PW is not L-stable, and on the friction's stick regime (a stiff damper) it gave
     up after 20000 steps for 50 s (docs/model.md, "Time integration"): the relaxation
-    steps with relaxation.METHOD, so the start is that of the default method to the
+    steps with rosenbrock.STIFF_METHOD, so the start is that of the default method to the
     last bit (the same steps from the same state).
     """
     path = REPO / 'config' / 'surface_buoy.yaml'

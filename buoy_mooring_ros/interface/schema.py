@@ -332,8 +332,9 @@ GLOBAL_PARAMETERS: tuple = (
     _spec('integrator.max_step', 'double', 0.0, 's',
           'largest integrator step; 0 means unlimited', minimum=0.0),
     _spec('integrator.min_step', 'double', 0.0, 's',
-          'bounded cost (ROS2, ROS34PW2, ROS3PW): a step at this floor is accepted with an error '
-          'estimate up to 100 x the tolerance, and no step is shorter unless that limit '
+          'bounded cost (ROS2, ROS34PW2; ROS3PW steps with ROS34PW2 then): a step at this '
+          'floor is accepted with an error estimate up to 100 x the tolerance, and no step '
+          'is shorter unless that limit '
           'makes the floor yield (steps counted on /diagnostics); 0 means none (the node '
           'then sets the floor from integrator.realtime_budget while it paces against the '
           'wall clock)',

@@ -18,9 +18,9 @@ without it).  A model without friction is relaxed with :data:`FRICTION` on both
 coefficients (and its own ``c_v``), put back afterwards.  The integration uses the
 model's tolerances: at a looser one (rtol 1e-3) the integration's own error keeps the
 near-slack grounded segments chattering and the lines never come to rest.  Its method is
-always :data:`METHOD`, whatever ``integrator.method``: the friction's stick regime is a
-stiff damper, which a method that is not L-stable (ROS3PW) steps through only in tens of
-thousands of steps (docs/model.md, "Time integration").
+always ``rosenbrock.STIFF_METHOD`` (ROS34PW2), whatever ``integrator.method``: the
+friction's stick regime is a stiff damper, which a method that is not L-stable (ROS3PW)
+steps through only in tens of thousands of steps (docs/model.md, "Time integration").
 
 The relaxation's time runs from the solve's ``t``: end points and winches must stay as
 they are at ``t`` over it (looked at on every check), since their rest is not the
@@ -35,11 +35,10 @@ from typing import Any, Callable, Iterator, NamedTuple, Optional
 import numpy as np
 
 from buoy_mooring_ros.model import integrate
+from buoy_mooring_ros.model import rosenbrock
 from buoy_mooring_ros.model import waves
 from buoy_mooring_ros.model.assembly import MooringModel
 
-METHOD = 'ROS34PW2'
-"""The integrator of the relaxation: compiled and L-stable."""
 CHECK_INTERVAL = 50.0
 """s of simulated time between two looks at the state reached."""
 
@@ -93,7 +92,7 @@ def relax(model: MooringModel, still_rest: np.ndarray, t: float,
         with _damped(model):
             model.set_fluid(ramped)
             # compiled (or loaded) here
-            stepper = integrate.Stepper(model, still_rest, t, method=METHOD)
+            stepper = integrate.Stepper(model, still_rest, t, method=rosenbrock.STIFF_METHOD)
             deadline = time.monotonic() + WALL_LIMIT
             while reached < t + DURATION:
                 reached = max(reached + CHECK_INTERVAL, t + config.waves.ramp_time)

@@ -1,5 +1,5 @@
 """
-Linearly implicit Rosenbrock-W integrators with step control: ROS2 and ROS34PW2, compiled.
+Linearly implicit Rosenbrock-W integrators with step control: ROS2, ROS34PW2, ROS3PW, compiled.
 
 The axial springs of the lines make the equations stiff: explicit Runge-Kutta steps are
 limited to a few milliseconds by stability, while the motion that matters moves at the
@@ -15,20 +15,25 @@ eqs. (7.25)-(7.26)), with W = I/(gamma h) - J::
   second order, L-stable, gamma = 1 + 1/sqrt(2); embedded first order.
 * ROS34PW2 (Rang & Angermann 2005, BIT 45): four stages, third order, L-stable,
   gamma = 0.4358665215; embedded second order.
-* ROS3PW (Rang & Angermann 2005): three stages, third order, strongly A-stable but not
-  L-stable (R(infinity) = 0.73), gamma = 0.7886751346; embedded second order.  Three
-  right-hand sides a step instead of four; stiff components it cannot resolve decay by
-  only 0.73 a step, so it is for offline runs of taut and soft moorings
-  (docs/model.md, "Time integration"), and a floor (``min_step``) steps with ROS34PW2
-  instead (:func:`tableau`).
+* ROS3PW (Rang & Angermann 2005): three stages, gamma = 0.7886751346, third order with
+  the exact Jacobian but second order as a W-method (with any matrix J), its embedded
+  estimate second and first order; A-stable but not L-stable: R(infinity) = 1 - sqrt(3)
+  = -0.73 (:func:`stiff_limit`), for the embedded method too, so a stiff component it
+  cannot resolve alternates in sign, decays by only 0.73 a step, and is not seen by the
+  error estimate.  Three right-hand sides a step instead of four: for offline runs of
+  taut and soft moorings (docs/model.md, "Time integration"); a floor (``min_step``)
+  steps with :data:`STIFF_METHOD` instead (:func:`tableau`).
 
-(About 440 lines: the two tableaus, the stages and the step control are one compiled loop.)
+(About 470 lines: the three tableaus, the stages and the step control are one compiled
+loop.)
 
-Both are W-methods: their order holds for ANY matrix J, so the approximate Jacobian of
-:mod:`jacobian` (stiff axial terms and kinematics only) costs no accuracy, and neither
-does keeping a Jacobian for a few steps: it is renewed every JACOBIAN_AGE steps and
-whenever a step fails with an old one, and the factorization of W is kept as long as
-the step size is (a step that could grow by less than KEEP_STEP is kept).  After an
+ROS2 and ROS34PW2 are W-methods of their full order: it holds for ANY matrix J, so the
+approximate Jacobian of :mod:`jacobian` (stiff axial terms and kinematics only) costs no
+accuracy, and neither does keeping a Jacobian for a few steps (ROS3PW keeps its second
+order with them, and its error estimate is taken as of that order, k = 2 below).  The
+Jacobian is renewed every JACOBIAN_AGE steps and whenever a step fails with an old one,
+and the factorization of W is kept as long as the step size is (a step that could grow
+by less than KEEP_STEP is kept).  After an
 accepted step the next one is chosen by the PI controller of Gustafsson (1991), as in
 Hairer, Norsett & Wanner (1993, Sec. II.4): ``h err^(-0.7/k) err_previous^(0.4/k)`` with
 k the order of the error estimate; a rejected step shrinks by ``err^(-1/k)``.
@@ -213,14 +218,29 @@ def _ros3pw() -> Tableau:
                   [-6.7075317547305480e-01, -1.7075317547305482e-01, gamma]]),
         np.array([1.0566243270259355e-01, 4.9038105676657971e-02, 8.4529946162074843e-01]),
         np.array([-1.7863279495408180e-01, 1.0 / 3.0, 8.4529946162074843e-01]))
-    return Tableau(gamma, 3, a, c, m, m_hat, alpha)
+    return Tableau(gamma, 2, a, c, m, m_hat, alpha)     # k = 2: its estimate is O(h^2)
 
 
 METHODS = {'ROS2': _ros2(), 'ROS34PW2': _ros34pw2(), 'ROS3PW': _ros3pw()}
 """ROS2 (Verwer et al. 1999), ROS34PW2 and ROS3PW (Rang & Angermann 2005), see the module."""
-L_STABLE = ('ROS2', 'ROS34PW2')
-"""The methods whose stability function vanishes at infinity (what a floor needs)."""
 MAX_STAGES = max(method.m.size for method in METHODS.values())
+STIFF_METHOD = 'ROS34PW2'
+"""The L-stable third-order method: what a floor steps with (:func:`tableau`)."""
+
+
+def stiff_limit(tab: Tableau) -> float:
+    """
+    Return R(infinity) of a method: what a step does to a component far too stiff for it.
+
+    R(z) = 1 + z b (I - z B)^-1 1 with B = alpha + Gamma (Hairer & Wanner 1996, Sec.
+    IV.7) tends to 1 - b B^-1 1, in the transformed form 1 - m (I + a)^-1 1.
+    """
+    ones = np.ones(tab.m.size)
+    return float(1.0 - tab.m @ np.linalg.solve(np.eye(tab.m.size) + tab.a, ones))
+
+
+L_STABLE = tuple(name for name, tab in METHODS.items() if abs(stiff_limit(tab)) < 1e-12)
+"""The methods whose stability function vanishes at infinity (what a floor needs)."""
 
 
 def tableau(scheme: str, min_step: float) -> Tableau:
@@ -228,10 +248,11 @@ def tableau(scheme: str, min_step: float) -> Tableau:
     Return the tableau that steps ``scheme`` with the floor ``min_step`` (s, 0: none).
 
     With a floor the steps must damp what they cannot resolve (the module docstring,
-    bounded cost): a scheme that is not L-stable (ROS3PW) then steps with ROS34PW2.
+    bounded cost): a scheme that is not L-stable (ROS3PW) then steps with
+    :data:`STIFF_METHOD`.
     """
     if min_step > 0.0 and scheme not in L_STABLE:
-        return METHODS['ROS34PW2']
+        return METHODS[STIFF_METHOD]
     return METHODS[scheme]
 
 

@@ -480,8 +480,9 @@ def restart(model: MooringModel, s: SolverState, t: float, y: np.ndarray) -> Non
     The state, its derivative under the new inputs and the dense output's start are
     those at (t, y); the step size that the controller proposed, the Jacobian and its
     factorization, and the counters stay.  A W-method keeps its order with any matrix
-    in place of the Jacobian (module docstring), so one linearized before the change
-    costs no accuracy, and the step control rejects a step it would spoil; the first
+    in place of the Jacobian (ROS3PW its second: module docstring), so one linearized
+    before the change costs no accuracy, and the step control rejects a step it would
+    spoil; the first
     step is the one that the dynamics asked for, not Hairer's guess from scratch, which
     starts small and takes several steps to grow back (a restart per tick of an input
     stream cost 4x the steps and 12x the right-hand sides of a run without one,

@@ -36,11 +36,13 @@ import moordyn_cases  # noqa: E402
 import numpy as np  # noqa: E402
 import report  # noqa: E402
 
+from buoy_mooring_ros.model import integrate  # noqa: E402
+
 
 def run_of(entry: str) -> tuple:
     """Return (method or None for auto, rtol or None for the default) of a ``--rtols`` entry."""
     method, _, rtol = entry.rpartition(':')
-    return method or None, None if rtol == 'default' else float(rtol)
+    return None if method in ('', 'auto') else method, None if rtol == 'default' else float(rtol)
 
 
 def label(run: tuple) -> str:
@@ -70,6 +72,10 @@ def main(argv=None) -> int:
     case = compare_moordyn.setup_case(args.case, args)
     model, y0, ticks = case['model'], case['y0'], case['ticks']
     rtols = [run_of(entry) for entry in args.rtols]
+    unknown = sorted({m for m, _ in rtols if m is not None and m not in integrate.SOLVERS})
+    if unknown:
+        parser.error(f'--rtols: unknown integrator {", ".join(unknown)} (one of: '
+                     f'{", ".join(integrate.SOLVERS)}, or auto)')
     compare_moordyn.warm_up(model, y0, args)
     scheme, wave_kin, dt = args.moordyn[0], int(args.moordyn[1]), float(args.moordyn[2])
     ours = {rtol: [] for rtol in rtols}

@@ -861,7 +861,7 @@ def parse(argv=None):
                         choices=['auto', *integrate.SOLVERS],
                         help='our integrators of the rtol sweep (none: no sweep)')
     parser.add_argument('--rtols', nargs='+', type=float,
-                        default=[1e-5, 5e-5, 5e-4, 1e-3, 2e-3],
+                        default=[1e-5, 5e-5, 5e-4, 1e-3, 1.5e-3, 2e-3],
                         help='our rtol (= atol) values of the sweep')
     parser.add_argument('--seconds', type=float, default=None,
                         help='simulated seconds of every case (default: 60 on §11, 20)')

@@ -45,9 +45,9 @@ def run_of(entry: str) -> tuple:
     return None if method in ('', 'auto') else method, None if rtol == 'default' else float(rtol)
 
 
-def label(run: tuple) -> str:
-    """Return the table's name of a run of :func:`run_of`."""
-    return f'{run[0] or "ROS34PW2"} {run[1] or "default"}'
+def label(model, run: tuple) -> str:
+    """Return the table's name of a run of :func:`run_of` on ``model``."""
+    return f'{integrate.resolve_method(model, run[0])} {run[1] or "default"}'
 
 
 def main(argv=None) -> int:
@@ -71,40 +71,40 @@ def main(argv=None) -> int:
     print(head, flush=True)
     case = compare_moordyn.setup_case(args.case, args)
     model, y0, ticks = case['model'], case['y0'], case['ticks']
-    rtols = [run_of(entry) for entry in args.rtols]
-    unknown = sorted({m for m, _ in rtols if m is not None and m not in integrate.SOLVERS})
+    runs = [run_of(entry) for entry in args.rtols]
+    unknown = sorted({m for m, _ in runs if m is not None and m not in integrate.SOLVERS})
     if unknown:
         parser.error(f'--rtols: unknown integrator {", ".join(unknown)} (one of: '
                      f'{", ".join(integrate.SOLVERS)}, or auto)')
     compare_moordyn.warm_up(model, y0, args)
     scheme, wave_kin, dt = args.moordyn[0], int(args.moordyn[1]), float(args.moordyn[2])
-    ours = {rtol: [] for rtol in rtols}
+    ours = {run: [] for run in runs}
     figures, theirs, loads = {}, [], [os.getloadavg()[0]]
     for _ in range(args.pairs):
-        for rtol in rtols:
-            run = compare_moordyn.run_ours(model, y0, ticks, method=rtol[0], rtol=rtol[1])
-            ours[rtol].append(run['simulated'] / run['wall'])
-            tensions = compare_moordyn.buoy_tensions(model, ticks, run['states'])
-            figures[rtol] = (compare_moordyn.error(case, tensions[1:]),
-                             compare_moordyn.rms(tensions, case['ref']), run['steps'],
-                             run['nfev'])
+        for run in runs:
+            result = compare_moordyn.run_ours(model, y0, ticks, method=run[0], rtol=run[1])
+            ours[run].append(result['simulated'] / result['wall'])
+            tensions = compare_moordyn.buoy_tensions(model, ticks, result['states'])
+            figures[run] = (compare_moordyn.error(case, tensions[1:]),
+                            compare_moordyn.rms(tensions, case['ref']), result['steps'],
+                            result['nfev'])
             loads.append(os.getloadavg()[0])
         md = compare_moordyn.moordyn_window(case, scheme, wave_kin, dt, math.inf, retries=1)
         theirs.append(md['throughput'])
         md_rms = (compare_moordyn.error(case, md['tensions']),
                   compare_moordyn.rms(md['tensions'], case['ref'][1:]))
         loads.append(os.getloadavg()[0])
-        print('# pair: ' + ', '.join(f'{label(r)} {ours[r][-1]:.3g}' for r in rtols)
+        print('# pair: ' + ', '.join(f'{label(model, r)} {ours[r][-1]:.3g}' for r in runs)
               + f', MoorDyn {theirs[-1]:.3g} s/s', flush=True)
     print(f'\n{args.case}, {case["seconds"]:g} s, {args.pairs} pairs, load average '
           f'{min(loads):.2f}-{max(loads):.2f}\n')
     print(f'| run | sim s / wall s (median) | RMS vs reference over {case["accuracy"]:g} s '
           '(N) | over the window (N) | steps | rhs | ours / MoorDyn: median (range) |')
     print('|---|---|---|---|---|---|---|')
-    for rtol in rtols:
-        ratios = [a / b for a, b in zip(ours[rtol], theirs)]
-        scored, whole, steps, nfev = figures[rtol]
-        print(f'| ours {label(rtol)} | {np.median(ours[rtol]):.3g} | '
+    for run in runs:
+        ratios = [a / b for a, b in zip(ours[run], theirs)]
+        scored, whole, steps, nfev = figures[run]
+        print(f'| ours {label(model, run)} | {np.median(ours[run]):.3g} | '
               f'{scored:.3g} | {whole:.3g} | {steps} | {nfev} | {np.median(ratios):.3g} '
               f'({min(ratios):.3g}-{max(ratios):.3g}) |')
     print(f'| MoorDyn {scheme}, WaveKin {wave_kin}, dtM {dt:g} s | {np.median(theirs):.3g} | '

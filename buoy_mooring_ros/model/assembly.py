@@ -633,6 +633,7 @@ class MooringModel:
         """Recompute the mass blocks of the present layout, in place (the kernels hold them)."""
         for name, value in fluid_inertia.mass_blocks(self.layout)._asdict().items():
             getattr(self.mass_blocks, name)[:] = value
+        winch.rescale_all(self.work.scaled)
 
     def line_lengths(self, t: float) -> np.ndarray:
         """Return the unstretched lengths (nu,) m of all lines at ``t`` (s)."""

@@ -23,7 +23,11 @@ length (:class:`Winch`).
 
 :func:`scale_lines` writes the present layout, mass blocks and buoy masses into scratch
 copies of the configured ones (:class:`Scaled`); :mod:`assembly`, :mod:`jacobian`,
-:mod:`outputs` and :mod:`equilibrium` use those.  Units SI.
+:mod:`outputs` and :mod:`equilibrium` use those.  It runs at every right-hand side, so a
+line is written again only when its scale has changed since the last call (for a line
+without a moving winch: once); whatever changes the configured arrays in place (a line
+parting, re-rigging) marks every line as to be written again (:func:`rescale_all`).
+Units SI.
 """
 
 from dataclasses import dataclass
@@ -46,6 +50,7 @@ class Scaled(NamedTuple):
     blocks: MassBlocks      # the same
     buoy_mass: np.ndarray   # (9,) inertia I_1..I_3, gyroscopic terms of (4.3), kg m^2,
     #                         and translational mass (3,), kg, with the attached line mass
+    scale: np.ndarray       # (nu,) s at which each line's arrays were written (NaN: not yet)
 
 
 def scratch(layout: LineLayout, blocks: MassBlocks) -> Scaled:
@@ -56,7 +61,12 @@ def scratch(layout: LineLayout, blocks: MassBlocks) -> Scaled:
         layout=layout._replace(**{key: getattr(layout, key).copy() for key in varying}),
         blocks=blocks._replace(a=blocks.a.copy(), b1=blocks.b1.copy(), b2=blocks.b2.copy(),
                                shrink=blocks.shrink.copy()),
-        buoy_mass=np.zeros(9))
+        buoy_mass=np.zeros(9), scale=np.full(layout.attachment_index.size, np.nan))
+
+
+def rescale_all(scaled: Scaled) -> None:
+    """Have :func:`scale_lines` write every line again (the configured arrays changed)."""
+    scaled.scale[:] = np.nan
 
 
 @kernel(counted=False)
@@ -88,20 +98,31 @@ def scale_lines(base: LineLayout, base_blocks: MassBlocks, translational_mass: n
     for d in range(3):
         buoy_mass[d] = inertia[d]
         buoy_mass[6 + d] = translational_mass[d]
+    first_mass = 0
     for line in range(base.attachment_index.size):
         s = length_at(ramps[line], t) / base.line_length[line]
         first, last = base.attachment_index[line], base.end_index[line]
-        for r in range(first, last):
-            layout.length[r] = s * base.length[r]
-            layout.stiffness[r] = base.stiffness[r] / s
-            layout.volume[r] = s * base.volume[r]
-            layout.drag_tangential[r] = s * base.drag_tangential[r]
-            layout.drag_normal[r] = s * base.drag_normal[r]
-            layout.inertia_normal[r] = s * base.inertia_normal[r]
-            layout.inertia_tangential[r] = s * base.inertia_tangential[r]
-        for p in range(first, last + 1):
-            layout.point_mass[p] = s * base.point_mass[p]
-            layout.point_weight[p] = s * base.point_weight[p]
+        masses = base.masses_per_line[line]
+        if s != out.scale[line]:    # written at another scale (or not yet)
+            for r in range(first, last):
+                layout.length[r] = s * base.length[r]
+                layout.stiffness[r] = base.stiffness[r] / s
+                layout.volume[r] = s * base.volume[r]
+                layout.drag_tangential[r] = s * base.drag_tangential[r]
+                layout.drag_normal[r] = s * base.drag_normal[r]
+                layout.inertia_normal[r] = s * base.inertia_normal[r]
+                layout.inertia_tangential[r] = s * base.inertia_tangential[r]
+            for p in range(first, last + 1):
+                layout.point_mass[p] = s * base.point_mass[p]
+                layout.point_weight[p] = s * base.point_weight[p]
+            for j in range(first_mass, first_mass + masses):
+                body = base_blocks.body[j]              # a point body's mass is not line mass
+                blocks.a[j] = s * (base_blocks.a[j] - body) + body
+                blocks.b1[j] = s * base_blocks.b1[j]
+                blocks.b2[j] = s * base_blocks.b2[j]
+                blocks.shrink[j] = blocks.b1[j] / (blocks.a[j] + blocks.b1[j])
+            out.scale[line] = s
+        first_mass += masses
         extra = (s - 1.0) * base.point_mass[first]      # line mass lumped at P_0
         arm = base.attachment[line]
         arm2 = arm[0] * arm[0] + arm[1] * arm[1] + arm[2] * arm[2]
@@ -111,14 +132,6 @@ def scale_lines(base: LineLayout, base_blocks: MassBlocks, translational_mass: n
     buoy_mass[3] = buoy_mass[2] - buoy_mass[1]
     buoy_mass[4] = buoy_mass[0] - buoy_mass[2]
     buoy_mass[5] = buoy_mass[1] - buoy_mass[0]
-    for j in range(base.mass_index.size):
-        s = (length_at(ramps[base.mass_line[j]], t)
-             / base.line_length[base.mass_line[j]])
-        body = base_blocks.body[j]              # a point body's mass is not line mass
-        blocks.a[j] = s * (base_blocks.a[j] - body) + body
-        blocks.b1[j] = s * base_blocks.b1[j]
-        blocks.b2[j] = s * base_blocks.b2[j]
-        blocks.shrink[j] = blocks.b1[j] / (blocks.a[j] + blocks.b1[j])
 
 
 @kernel

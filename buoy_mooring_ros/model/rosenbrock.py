@@ -31,9 +31,11 @@ ROS2 and ROS34PW2 are W-methods of their full order: it holds for ANY matrix J, 
 approximate Jacobian of :mod:`jacobian` (stiff axial terms and kinematics only) costs no
 accuracy, and neither does keeping a Jacobian for a few steps (ROS3PW keeps its second
 order with them, and its error estimate is taken as of that order, k = 2 below).  The
-Jacobian is renewed every JACOBIAN_AGE steps and whenever a step fails with an old one,
-and the factorization of W is kept as long as the step size is (a step that could grow
-by less than KEEP_STEP is kept).  After an
+Jacobian is renewed after the method's ``jacobian_age`` steps (16 for the L-stable ROS2
+and ROS34PW2, 4 for ROS3PW, whose steps shorten with an older one: docs/benchmarks.md,
+"How long a Jacobian is kept") and whenever a step fails with an old one, and the
+factorization of W is kept as long as the step size is (a step that could grow by less
+than KEEP_STEP is kept).  After an
 accepted step the next one is chosen by the PI controller of Gustafsson (1991), as in
 Hairer, Norsett & Wanner (1993, Sec. II.4): ``h err^(-0.7/k) err_previous^(0.4/k)`` with
 k the order of the error estimate; a rejected step shrinks by ``err^(-1/k)``.
@@ -97,7 +99,6 @@ PREVIOUS_ERROR_FLOOR = 1e-4     # the previous error in the PI controller is at 
 MIN_FACTOR = 0.2        # smallest step reduction after a rejected step
 MAX_FACTOR = 5.0        # largest step increase after an accepted step
 MIN_STEP = 1e-10        # s: a step rejected below this fails (a blown-up state crawls)
-JACOBIAN_AGE = 4        # steps a Jacobian is kept (a W-method allows an old one)
 KEEP_STEP = 1.3         # the step is kept while the controller asks for 1x to 1.3x it
 FLOOR_ERROR_LIMIT = 100.0
 """Largest error estimate (x the tolerance) of a step accepted at the floor.
@@ -134,6 +135,7 @@ class Tableau(NamedTuple):
     m: np.ndarray           # (s,)
     m_hat: np.ndarray       # (s,)
     alpha: np.ndarray       # (s,)
+    jacobian_age: int       # steps a Jacobian is kept (a W-method allows an old one)
 
 
 class Controls(NamedTuple):
@@ -183,7 +185,7 @@ def _ros2() -> Tableau:
     return Tableau(gamma, 2, np.array([[0.0, 0.0], [1.0 / gamma, 0.0]]),
                    np.array([[0.0, 0.0], [-2.0 / gamma, 0.0]]),
                    np.array([1.5 / gamma, 0.5 / gamma]), np.array([1.0 / gamma, 0.0]),
-                   np.array([0.0, 1.0]))
+                   np.array([0.0, 1.0]), 16)
 
 
 def _ros34pw2() -> Tableau:
@@ -203,7 +205,7 @@ def _ros34pw2() -> Tableau:
                   4.3586652150845900e-01]),
         np.array([3.7810903145819369e-01, -9.6042292212423178e-02, 5.0e-01,
                   2.1793326075422950e-01]))
-    return Tableau(gamma, 3, a, c, m, m_hat, alpha)
+    return Tableau(gamma, 3, a, c, m, m_hat, alpha, 16)
 
 
 def _ros3pw() -> Tableau:
@@ -218,7 +220,7 @@ def _ros3pw() -> Tableau:
                   [-6.7075317547305480e-01, -1.7075317547305482e-01, gamma]]),
         np.array([1.0566243270259355e-01, 4.9038105676657971e-02, 8.4529946162074843e-01]),
         np.array([-1.7863279495408180e-01, 1.0 / 3.0, 8.4529946162074843e-01]))
-    return Tableau(gamma, 2, a, c, m, m_hat, alpha)     # k = 2: its estimate is O(h^2)
+    return Tableau(gamma, 2, a, c, m, m_hat, alpha, 4)  # k = 2: its estimate is O(h^2)
 
 
 METHODS = {'ROS2': _ros2(), 'ROS34PW2': _ros34pw2(), 'ROS3PW': _ros3pw()}
@@ -290,7 +292,7 @@ def step(t_bound: float, tab: Tableau, ctl: Controls, layout: LineLayout,
     if ctl.min_step > 0.0 and h < ctl.min_step and t_bound - t > ctl.min_step \
             and not below_floor:
         h = ctl.min_step
-    renew = sc[AGE] >= JACOBIAN_AGE or sc[HAVE_JACOBIAN] == 0     # the Jacobian
+    renew = sc[AGE] >= tab.jacobian_age or sc[HAVE_JACOBIAN] == 0     # the Jacobian
     exponent = -1.0 / tab.order
     rejected = False
     n_stages = tab.m.size

@@ -8,7 +8,9 @@ that state, best of five batches, in CPU microseconds of this process (on a busy
 the wall time measures the other work too):
 
 * ``assembly.evaluate``: the right-hand side; ``waves.write_kinematics`` (the fluid velocity and
-  acceleration at every row midpoint and at G) and ``assembly.line_loads`` are parts of it;
+  acceleration at every row midpoint and at G), ``assembly.line_loads`` and
+  ``assembly.present_lengths`` (the winches' scaling of the layout, :mod:`winch`) are
+  parts of it;
 * ``jacobian.linearize`` (the stiff blocks), ``jacobian.factor`` (W = I - c J by block LU
   and the buoy's Schur complement) and ``jacobian.solve`` (one stage's solve).
 
@@ -62,6 +64,12 @@ def _line_loads(n, layout, points, velocities, up, arms, density, seabed, fricti
     for i in range(n):
         assembly.line_loads(layout, points, velocities, up, arms, density, seabed, friction,
                             damping, work)
+
+
+@numba.njit
+def _lengths(n, t, layout, blocks, buoy, inputs, work):
+    for i in range(n):
+        assembly.present_lengths(layout, blocks, buoy, inputs, t + 1e-9 * i, work)
 
 
 @numba.njit
@@ -126,6 +134,8 @@ def main(argv=None) -> int:
             _line_loads, args.calls, layout, work.points.copy(), work.velocities.copy(),
             c[2].copy(), layout.attachment, model.buoy.density, model.buoy.seabed_stiffness,
             model.buoy.seabed_friction, model.buoy.seabed_damping, work),
+        '  of it: assembly.present_lengths': per_call(_lengths, args.calls, args.settle,
+                                                      *common, work),
         'linearize': per_call(_linearize, args.calls, args.settle, y, *common,
                               state.structure, state.lin, work),
         'factor': per_call(_factor, args.calls, state.lin, state.structure, 1e-3, angles,

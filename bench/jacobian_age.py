@@ -5,13 +5,14 @@ A Rosenbrock-W method keeps its order with any Jacobian, so one may be kept for 
 steps (``rosenbrock.Tableau.jacobian_age``: 16 for ROS2 and ROS34PW2, 4 for ROS3PW); a
 step that fails with an older one renews it at once.  For a case of the MoorDyn
 comparison (``--case``: the matched model, start state and cached reference of
-bench/compare_moordyn.py) and each of ``--methods`` at the default tolerances, one run
-over the case's window per age of ``--ages`` (the method's tableau with that age)
-reports the steps, rejected tries, right-hand sides, Jacobians and factorizations, the
-RMS of the buoy-end tensions against the reference over the accuracy window, and the
-CPU seconds of the run (the compiled Stepper, tick by tick as the node steps).  The
-counts are exact and do not depend on the machine; the CPU time of one run does (pair
-runs, or weigh the counts with bench/kernel_costs.py's costs per call).
+bench/compare_moordyn.py) and each of ``--methods`` at the default tolerances (or
+``--rtol``), one run over the case's window per age of ``--ages`` (the method's tableau
+with that age) reports the steps, rejected tries, right-hand sides, Jacobians and
+factorizations, the RMS of the buoy-end tensions against the reference over the
+accuracy window, and the CPU seconds of the run (the compiled Stepper, tick by tick as
+the node steps).  The counts are exact and do not depend on the machine; the CPU time of
+one run does (pair runs, or weigh the counts with bench/kernel_costs.py's costs per
+call).
 
 Run from the repository root: ``python bench/jacobian_age.py --case fine_8x100`` (the
 first run compiles for a minute or two; ``--help``).
@@ -33,13 +34,17 @@ from buoy_mooring_ros.model import integrate  # noqa: E402
 from buoy_mooring_ros.model import rosenbrock  # noqa: E402
 
 
-def run(case: dict, method: str, age: int) -> dict:
-    """Run ``method`` with Jacobians kept ``age`` steps over the window; return its figures."""
+def run(case: dict, method: str, age: int, rtol: float = None) -> dict:
+    """
+    Run ``method`` with Jacobians kept ``age`` steps over the window; return its figures.
+
+    ``rtol`` = atol, by default the model's configuration.
+    """
     model, y0, ticks = case['model'], case['y0'], case['ticks']
     shipped = rosenbrock.METHODS[method]
     rosenbrock.METHODS[method] = shipped._replace(jacobian_age=age)
     try:        # the Stepper takes its tableau from METHODS when it starts
-        stepper = integrate.Stepper(model, y0, method=method)
+        stepper = integrate.Stepper(model, y0, method=method, rtol=rtol, atol=rtol)
     finally:
         rosenbrock.METHODS[method] = shipped
     start = time.process_time()
@@ -59,6 +64,8 @@ def main(argv=None) -> int:
     parser.add_argument('--methods', nargs='+', default=['ROS34PW2', 'ROS3PW'],
                         choices=list(rosenbrock.METHODS))
     parser.add_argument('--ages', nargs='+', type=int, default=[4, 8, 16, 64])
+    parser.add_argument('--rtol', type=float, default=None,
+                        help='rtol = atol of every run (default: the tolerances of the file)')
     parser.add_argument('--tick', type=float, default=0.01, help='output step (s)')
     parser.add_argument('--seconds', type=float, default=None,
                         help="simulated seconds (default: the case's window)")
@@ -73,14 +80,15 @@ def main(argv=None) -> int:
     case = compare_moordyn.setup_case(args.case, args)
     compare_moordyn.warm_up(case['model'], case['y0'],
                             argparse.Namespace(warmup=0.5, tick=args.tick))   # compiles
-    print(f'\n{args.case}, {case["seconds"]:g} s, default tolerances; RMS over '
+    tolerances = 'default tolerances' if args.rtol is None else f'rtol = atol {args.rtol:g}'
+    print(f'\n{args.case}, {case["seconds"]:g} s, {tolerances}; RMS over '
           f'{case["accuracy"]:g} s\n')
     print('| method | age (steps) | steps | rejected | rhs | Jacobians | factorizations '
           '| RMS (N) | CPU s |')
     print('|---|---|---|---|---|---|---|---|---|')
     for method in args.methods:
         for age in args.ages:
-            r = run(case, method, age)
+            r = run(case, method, age, args.rtol)
             shipped = ' (shipped)' if age == rosenbrock.METHODS[method].jacobian_age else ''
             print(f'| {method} | {age}{shipped} | {r["steps"]} | {r["rejected"]} | '
                   f'{r["nfev"]} | {r["njev"]} | {r["nlu"]} | {r["rms"]:.3g} | '

@@ -9,10 +9,11 @@ bench/compare_moordyn.py) and each of ``--methods`` at the default tolerances (o
 ``--rtol``), one run over the case's window per age of ``--ages`` (the method's tableau
 with that age) reports the steps, rejected tries, right-hand sides, Jacobians and
 factorizations, the RMS of the buoy-end tensions against the reference over the
-accuracy window, and the CPU seconds of the run (the compiled Stepper, tick by tick as
-the node steps).  The counts are exact and do not depend on the machine; the CPU time of
-one run does (pair runs, or weigh the counts with bench/kernel_costs.py's costs per
-call).
+accuracy window, and the CPU seconds of the run (the compiled Stepper, called every
+``--tick`` as the node calls it every tick).  It needs ``moordyn`` (the case's setup is
+the comparison's, MoorDyn's static state included).  The counts are exact and do not
+depend on the machine; the CPU time of one run does (pair runs, or weigh the counts with
+bench/kernel_costs.py's costs per call).
 
 Run from the repository root: ``python bench/jacobian_age.py --case fine_8x100`` (the
 first run compiles for a minute or two; ``--help``).
@@ -47,6 +48,8 @@ def run(case: dict, method: str, age: int, rtol: float = None) -> dict:
         stepper = integrate.Stepper(model, y0, method=method, rtol=rtol, atol=rtol)
     finally:
         rosenbrock.METHODS[method] = shipped
+    if stepper._tableau.jacobian_age != age:     # a floor steps with another method
+        raise RuntimeError(f'{method} stepped with another tableau: the case sets a floor')
     start = time.process_time()
     states = [y0] + [stepper.advance_to(t).copy() for t in ticks[1:]]
     cpu = time.process_time() - start

@@ -52,7 +52,8 @@ def test_order_with_the_approximate_jacobian(scheme, lowest, highest):
     Jacobian that leaves out drag, fluid inertia, gravity and the turning terms.  §10.2
     (soft lines) from equilibrium with the buoy pushed, 1 s in 25 to 200 steps, against
     DOP853 at 1e-12; the ratio must lie within 10 % of 2^order (measured: ROS2 4.01-4.09,
-    ROS34PW2 7.96-7.99; the next term of the error series is O(h)).  ROS3PW is of order
+    ROS34PW2 7.96-7.99, the same with the Jacobian kept 4 or 16 steps; the next term of
+    the error series is O(h)).  ROS3PW is of order
     3 with the exact Jacobian and 2 with any other: its ratio lies between, within 10 %
     of 4 and 8 (measured 8.21-8.69, the terms of the Jacobian's defect are small here).
     Tolerances of 1e3 accept every step.
@@ -74,7 +75,8 @@ def test_bounded_cost_steps_are_stable_through_snaps():
 
     §11 released from straight unstretched lines (``as_given``): every segment snaps
     taut in the first step and rings at ~15 ms.  In the bounded-cost mode (``min_step``,
-    slack segments taut in the Jacobian) ROS34PW2 with 20 fixed steps over 1 s stays
+    slack segments taut in the Jacobian) ROS34PW2 with 20 fixed steps over 1 s, its
+    Jacobian taken at steps 0 and 16 (it is kept 16 steps and no step fails), stays
     bounded: every speed below 5 m/s (the buoy rises at ~0.5 m/s, the largest speed at
     1 s; an undamped ringing would grow by orders of magnitude a step, as it does with a
     Jacobian without the slack segments: 1e43 after three steps).

@@ -630,7 +630,12 @@ class MooringModel:
         self._mass_blocks_again()
 
     def _mass_blocks_again(self) -> None:
-        """Recompute the mass blocks of the present layout, in place (the kernels hold them)."""
+        """
+        Recompute the mass blocks of the present layout, in place (the kernels hold them).
+
+        The configured arrays have changed: the winches' scaled copies of them
+        (``work.scaled``) are marked to be written again (:func:`winch.rescale_all`).
+        """
         for name, value in fluid_inertia.mass_blocks(self.layout)._asdict().items():
             getattr(self.mass_blocks, name)[:] = value
         winch.rescale_all(self.work.scaled)

@@ -49,7 +49,12 @@ PARTED_ROWS = ('stiffness', 'damping', 'slack_damping', 'drag_normal', 'drag_tan
 
 
 def part_segment(layout: LineLayout, line: int, segment: int) -> None:
-    """Take ``segment`` of ``line`` out of ``layout`` (in place): :data:`PARTED_ROWS` = 0."""
+    """
+    Take ``segment`` of ``line`` out of ``layout`` (in place): :data:`PARTED_ROWS` = 0.
+
+    On a model's layout call :meth:`MooringModel.part` instead, which also renews the mass
+    blocks and the winches' scaled copies (:func:`winch.rescale_all`).
+    """
     row = layout.segment_rows(line).start + segment
     for name in PARTED_ROWS:
         getattr(layout, name)[row] = 0.0

@@ -32,8 +32,9 @@ approximate Jacobian of :mod:`jacobian` (stiff axial terms and kinematics only) 
 accuracy, and neither does keeping a Jacobian for a few steps (ROS3PW keeps its second
 order with them, and its error estimate is taken as of that order, k = 2 below).  The
 Jacobian is renewed after the method's ``jacobian_age`` steps (16 for the L-stable ROS2
-and ROS34PW2, 4 for ROS3PW, whose steps shorten with an older one: docs/benchmarks.md,
-"How long a Jacobian is kept") and whenever a step fails with an old one, and the
+and ROS34PW2, 4 for ROS3PW, whose steps shorten with an older one, except at a floor,
+where it steps as ROS34PW2: docs/benchmarks.md, "How long a Jacobian is kept") and
+whenever a step fails with an old one, and the
 factorization of W is kept as long as the step size is (a step that could grow by less
 than KEEP_STEP is kept).  After an
 accepted step the next one is chosen by the PI controller of Gustafsson (1991), as in

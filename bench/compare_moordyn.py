@@ -462,8 +462,22 @@ def window(name: str, args) -> float:
     return args.seconds if args.seconds is not None else WINDOW.get(name, DEFAULT_WINDOW)
 
 
+def add_case_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the options that :func:`setup_case` reads: the window, its RMS part, the tick."""
+    parser.add_argument('--seconds', type=float, default=None,
+                        help='simulated seconds of every case (default: 60 on §11, 20)')
+    parser.add_argument('--accuracy-seconds', type=float, default=None,
+                        help='simulated seconds from the start over which the RMS against '
+                             'the reference is taken (default: 10 on §11, the whole window)')
+    parser.add_argument('--tick', type=float, default=0.01, help='coupling step (s)')
+
+
 def setup_case(name: str, args) -> dict:
-    """Load case ``name``: model, start state, ticks, reference, MoorDyn's static state."""
+    """
+    Load case ``name``: model, start state, ticks, reference, MoorDyn's static state.
+
+    ``args`` has the options of :func:`add_case_arguments`.
+    """
     model = moordyn_cases.load_case(name)
     y0 = moordyn_cases.start_state(name, model)
     seconds = window(name, args)
@@ -863,12 +877,7 @@ def parse(argv=None):
     parser.add_argument('--rtols', nargs='+', type=float,
                         default=[1e-5, 5e-5, 5e-4, 1e-3, 1.5e-3, 2e-3],
                         help='our rtol (= atol) values of the sweep')
-    parser.add_argument('--seconds', type=float, default=None,
-                        help='simulated seconds of every case (default: 60 on §11, 20)')
-    parser.add_argument('--accuracy-seconds', type=float, default=None,
-                        help='simulated seconds from the start over which the RMS against '
-                             'the reference is taken (default: 10 on §11, the whole window)')
-    parser.add_argument('--tick', type=float, default=0.01, help='coupling step (s)')
+    add_case_arguments(parser)
     parser.add_argument('--warmup', type=float, default=0.5,
                         help='untimed simulated seconds before our first run of a method')
     parser.add_argument('--pairs', type=int, default=3,

@@ -69,12 +69,7 @@ def main(argv=None) -> int:
     parser.add_argument('--ages', nargs='+', type=int, default=[4, 8, 16, 64])
     parser.add_argument('--rtol', type=float, default=None,
                         help='rtol = atol of every run (default: the tolerances of the file)')
-    parser.add_argument('--tick', type=float, default=0.01, help='output step (s)')
-    parser.add_argument('--seconds', type=float, default=None,
-                        help="simulated seconds (default: the case's window)")
-    parser.add_argument('--accuracy-seconds', type=float, default=None,
-                        help="simulated seconds of the RMS (default: the case's accuracy "
-                             'window, compare_moordyn.ACCURACY)')
+    compare_moordyn.add_case_arguments(parser)
     args = parser.parse_args(argv)
     if min(args.ages) < 1:
         parser.error('--ages: every age must be at least 1 step')

@@ -58,14 +58,9 @@ def main(argv=None) -> int:
                         metavar=('SCHEME', 'WAVE_KIN', 'DTM'))
     parser.add_argument('--rtols', nargs='+', default=['default', '2e-3'])
     parser.add_argument('--pairs', type=int, default=3)
-    parser.add_argument('--tick', type=float, default=0.01, help='coupling step (s)')
+    compare_moordyn.add_case_arguments(parser)
     parser.add_argument('--warmup', type=float, default=0.5,
                         help='untimed simulated seconds first')
-    parser.add_argument('--seconds', type=float, default=None,
-                        help="simulated seconds (default: the case's window)")
-    parser.add_argument('--accuracy-seconds', type=float, default=None,
-                        help="simulated seconds of the RMS (default: the case's accuracy "
-                             'window, compare_moordyn.ACCURACY)')
     args = parser.parse_args(argv)
     head = report.header('Paired speed (bench/speed_pairs.py)', [sys.argv[0], *sys.argv[1:]])
     print(head, flush=True)

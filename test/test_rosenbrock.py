@@ -2,10 +2,9 @@
 The compiled Rosenbrock-W integrators and the stiff Jacobian they use.
 
 ROS2 and ROS34PW2 must keep their order with the approximate Jacobian (W-methods; ROS3PW
-its W-order 2) and damp what they cannot resolve (L-stable; at a floor ROS3PW steps as
-ROS34PW2), they solve W exactly through its block structure, and,
-with :class:`StiffJacobian`, be accurate on the paper's cases at the step sizes of the
-waves.
+its W-order 2), damp what they cannot resolve (L-stable; at a floor ROS3PW steps as
+ROS34PW2), solve W exactly through its block structure, and, with
+:class:`StiffJacobian`, be accurate on the paper's cases at the step sizes of the waves.
 """
 from pathlib import Path
 
@@ -53,10 +52,10 @@ def test_order_with_the_approximate_jacobian(scheme, lowest, highest):
     (soft lines) from equilibrium with the buoy pushed, 1 s in 25 to 200 steps, against
     DOP853 at 1e-12; the ratio must lie within 10 % of 2^order (measured: ROS2 4.01-4.09,
     ROS34PW2 7.96-7.99, the same with the Jacobian kept 4 or 16 steps; the next term of
-    the error series is O(h)).  ROS3PW is of order
-    3 with the exact Jacobian and 2 with any other: its ratio lies between, within 10 %
-    of 4 and 8 (measured 8.21-8.69, the terms of the Jacobian's defect are small here).
-    Tolerances of 1e3 accept every step.
+    the error series is O(h)).  ROS3PW is of order 3 with the exact Jacobian and 2 with
+    any other: its ratio lies between, within 10 % of 4 and 8 (measured 8.21-8.69, the
+    terms of the Jacobian's defect are small here).  Tolerances of 1e3 accept every
+    step.
     """
     model = build('paper_10_2_three_lines')
     y0 = equilibrium.solve(model).state

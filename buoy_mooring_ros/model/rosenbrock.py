@@ -34,9 +34,8 @@ order with them, and its error estimate is taken as of that order, k = 2 below).
 Jacobian is renewed after the method's ``jacobian_age`` steps (16 for the L-stable ROS2
 and ROS34PW2, 4 for ROS3PW, whose steps shorten with an older one, except at a floor,
 where it steps as ROS34PW2: docs/benchmarks.md, "How long a Jacobian is kept") and
-whenever a step fails with an old one, and the
-factorization of W is kept as long as the step size is (a step that could grow by less
-than KEEP_STEP is kept).  After an
+whenever a step fails with an old one, and the factorization of W is kept as long as
+the step size is (a step that could grow by less than KEEP_STEP is kept).  After an
 accepted step the next one is chosen by the PI controller of Gustafsson (1991), as in
 Hairer, Norsett & Wanner (1993, Sec. II.4): ``h err^(-0.7/k) err_previous^(0.4/k)`` with
 k the order of the error estimate; a rejected step shrinks by ``err^(-1/k)``.
@@ -485,12 +484,11 @@ def restart(model: MooringModel, s: SolverState, t: float, y: np.ndarray) -> Non
     factorization, and the counters stay.  A W-method keeps its order with any matrix
     in place of the Jacobian (ROS3PW its second: module docstring), so one linearized
     before the change costs no accuracy, and the step control rejects a step it would
-    spoil; the first
-    step is the one that the dynamics asked for, not Hairer's guess from scratch, which
-    starts small and takes several steps to grow back (a restart per tick of an input
-    stream cost 4x the steps and 12x the right-hand sides of a run without one,
-    docs/benchmarks.md).  Where the equations themselves change (a line parts, the buoy
-    is handed to its host), clear ``scalars[HAVE_JACOBIAN]`` too.
+    spoil; the first step is the one that the dynamics asked for, not Hairer's guess
+    from scratch, which starts small and takes several steps to grow back (a restart
+    per tick of an input stream cost 4x the steps and 12x the right-hand sides of a run
+    without one, docs/benchmarks.md).  Where the equations themselves change (a line
+    parts, the buoy is handed to its host), clear ``scalars[HAVE_JACOBIAN]`` too.
     """
     sc = s.scalars
     s.y[:] = y

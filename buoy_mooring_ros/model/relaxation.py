@@ -17,7 +17,9 @@ period of about 90 s after 1800 s; with 4 masses a line the dynamics come to res
 without it).  A model without friction is relaxed with :data:`FRICTION` on both
 coefficients (and its own ``c_v``), put back afterwards.  The integration uses the
 model's tolerances: at a looser one (rtol 1e-3) the integration's own error keeps the
-near-slack grounded segments chattering and the lines never come to rest.  Its method is
+near-slack grounded segments chattering and the lines never come to rest, and at the
+default 5e-5 the 20-mass chains below had not come to rest after 1500 s, so it is at
+most :data:`TOLERANCE`.  Its method is
 always ``rosenbrock.STIFF_METHOD`` (ROS34PW2), whatever ``integrator.method``: the
 friction's stick regime is a stiff damper, which a method that is not L-stable (ROS3PW)
 steps through only in tens of thousands of steps (docs/model.md, "Time integration").
@@ -54,6 +56,12 @@ wait for it), counted from its first step (not the integrator's compilation).  F
 six times what that file with 20 masses a line takes (docs/benchmarks.md, "Slack chains
 in a current: the relaxation's cost"); the solve's failed starts before the relaxation
 come on top."""
+
+TOLERANCE = 2.5e-5
+"""Largest rtol and atol of the relaxation's integration (the model's where tighter): with
+the step control's error estimates at a third of the tolerance, config/surface_buoy.yaml
+with 20 masses a line comes to rest after 950 s at 2.5e-5 and is still moving after
+1500 s at 5e-5 (docs/benchmarks.md, "W's factorization kept for steps within 1.3x")."""
 
 FRICTION = 0.5
 """Friction coefficient (transverse and axial) that damps the grounded masses of a model
@@ -92,7 +100,10 @@ def relax(model: MooringModel, still_rest: np.ndarray, t: float,
         with _damped(model):
             model.set_fluid(ramped)
             # compiled (or loaded) here
-            stepper = integrate.Stepper(model, still_rest, t, method=rosenbrock.STIFF_METHOD)
+            stepper = integrate.Stepper(
+                model, still_rest, t, method=rosenbrock.STIFF_METHOD,
+                rtol=min(config.integrator.rtol, TOLERANCE),
+                atol=min(config.integrator.atol, TOLERANCE))
             deadline = time.monotonic() + WALL_LIMIT
             while reached < t + DURATION:
                 reached = max(reached + CHECK_INTERVAL, t + config.waves.ramp_time)

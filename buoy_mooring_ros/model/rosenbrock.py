@@ -34,8 +34,15 @@ order with them, and its error estimate is taken as of that order, k = 2 below).
 Jacobian is renewed after the method's ``jacobian_age`` steps (16 for the L-stable ROS2
 and ROS34PW2, 4 for ROS3PW, whose steps shorten with an older one, except at a floor,
 where it steps as ROS34PW2: docs/benchmarks.md, "How long a Jacobian is kept") and
-whenever a step fails with an old one, and the factorization of W is kept as long as
-the step size is (a step that could grow by less than KEEP_STEP is kept).  After an
+whenever a step fails with an old one.  The factorization of W is kept while the step
+stays within a factor KEEP_FACTOR of the step it was made for: a step h on the
+factorization made at h_W is the W-method's step with the matrix (h_W / h) J, of full
+order too (W = I - gamma h (h_W / h) J = I - gamma h_W J), and with h_W / h in
+[1/1.3, 1.3] the three methods stay A-stable, the L-stable two damping the stiffest
+components by 0.46 a step or more (``R(infinity)`` of the scaled matrix; 1 for a step
+twice h_W's, where ROS34PW2 amplifies them by 6.5).  A step at the floor (bounded cost,
+below) is factored at its own size, so that the floor's steps are L-stable with the
+Jacobian they take.  After an
 accepted step the next one is chosen by the PI controller of Gustafsson (1991), as in
 Hairer, Norsett & Wanner (1993, Sec. II.4): ``h err^(-0.7/k) err_previous^(0.4/k)`` with
 k the order of the error estimate; a rejected step shrinks by ``err^(-1/k)``.
@@ -99,7 +106,13 @@ PREVIOUS_ERROR_FLOOR = 1e-4     # the previous error in the PI controller is at 
 MIN_FACTOR = 0.2        # smallest step reduction after a rejected step
 MAX_FACTOR = 5.0        # largest step increase after an accepted step
 MIN_STEP = 1e-10        # s: a step rejected below this fails (a blown-up state crawls)
-KEEP_STEP = 1.3         # the step is kept while the controller asks for 1x to 1.3x it
+KEEP_FACTOR = 1.3
+"""W's factorization serves steps within this factor of the one it was made for.
+
+So the step follows the controller at every step.  Holding the step itself instead, for
+the factorization's sake, held the accepted error estimates at 0.12 of the tolerance on
+§11 rather than the controller's 0.33, for 1.5 times the steps (docs/benchmarks.md, "W's
+factorization kept for steps within 1.3x")."""
 FLOOR_ERROR_LIMIT = 100.0
 """Largest error estimate (x the tolerance) of a step accepted at the floor.
 
@@ -306,7 +319,9 @@ def step(t_bound: float, tab: Tableau, ctl: Controls, layout: LineLayout,
             sc[HAVE_JACOBIAN] = 1
             sc[LU_H] = -1.0
             renew = False
-        if sc[LU_H] != h:
+        lu_h = sc[LU_H]
+        if lu_h <= 0.0 or h > KEEP_FACTOR * lu_h or h * KEEP_FACTOR < lu_h or (
+                h != lu_h and ctl.min_step > 0.0 and h <= ctl.min_step):
             jacobian.factor(s.lin, s.structure, tab.gamma * h, buoy.angles, s.fac)
             sc[LU_H] = h
             sc[NLU] += 1
@@ -327,7 +342,7 @@ def step(t_bound: float, tab: Tableau, ctl: Controls, layout: LineLayout,
                         _add_scaled(tab.c[i, j] / h, stages[j], rhs)
             stage = stages[i]
             jacobian.solve(s.lin, s.structure, s.fac, buoy.angles, rhs, stage)
-            c_w = tab.gamma * h                     # W^-1 = c (I - c J)^-1
+            c_w = tab.gamma * h     # W^-1 = c (I - c J~)^-1 with J~ = (h_W / h) J
             for k in range(n):
                 stage[k] *= c_w
         _copy(y, y_new)
@@ -386,9 +401,7 @@ def step(t_bound: float, tab: Tableau, ctl: Controls, layout: LineLayout,
     sc[NFEV] += 1
     sc[AGE] += 1
     sc[STEPS] += 1
-    # Keep the step (and with it the factorization) unless it should change by more
-    # than the hysteresis band.
-    sc[H] = h if 1.0 <= factor_next <= KEEP_STEP else h * factor_next
+    sc[H] = h * factor_next
     return REACHED
 
 

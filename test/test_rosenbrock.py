@@ -103,6 +103,44 @@ def test_the_stiff_limits_of_the_methods():
     assert rosenbrock.L_STABLE == ('ROS2', 'ROS34PW2')
 
 
+def stability(tab: rosenbrock.Tableau, z: complex, ratio: float) -> complex:
+    """R(z) of one step on y' = lambda y, z = h lambda, with W factored at ratio x h."""
+    stages = []
+    for i in range(tab.m.size):
+        point = 1.0 + sum(tab.a[i, j] * stages[j] for j in range(i))
+        coupling = sum(tab.c[i, j] * stages[j] for j in range(i))
+        stages.append((z * point + coupling) / (1.0 / tab.gamma - ratio * z))
+    return 1.0 + tab.m @ np.array(stages)
+
+
+def test_a_factorization_serves_only_steps_the_methods_stay_stable_at():
+    """
+    Steps within KEEP_FACTOR of W's own: A-stable, and the L-stable two damp a stiff mode.
+
+    A step h on W factored at h_W takes the matrix (h_W / h) J (rosenbrock's docstring).
+    At both ends of the band (h_W / h = 1.3 and 1 / 1.3) |R(z)| stays at most 1 over a
+    polar grid of the left half-plane (|z| from 0.1 to 1e8; 1e-12 for the rounding), and
+    the limit R(infinity) of ROS2 and ROS34PW2 is at most 0.46 in magnitude (computed:
+    0.458 for ROS34PW2 at h_W / h = 1.3, 0.271 at 1 / 1.3; ROS2 0.200 and 0.233) where
+    it is 0 at h = h_W; ROS3PW's at most 0.76 (0.557 and 0.757; 0.732 at h = h_W).  The
+    band cannot be 2: a step 1.6 times h_W's makes ROS34PW2 amplify what it cannot
+    resolve (|R(infinity)| = 1.33 at h_W / h = 0.6, 6.5 at 0.5).
+    """
+    assert rosenbrock.KEEP_FACTOR == 1.3
+    grid = [r * np.exp(1j * angle) for r in np.logspace(-1, 8, 60)
+            for angle in np.linspace(0.5 * np.pi, np.pi, 25)]
+    for name, tab in rosenbrock.METHODS.items():
+        for ratio in (rosenbrock.KEEP_FACTOR, 1.0 / rosenbrock.KEEP_FACTOR):
+            largest = max(abs(stability(tab, z, ratio)) for z in grid)
+            assert largest <= 1.0 + 1e-12, (name, ratio, largest)
+            limit = rosenbrock.stiff_limit(tab, ratio)
+            assert abs(stability(tab, -1e12, ratio) - limit) < 1e-9, (name, ratio)
+            assert abs(limit) <= (0.46 if name in rosenbrock.L_STABLE else 0.76), (name, ratio)
+    stiff = rosenbrock.METHODS['ROS34PW2']
+    assert abs(rosenbrock.stiff_limit(stiff, 0.6)) > 1.3
+    assert abs(rosenbrock.stiff_limit(stiff, 0.5)) > 6.4
+
+
 def test_a_floor_steps_ros3pw_as_ros34pw2():
     """
     With a floor ROS3PW, which is not L-stable, takes ROS34PW2's steps; without, its own.

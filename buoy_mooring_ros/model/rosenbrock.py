@@ -38,14 +38,14 @@ whenever a step fails with an old one.  The factorization of W is kept while the
 stays within a factor KEEP_FACTOR of the step it was made for: a step h on the
 factorization made at h_W is the W-method's step with the matrix (h_W / h) J, of full
 order too (W = I - gamma h (h_W / h) J = I - gamma h_W J), and with h_W / h in
-[1/1.3, 1.3] the three methods stay A-stable, the L-stable two damping the stiffest
-components by 0.46 a step or more (``R(infinity)`` of the scaled matrix; 1 for a step
-twice h_W's, where ROS34PW2 amplifies them by 6.5).  A step at the floor (bounded cost,
-below) is factored at its own size, so that the floor's steps are L-stable with the
-Jacobian they take.  After an
-accepted step the next one is chosen by the PI controller of Gustafsson (1991), as in
-Hairer, Norsett & Wanner (1993, Sec. II.4): ``h err^(-0.7/k) err_previous^(0.4/k)`` with
-k the order of the error estimate; a rejected step shrinks by ``err^(-1/k)``.
+[1/1.3, 1.3] the three methods stay A-stable, the L-stable two multiplying the stiffest
+components by at most 0.46 a step (:func:`stiff_limit` with the ratio; from a step 1.6
+times h_W's on, ROS34PW2 amplifies them, by 6.5 at twice).  A step at the floor (bounded
+cost, below) is factored at its own size, so that the floor's steps are L-stable with
+the Jacobian they take.  After an accepted step the next one is chosen by the PI
+controller of Gustafsson (1991), as in Hairer, Norsett & Wanner (1993, Sec. II.4):
+``h err^(-0.7/k) err_previous^(0.4/k)`` with k the order of the error estimate; a
+rejected step shrinks by ``err^(-1/k)``.
 ``f(t + h, y_new)`` is evaluated once per accepted step: it starts the next step and
 gives a cubic Hermite dense output.
 
@@ -243,15 +243,18 @@ STIFF_METHOD = 'ROS34PW2'
 """The L-stable third-order method: what a floor steps with (:func:`tableau`)."""
 
 
-def stiff_limit(tab: Tableau) -> float:
+def stiff_limit(tab: Tableau, ratio: float = 1.0) -> float:
     """
     Return R(infinity) of a method: what a step does to a component far too stiff for it.
 
     R(z) = 1 + z b (I - z B)^-1 1 with B = alpha + Gamma (Hairer & Wanner 1996, Sec.
-    IV.7) tends to 1 - b B^-1 1, in the transformed form 1 - m (I + a)^-1 1.
+    IV.7) tends to 1 - b B^-1 1, in the transformed form 1 - m (I + a)^-1 1.  A step h
+    on W factored at h_W (``ratio`` = h_W / h, :data:`KEEP_FACTOR`) is the step with the
+    matrix ratio J: its stages solve (1/gamma - ratio z) U_i = z (1 + sum a_ij U_j) +
+    sum c_ij U_j, and R tends to 1 - m (ratio I + a)^-1 1.
     """
     ones = np.ones(tab.m.size)
-    return float(1.0 - tab.m @ np.linalg.solve(np.eye(tab.m.size) + tab.a, ones))
+    return float(1.0 - tab.m @ np.linalg.solve(ratio * np.eye(tab.m.size) + tab.a, ones))
 
 
 L_STABLE = tuple(name for name, tab in METHODS.items() if abs(stiff_limit(tab)) < 1e-12)

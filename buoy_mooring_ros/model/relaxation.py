@@ -18,8 +18,8 @@ without it).  A model without friction is relaxed with :data:`FRICTION` on both
 coefficients (and its own ``c_v``), put back afterwards.  The integration uses the
 model's tolerances: at a looser one (rtol 1e-3) the integration's own error keeps the
 near-slack grounded segments chattering and the lines never come to rest, and at the
-default 5e-5 the 20-mass chains below had not come to rest after 1500 s, so it is at
-most :data:`TOLERANCE`.  Its method is
+default 5e-5 the 20-mass chains below were at rest by no look before 1500 s, so it is
+at most :data:`TOLERANCE`.  Its method is
 always ``rosenbrock.STIFF_METHOD`` (ROS34PW2), whatever ``integrator.method``: the
 friction's stick regime is a stiff damper, which a method that is not L-stable (ROS3PW)
 steps through only in tens of thousands of steps (docs/model.md, "Time integration").
@@ -60,8 +60,9 @@ come on top."""
 TOLERANCE = 2.5e-5
 """Largest rtol and atol of the relaxation's integration (the model's where tighter): with
 the step control's error estimates at a third of the tolerance, config/surface_buoy.yaml
-with 20 masses a line comes to rest after 950 s at 2.5e-5 and is still moving after
-1500 s at 5e-5 (docs/benchmarks.md, "W's factorization kept for steps within 1.3x")."""
+with 20 masses a line comes to rest after 950 s at 2.5e-5, and at 5e-5 no look finds
+it at rest before 1500 s, where Newton's method then takes 442 iterations from the state
+reached (docs/benchmarks.md, "W's factorization kept for steps within 1.3x")."""
 
 FRICTION = 0.5
 """Friction coefficient (transverse and axial) that damps the grounded masses of a model

@@ -18,6 +18,7 @@ ROS34PW2:default ROS34PW2:1e-4 ROS3PW:1e-3`` (the first run compiles for a minut
 two; ``--help``).
 """
 import argparse
+import math
 from pathlib import Path
 import sys
 
@@ -43,8 +44,8 @@ def parse_run(text: str) -> tuple:
     try:
         value = float(rtol)
     except ValueError:
-        value = float('nan')
-    if not value > 0.0:
+        value = math.nan
+    if not (math.isfinite(value) and value > 0.0):
         raise ValueError(f'{text!r}: RTOL must be a positive number or default')
     return method, value
 
@@ -62,14 +63,19 @@ def main(argv=None) -> int:
     except ValueError as error:
         parser.error(f'--runs: {error}')
     print(report.header('Work against accuracy (bench/work_precision.py)',
-                        [sys.argv[0], *sys.argv[1:]]), flush=True)
+                        [sys.argv[0], *(sys.argv[1:] if argv is None else argv)]), flush=True)
     case = compare_moordyn.setup_case(args.case, args)
+    compare_moordyn.warm_up(case['model'], case['y0'],
+                            argparse.Namespace(warmup=0.5, tick=args.tick))   # compiles
     print(f'\n{args.case}, {case["seconds"]:g} s; RMS over {case["accuracy"]:g} s\n')
     print('| method | rtol = atol | steps | rejected | rhs | Jacobians | factorizations '
           '| RMS (N) | CPU s |')
     print('|---|---|---|---|---|---|---|---|---|')
     for method, rtol in runs:
-        r = jacobian_age.run(case, method, rosenbrock.METHODS[method].jacobian_age, rtol)
+        try:
+            r = jacobian_age.run(case, method, rosenbrock.METHODS[method].jacobian_age, rtol)
+        except RuntimeError as error:       # a floor, or an integration that failed
+            parser.error(f'{method}: {error}')
         shown = 'default' if rtol is None else f'{rtol:g}'
         print(f'| {method} | {shown} | {r["steps"]} | {r["rejected"]} | {r["nfev"]} | '
               f'{r["njev"]} | {r["nlu"]} | {r["rms"]:.3g} | {r["cpu"]:.3g} |', flush=True)

@@ -122,9 +122,10 @@ def test_a_factorization_serves_only_steps_the_methods_stay_stable_at():
     polar grid of the left half-plane (|z| from 0.1 to 1e8; 1e-12 for the rounding), and
     the limit R(infinity) of ROS2 and ROS34PW2 is at most 0.46 in magnitude (computed:
     0.458 for ROS34PW2 at h_W / h = 1.3, 0.271 at 1 / 1.3; ROS2 0.200 and 0.233) where
-    it is 0 at h = h_W; ROS3PW's at most 0.76 (0.557 and 0.757; 0.732 at h = h_W).  The
-    band cannot be 2: a step 1.6 times h_W's makes ROS34PW2 amplify what it cannot
-    resolve (|R(infinity)| = 1.33 at h_W / h = 0.6, 6.5 at 0.5).
+    it is 0 at h = h_W; ROS3PW's 0.557 and 0.757 there (0.732 at h = h_W).  The
+    band cannot be 2: from a step about 1.63 times h_W's on, ROS34PW2 amplifies what it
+    cannot resolve (|R(infinity)| = 1.33 at h_W / h = 0.6, 6.5 at 0.5).  Inside the band
+    ROS3PW's limit peaks at 0.775 (h_W / h = 0.845): 0.78 is allowed over nine ratios.
     """
     assert rosenbrock.KEEP_FACTOR == 1.3
     grid = [r * np.exp(1j * angle) for r in np.logspace(-1, 8, 60)
@@ -135,7 +136,9 @@ def test_a_factorization_serves_only_steps_the_methods_stay_stable_at():
             assert largest <= 1.0 + 1e-12, (name, ratio, largest)
             limit = rosenbrock.stiff_limit(tab, ratio)
             assert abs(stability(tab, -1e12, ratio) - limit) < 1e-9, (name, ratio)
-            assert abs(limit) <= (0.46 if name in rosenbrock.L_STABLE else 0.76), (name, ratio)
+        for ratio in np.linspace(1.0 / rosenbrock.KEEP_FACTOR, rosenbrock.KEEP_FACTOR, 9):
+            limit = abs(rosenbrock.stiff_limit(tab, ratio))
+            assert limit <= (0.46 if name in rosenbrock.L_STABLE else 0.78), (name, ratio)
     stiff = rosenbrock.METHODS['ROS34PW2']
     assert abs(rosenbrock.stiff_limit(stiff, 0.6)) > 1.3
     assert abs(rosenbrock.stiff_limit(stiff, 0.5)) > 6.4

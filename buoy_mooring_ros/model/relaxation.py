@@ -46,7 +46,7 @@ CHECK_INTERVAL = 50.0
 
 DURATION = 3000.0
 """s of simulated time after which the relaxation gives up.  config/surface_buoy.yaml on
-160 m chains comes to rest after about 450 s with 4 masses a line and 800 s with 20
+160 m chains comes to rest after about 450 s with 4 masses a line and 950 s with 20
 (docs/model.md, "A slack chain in a current"; a look or two later or earlier with
 another BLAS kernel: the dynamics near rest amplify rounding)."""
 

@@ -39,8 +39,8 @@ stays within a factor KEEP_FACTOR of the step it was made for: a step h on the
 factorization made at h_W is the W-method's step with the matrix (h_W / h) J, of full
 order too (W = I - gamma h (h_W / h) J = I - gamma h_W J), and with h_W / h in
 [1/1.3, 1.3] the three methods stay A-stable, the L-stable two multiplying the stiffest
-components by at most 0.46 a step (:func:`stiff_limit` with the ratio; from a step 1.6
-times h_W's on, ROS34PW2 amplifies them, by 6.5 at twice).  A step at the floor (bounded
+components by at most 0.46 a step (:func:`stiff_limit` with the ratio; from a step about
+1.63 times h_W's on, ROS34PW2 amplifies them, by 6.5 at twice).  A step at the floor (bounded
 cost, below) is factored at its own size, so that the floor's steps are L-stable with
 the Jacobian they take.  After an accepted step the next one is chosen by the PI
 controller of Gustafsson (1991), as in Hairer, Norsett & Wanner (1993, Sec. II.4):

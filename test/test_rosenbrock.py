@@ -165,6 +165,28 @@ def test_a_floor_steps_ros3pw_as_ros34pw2():
     assert 3.0 <= per_step < 3.5, per_step
 
 
+def test_setting_or_lifting_a_floor_renews_the_jacobian():
+    """
+    With a floor the Jacobian takes slack segments as taut: one taken without is renewed.
+
+    §11 from equilibrium: 1 s without a floor, then a 20 ms floor, then another floor,
+    then none.  Turning the floor on or off marks the Jacobian for renewal and the next
+    step takes one (its age is below the 16 steps after which it would be renewed
+    anyway); changing a floor's value keeps it.
+    """
+    model = build('paper_11_three_lines_in_waves')
+    stepper = integrate.Stepper(model, equilibrium.solve(model).state, method='ROS34PW2')
+    stepper.advance_to(1.0)
+    scalars = stepper._state.scalars
+    for floor, renewed in ((0.02, True), (0.03, False), (0.0, True)):
+        scalars[rosenbrock.AGE] = 0.0       # no renewal for age within the next step
+        njev = stepper.njev
+        stepper.set_min_step(floor)
+        assert (scalars[rosenbrock.HAVE_JACOBIAN] == 0.0) == renewed, floor
+        stepper.advance_to(scalars[rosenbrock.T] + 1e-6)     # one step past the last one
+        assert stepper.njev - njev == (1 if renewed else 0), floor
+
+
 def build(name: str, **overrides) -> MooringModel:
     """Return the model of config/<name>.yaml with flat-name overrides."""
     return MooringModel(parameter_files.load_system(CONFIG / f'{name}.yaml', overrides))

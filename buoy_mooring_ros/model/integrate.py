@@ -236,10 +236,15 @@ class Stepper:
 
         A method that is not L-stable (ROS3PW) steps with ROS34PW2 while a floor is set
         (:func:`rosenbrock.tableau`); the factorization of W, which depends on the
-        method's gamma, is then made again.
+        method's gamma, is then made again.  Setting a floor where there was none, or
+        lifting it, renews the Jacobian at the next step: with a floor it takes slack
+        segments as taut (:func:`jacobian.linearize`), which the floor's stability needs.
         """
+        floored = self.min_step > 0.0
         self.min_step = float(min_step)
         if self.compiled:
+            if floored != (self.min_step > 0.0):
+                self._state.scalars[rosenbrock.HAVE_JACOBIAN] = 0.0
             self._controls = self._controls._replace(min_step=self.min_step)
             tableau = rosenbrock.tableau(self.method, self.min_step)
             if tableau is not self._tableau:

@@ -210,6 +210,10 @@ def run_p11(*ros_args, topics=()):
         poses = recorder.messages['/p11/buoy/pose']
         recorder.wait(lambda: poses and stamp_seconds(poses[-1].header) >= REACHED, WAIT,
                       process, f'simulated time {REACHED} s')
+        # The events' history (transient local) comes when the subscription matches; once,
+        # in a fresh-clone CI run (04d0811), none had come by then: wait for it (§11's
+        # release from straight lines has slack starts at t = 0 in every run).
+        recorder.wait(lambda: events, WAIT, process, '/p11/mooring_events')
         parted = get_parameter(probe, recorder, 'line.a1.parted', '/p11/buoy_mooring')
         recorder.spin(0.2)     # what was on its way
         probe.destroy_subscription(subscription)

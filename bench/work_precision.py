@@ -29,25 +29,23 @@ import compare_moordyn  # noqa: E402
 import jacobian_age  # noqa: E402
 import moordyn_cases  # noqa: E402
 import report  # noqa: E402
+import speed_pairs  # noqa: E402
 
 from buoy_mooring_ros.model import rosenbrock  # noqa: E402
 
 
 def parse_run(text: str) -> tuple:
-    """Return (method, rtol or None) of a ``METHOD:RTOL`` entry; raise ValueError."""
-    method, _, rtol = text.partition(':')
-    if method not in rosenbrock.METHODS or not rtol:
-        raise ValueError(f'{text!r}: expected METHOD:RTOL with METHOD one of '
-                         f'{", ".join(rosenbrock.METHODS)} and RTOL a number or default')
-    if rtol == 'default':
-        return method, None
+    """Return (method, rtol or None) of a ``METHOD:RTOL`` entry (:func:`speed_pairs.run_of`)."""
     try:
-        value = float(rtol)
-    except ValueError:
-        value = math.nan
-    if not (math.isfinite(value) and value > 0.0):
-        raise ValueError(f'{text!r}: RTOL must be a positive number or default')
-    return method, value
+        method, rtol = speed_pairs.run_of(text)
+    except ValueError:          # RTOL not a number
+        method, rtol = None, math.nan
+    if method not in rosenbrock.METHODS or not (
+            rtol is None or (math.isfinite(rtol) and rtol > 0.0)):
+        raise ValueError(f'{text!r}: expected METHOD:RTOL with METHOD one of '
+                         f'{", ".join(rosenbrock.METHODS)} and RTOL a positive number or '
+                         'default')
+    return method, rtol
 
 
 def main(argv=None) -> int:

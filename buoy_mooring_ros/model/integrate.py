@@ -244,7 +244,7 @@ class Stepper:
         self.min_step = float(min_step)
         if self.compiled:
             if floored != (self.min_step > 0.0):
-                self._state.scalars[rosenbrock.HAVE_JACOBIAN] = 0.0
+                self.renew_jacobian()
             self._controls = self._controls._replace(min_step=self.min_step)
             tableau = rosenbrock.tableau(self.method, self.min_step)
             if tableau is not self._tableau:

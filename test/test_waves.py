@@ -269,6 +269,29 @@ def test_material_acceleration_is_the_derivative_along_a_particle_path(field):
                                atol=1e-14 * np.max(np.abs(a)))
 
 
+def test_points_near_the_surface_sum_the_same_terms_after_their_phases():
+    # At or below a field's lowest possible surface the kernel sums the terms in one
+    # pass; above it, it takes the phases first for the elevation (a different code
+    # path over the same sums).  Both against the numpy formulation of the gradient.
+    field = stokes(1.0, direction=0.5, current=(0.5, -0.3, 0.05))
+    sea = field.sea
+    np.testing.assert_array_equal(sea.paired, [True, False])    # Stokes's second term
+    assert sea.lowest[0] == SHALLOW_DEPTH - sea.crest      # one field: its crest bound
+    rng = np.random.default_rng(11)
+    xy = rng.uniform(-60.0, 60.0, size=(200, 2))
+    surface = field.depth + field.elevation(xy, 2.3)
+    low = np.full(100, sea.lowest[0])
+    z = np.concatenate([low, rng.uniform(sea.lowest[0], surface[100:])])
+    assert np.all(z[100:] > sea.lowest[0]) and np.all(z <= surface)
+    x = np.column_stack([xy, z])
+    u, a = field.kinematics(x, 2.3)
+    u_check, du_dt, grad_u = field.velocity_derivatives(x, 2.3)
+    # As in the particle-path test above: the same sums in another order.
+    np.testing.assert_allclose(u, u_check, rtol=0, atol=4.0 * EPS * np.max(np.abs(u)))
+    np.testing.assert_allclose(a, material_acceleration(u_check, du_dt, grad_u), rtol=0,
+                               atol=1e-14 * np.max(np.abs(a)))
+
+
 def test_airy_components_superpose_linearly():
     combined = sea_state()
     parts = [FluidField([c], 'airy', SHALLOW_DEPTH, G) for c in combined.components]
@@ -490,7 +513,7 @@ def test_sea_of_a_calm_field():
     sea = calm.sea
     # One field without terms and without current, no blend.
     assert sea.calm is True and sea.depth == PAPER_DEPTH
-    assert sea.terms.shape == (0, 14) and sea.terms.dtype == np.float64
+    assert sea.terms.shape == (0, waves.TERM_COLUMNS) and sea.terms.dtype == np.float64
     assert sea.field_start.dtype == np.int64 and sea.factors.dtype == np.int64
     np.testing.assert_array_equal(sea.field_start, [0, 0])
     np.testing.assert_array_equal(sea.current, np.zeros((1, 3)))
@@ -506,7 +529,7 @@ def test_sea_of_a_calm_field():
     # Zero wave height is calm too, a current alone is not; a ramp is calm when both are.
     assert FluidField([WaveComponent(0.0, 5.0)], 'stokes2', PAPER_DEPTH).sea.calm
     current = FluidField((), 'airy', PAPER_DEPTH, G, (0.0, 0.1, 0.0))
-    assert not current.sea.calm and current.sea.terms.shape == (0, 14)
+    assert not current.sea.calm and current.sea.terms.shape == (0, waves.TERM_COLUMNS)
     assert RampedField(calm, calm, 1.0, 2.0).sea.calm
     assert not RampedField(calm, current, 1.0, 2.0).sea.calm
 

@@ -244,7 +244,7 @@ class FluidField:
                                b * kx * big_k, b * ky * big_k, zero], axis=1)
         # One field, no ramp: weight 1 at all times, (W6).
         terms = np.column_stack([self._wave_vectors.T, big_k, self._kh, omega, self._psi,
-                                 self._eta_amp, self._w_horizontal, self._w_vertical])
+                                 self._eta_amp, b * kx, b * ky, b * big_k])
         self._sea = _sea(terms, [0, self._n_terms], self._current[None], np.zeros((0, 2)),
                          np.zeros((1, 0)), self._depth)
 

@@ -77,10 +77,8 @@ class Field(Protocol):
 
 
 # Columns of Sea.terms, one row per potential term (see _build_terms).
-_KX, _KY, _KZ, _K, _KH, _OMEGA, _PSI, _ETA = range(8)
-_HORIZONTAL = 8                         # w_horizontal, 3 columns
-_VERTICAL = 11                          # w_vertical, 3 columns
-TERM_COLUMNS = 14
+_KX, _KY, _KZ, _K, _KH, _OMEGA, _PSI, _ETA, _BKX, _BKY, _BK = range(11)
+TERM_COLUMNS = 11
 """Number of columns of :attr:`Sea.terms`."""
 
 
@@ -93,8 +91,10 @@ class Sea(NamedTuple):
     :attr:`RampedField.sea`; the arrays are C-contiguous and read-only.  F fields, R ramps.
     Columns of ``terms``, per potential term B cosh(K z)/cosh(K h) sin(kappa.x - Omega t
     + Psi): kappa_x, kappa_y, 0 [rad/m]; K [rad/m]; K h [-]; Omega [rad/s]; Psi [rad];
-    eta amplitude [m]; w_horizontal (3) [m/s] and w_vertical (3) [m/s], the weights of
-    :meth:`FluidField._build_terms` (b already divided by 1 + exp(-2 K h)).
+    eta amplitude [m]; b kappa_x, b kappa_y, b K [m/s], the velocity weights of
+    :meth:`FluidField._build_terms` (b = B / (1 + exp(-2 K h)): the horizontal velocity
+    is b kappa p cos theta, the vertical b K q sin theta, with p, q the depth functions
+    of :func:`write_kinematics`).
     """
 
     terms: np.ndarray        # (n_terms, 14) float64, columns as above
@@ -105,8 +105,10 @@ class Sea(NamedTuple):
     depth: float             # water depth h, m (SWL at z = h)
     calm: bool               # every field without terms and current: kinematics is all zero
     crest: float             # bound of |eta|, m: the sum of the terms' eta amplitudes
-    harmonic: np.ndarray     # (n_terms,) int64: the term of which this one is the second
-    #                          harmonic (see _harmonics), or -1
+    paired: np.ndarray       # (n_terms,) bool: the next term is this one's second harmonic
+    #                          (see _pairs)
+    lowest: np.ndarray       # (F,) float64, m: depth minus field f's sum of eta amplitudes,
+    #                          at or below which a point is under that field's surface
 
 
 def _sea(terms: np.ndarray, field_start: np.ndarray, current: np.ndarray, ramps: np.ndarray,
@@ -125,32 +127,35 @@ def _sea(terms: np.ndarray, field_start: np.ndarray, current: np.ndarray, ramps:
     factors = factors.reshape(len(current), len(ramps))
     calm = len(terms) == 0 and not np.any(current)
     crest = float(np.abs(terms[:, _ETA]).sum())     # the blend's weights are in [0, 1]
-    harmonic = _harmonics(terms, field_start)
-    harmonic.setflags(write=False)
+    paired = _pairs(terms, field_start)
+    lowest = np.array([depth - np.abs(terms[field_start[f]:field_start[f + 1], _ETA]).sum()
+                       for f in range(len(current))], dtype=np.float64)
+    for array in (paired, lowest):
+        array.setflags(write=False)
     return Sea(terms, field_start, current, ramps, factors, float(depth), bool(calm), crest,
-               harmonic)
+               paired, lowest)
 
 
-def _harmonics(terms: np.ndarray, field_start: np.ndarray) -> np.ndarray:
+def _pairs(terms: np.ndarray, field_start: np.ndarray) -> np.ndarray:
     """
-    Return, per term, the earlier term of its field of which it is the second harmonic.
+    Return, per term, whether the next term of its field is its second harmonic.
 
-    A term whose kappa, K, K h, Omega and Psi are all exactly twice those of an earlier
-    term of the same field (Stokes's second-order term: :class:`.FluidField` builds it
-    by multiplying by 2, which is exact) has theta_2 = 2 theta_1 to the last bit, so the
-    kernels take cos and sin of 2 theta_1 and exp(2 a) as the products of the first
-    term's (one sincos and two exp fewer per point: a Stokes wave's kinematics cost
-    about half).  -1 for every other term; shape (n_terms,) int64.
+    A term whose kappa, K, K h, Omega and Psi are all exactly twice those of the term
+    before it in the same field (Stokes's second-order term: :class:`.FluidField` builds
+    it right after the first, multiplying by 2, which is exact) has theta_2 = 2 theta_1
+    to the last bit, so the kernels take cos and sin of 2 theta_1 and exp(2 a) as the
+    products of the first term's (one sincos and two exp fewer per point: a Stokes
+    wave's kinematics cost about half).  Shape (n_terms,) bool; a harmonic's own entry is
+    False, so that no term is the first of two pairs.
     """
     columns = [_KX, _KY, _K, _KH, _OMEGA, _PSI]
-    harmonic = np.full(len(terms), -1, dtype=np.int64)
+    paired = np.zeros(len(terms), dtype=np.bool_)
     for f in range(len(field_start) - 1):
-        for j in range(field_start[f], field_start[f + 1]):
-            for b in range(field_start[f], j):
-                if harmonic[b] < 0 and np.all(terms[j, columns] == 2.0 * terms[b, columns]):
-                    harmonic[j] = b
-                    break
-    return harmonic
+        j = field_start[f]
+        while j + 1 < field_start[f + 1]:
+            paired[j] = np.all(terms[j + 1, columns] == 2.0 * terms[j, columns])
+            j += 2 if paired[j] else 1
+    return paired
 
 
 @kernel
@@ -173,7 +178,7 @@ def _ramp_weight(t_start: float, duration: float, t: float) -> Tuple[float, floa
 @kernel
 def scratch_size(sea: Sea) -> int:
     """Return the scratch length of :func:`write_kinematics` and :func:`write_elevation`."""
-    return 7 * sea.terms.shape[0] + 6 * sea.current.shape[0] + 2 * sea.ramps.shape[0]
+    return 3 * sea.terms.shape[0] + 18 * sea.current.shape[0] + 2 * sea.ramps.shape[0]
 
 
 @helper
@@ -206,29 +211,113 @@ def _field_weights(sea: Sea, t: float, weight: np.ndarray, rate: np.ndarray,
 
 
 @helper(inline='always')
-def _phases(terms: np.ndarray, harmonic: np.ndarray, start: int, stop: int, x0: float,
+def _phases(terms: np.ndarray, paired: np.ndarray, start: int, stop: int, x0: float,
             x1: float, t: float, cos: np.ndarray, sin: np.ndarray) -> float:
     """
-    Write cos and sin of theta of terms[start:stop] at (x0, x1) [m], t [s]; return eta [m].
+    Return eta [m] of terms[start:stop] at (x0, x1) [m], t [s]; write cos and sin of theta.
 
     theta = kappa . x - Omega t + Psi (the table's kappa_z is 0), eta the elevation above
-    the SWL of those terms, (W2)-(W3); a second harmonic (``harmonic``, :func:`_harmonics`)
-    by the double-angle formulas from its first term's.
+    the SWL of those terms, (W2)-(W3); cos and sin are written for the terms that are not
+    a second harmonic (``paired``, :func:`_pairs`), whose own are those of twice the
+    first term's theta, by the double-angle formulas.
     """
     eta = 0.0
-    for j in range(start, stop):
-        b = harmonic[j]
-        if b >= 0:
-            c, s = cos[b], sin[b]
-            cos[j] = (c - s) * (c + s)
-            sin[j] = 2.0 * s * c
+    j = start
+    while j < stop:
+        theta = (x0 * terms[j, _KX] + x1 * terms[j, _KY]) + (
+            terms[j, _PSI] - terms[j, _OMEGA] * t)
+        c = math.cos(theta)
+        s = math.sin(theta)
+        cos[j] = c
+        sin[j] = s
+        eta = eta + c * terms[j, _ETA]
+        if paired[j]:
+            eta = eta + ((c - s) * (c + s)) * terms[j + 1, _ETA]
+            j += 2
         else:
-            along = x0 * terms[j, _KX] + x1 * terms[j, _KY]
-            theta = along + (terms[j, _PSI] - terms[j, _OMEGA] * t)
-            cos[j] = math.cos(theta)
-            sin[j] = math.sin(theta)
-        eta = eta + cos[j] * terms[j, _ETA]
+            j += 1
     return eta
+
+
+@helper(inline='always')
+def _term(terms: np.ndarray, j: int, c: float, s: float, up: float, down: float) -> Tuple:
+    """
+    Return the 15 sums of :func:`_field_sums` of term j alone, at cos, sin theta = c, s.
+
+    ``up`` = exp(K z - K h) and ``down`` = exp(-K z - K h), so that p = up + down and
+    q = up - down are cosh(K z)/cosh(K h) and sinh(K z)/cosh(K h) times 1 + exp(-2 K h),
+    which the weights b of the table divide out.
+    """
+    p = up + down
+    q = up - down
+    ps = p * s
+    qc = q * c
+    bkx = terms[j, _BKX]
+    bky = terms[j, _BKY]
+    bk = terms[j, _BK]
+    # (W5) along U: D(p cos)/Dt = (Omega - kappa . U_h) p sin + K U_z q cos and
+    # D(q sin)/Dt = -(Omega - kappa . U_h) q cos + K U_z p sin, with the weights b kappa
+    # (horizontal) and b K (vertical); the parts of kappa . U_h and U_z kept apart.
+    along = (ps * bkx, ps * bky, -qc * bk)
+    lift = (qc * bkx, qc * bky, ps * bk)
+    omega = terms[j, _OMEGA]
+    kx = terms[j, _KX]
+    ky = terms[j, _KY]
+    k = terms[j, _K]
+    return (p * c * bkx, p * c * bky, q * s * bk,
+            omega * along[0], omega * along[1], omega * along[2],
+            kx * along[0], kx * along[1], kx * along[2],
+            ky * along[0], ky * along[1], ky * along[2],
+            k * lift[0], k * lift[1], k * lift[2])
+
+
+@helper(inline='always')
+def _field_sums(terms: np.ndarray, paired: np.ndarray, decay: np.ndarray, start: int,
+                stop: int, x0: float, x1: float, z: float, t: float, phased: bool,
+                cos: np.ndarray, sin: np.ndarray) -> Tuple:
+    """
+    Return the wave velocity of terms[start:stop] and its rates, 15 sums, at one point.
+
+    At (x0, x1) [m] and height z [m] (already clipped), time t [s]: the velocity u (3,)
+    [m/s] of (W4) and the three-vectors A, X, Y, Z [m/s^2, m/s] such that the
+    terms' (W5) advected by a velocity U is A - U_x X - U_y Y + U_z Z (the phase rate
+    Omega - kappa . U_h and the depth rate K U_z are linear in U, which is not known
+    until every field is summed).  ``phased``: cos and sin of the terms' theta are
+    already in ``cos`` and ``sin`` (:func:`_phases`); ``decay`` holds exp(-2 K h), 0
+    where it underflows.
+    """
+    u0 = u1 = u2 = a0 = a1 = a2 = x_0 = x_1 = x_2 = y0 = y1 = y2 = z0 = z1 = z2 = 0.0
+    j = start
+    while j < stop:
+        if phased:
+            c = cos[j]
+            s = sin[j]
+        else:
+            theta = (x0 * terms[j, _KX] + x1 * terms[j, _KY]) + (
+                terms[j, _PSI] - terms[j, _OMEGA] * t)
+            c = math.cos(theta)
+            s = math.sin(theta)
+        # exp(-K z - K h) as exp(-2 K h) / exp(K z - K h) where that does not underflow.
+        up = math.exp(z * terms[j, _K] - terms[j, _KH])
+        if decay[j] > 0.0:
+            down = decay[j] / up
+        else:
+            down = math.exp(-z * terms[j, _K] - terms[j, _KH])
+        d = _term(terms, j, c, s, up, down)
+        if paired[j]:       # theta, K and K h doubled: cos, sin and the exp from term j's
+            e = _term(terms, j + 1, (c - s) * (c + s), 2.0 * s * c, up * up, down * down)
+            d = (d[0] + e[0], d[1] + e[1], d[2] + e[2], d[3] + e[3], d[4] + e[4],
+                 d[5] + e[5], d[6] + e[6], d[7] + e[7], d[8] + e[8], d[9] + e[9],
+                 d[10] + e[10], d[11] + e[11], d[12] + e[12], d[13] + e[13], d[14] + e[14])
+            j += 2
+        else:
+            j += 1
+        u0, u1, u2 = u0 + d[0], u1 + d[1], u2 + d[2]
+        a0, a1, a2 = a0 + d[3], a1 + d[4], a2 + d[5]
+        x_0, x_1, x_2 = x_0 + d[6], x_1 + d[7], x_2 + d[8]
+        y0, y1, y2 = y0 + d[9], y1 + d[10], y2 + d[11]
+        z0, z1, z2 = z0 + d[12], z1 + d[13], z2 + d[14]
+    return (u0, u1, u2, a0, a1, a2, x_0, x_1, x_2, y0, y1, y2, z0, z1, z2)
 
 
 @kernel
@@ -250,10 +339,12 @@ def write_kinematics(sea: Sea, x: np.ndarray, t: float, u: np.ndarray, a: np.nda
     (W4)-(W7) and eq. (8.1), world frame, time ``t`` [s]: the blended velocity, waves plus
     current, and its material acceleration with the blended velocity advecting; each
     field's share is zero above that field's surface and z is clipped to [0, h + eta_f]
-    (a point below the seabed sees z = 0).  ``x``, ``u`` and ``a`` float64, shape (n, 3);
-    ``u`` and ``a`` are written, not read.  ``scratch`` float64 (:func:`scratch_size`,)
-    is overwritten (allocating its dozen arrays cost about 0.8 us a call, a fifth of the
-    kinematics of §11's 36 points).
+    (a point below the seabed sees z = 0).  A point at or below a field's lowest
+    possible surface (:attr:`Sea.lowest`) needs no elevation, so its terms are summed in
+    one pass (:func:`_field_sums`); above it the phases come first (:func:`_phases`).
+    ``x``, ``u`` and ``a`` float64, shape (n, 3); ``u`` and ``a`` are written, not read.
+    ``scratch`` float64 (:func:`scratch_size`,) is overwritten (allocating its arrays
+    cost about 0.8 us a call, a fifth of the kinematics of §11's 36 points).
     """
     n = x.shape[0]
     if sea.calm:
@@ -270,19 +361,14 @@ def write_kinematics(sea: Sea, x: np.ndarray, t: float, u: np.ndarray, a: np.nda
     weight = scratch[:n_fields]
     rate = scratch[n_fields:2 * n_fields]
     wet = scratch[2 * n_fields:3 * n_fields]        # 1: the point is below field f's surface
-    u_field = scratch[3 * n_fields:6 * n_fields]    # (F, 3) flattened
-    at = 6 * n_fields
-    cos = scratch[at:at + n_terms]
-    sin = scratch[at + n_terms:at + 2 * n_terms]
-    p = scratch[at + 2 * n_terms:at + 3 * n_terms]
-    q = scratch[at + 3 * n_terms:at + 4 * n_terms]
-    ups = scratch[at + 4 * n_terms:at + 5 * n_terms]
-    downs = scratch[at + 5 * n_terms:at + 6 * n_terms]
-    decay = scratch[at + 6 * n_terms:at + 7 * n_terms]  # exp(-2 K h): see the depth loop
-    at += 7 * n_terms
+    sums = scratch[3 * n_fields:18 * n_fields]      # (F, 15) of _field_sums, current added
+    at = 18 * n_fields
+    decay = scratch[at:at + n_terms]                # exp(-2 K h): see _field_sums
+    cos = scratch[at + n_terms:at + 2 * n_terms]
+    sin = scratch[at + 2 * n_terms:at + 3 * n_terms]
+    at += 3 * n_terms
     _field_weights(sea, t, weight, rate, scratch[at:at + n_ramps],
                    scratch[at + n_ramps:at + 2 * n_ramps])
-    harmonic = sea.harmonic
     for j in range(n_terms):
         decay[j] = math.exp(-2.0 * terms[j, _KH])
     for i in range(n):
@@ -295,69 +381,40 @@ def write_kinematics(sea: Sea, x: np.ndarray, t: float, u: np.ndarray, a: np.nda
             if weight[f] == 0.0 and rate[f] == 0.0:
                 continue
             start, stop = start_of[f], start_of[f + 1]
-            surface = _phases(terms, harmonic, start, stop, x0, x1, t, cos, sin) + sea.depth
-            if not x2 <= surface:       # above this field's surface (or not a number)
-                continue
+            phased = not x2 <= sea.lowest[f]        # near the surface (or not a number)
+            if phased:
+                surface = _phases(terms, sea.paired, start, stop, x0, x1, t, cos,
+                                  sin) + sea.depth
+                if not x2 <= surface:       # above this field's surface (or not a number)
+                    continue
+                z = min(max(x2, 0.0), surface)
+            else:
+                z = max(x2, 0.0)
             wet[f] = 1.0
-            z = min(max(x2, 0.0), surface)
-            # p, q: cosh(K z)/cosh(K h) and sinh(K z)/cosh(K h) times 1 + exp(-2 K h);
-            # exp(2 a) of a second harmonic as exp(a)^2 of its first term's, and
-            # exp(-K z - K h) as exp(-2 K h) / exp(K z - K h) where that does not underflow.
-            h0 = h1 = h2 = v0 = v1 = v2 = 0.0
-            for j in range(start, stop):
-                b = harmonic[j]
-                if b >= 0:
-                    up = ups[b] * ups[b]
-                    down = downs[b] * downs[b]
-                else:
-                    kz = z * terms[j, _K]
-                    up = math.exp(kz - terms[j, _KH])
-                    if decay[j] > 0.0:
-                        down = decay[j] / up
-                    else:
-                        down = math.exp(-kz - terms[j, _KH])
-                ups[j] = up
-                downs[j] = down
-                p[j] = up + down
-                q[j] = up - down
-                pc = p[j] * cos[j]
-                qs = q[j] * sin[j]
-                h0 = h0 + pc * terms[j, _HORIZONTAL]
-                h1 = h1 + pc * terms[j, _HORIZONTAL + 1]
-                h2 = h2 + pc * terms[j, _HORIZONTAL + 2]
-                v0 = v0 + qs * terms[j, _VERTICAL]
-                v1 = v1 + qs * terms[j, _VERTICAL + 1]
-                v2 = v2 + qs * terms[j, _VERTICAL + 2]
-            u_field[3 * f] = (h0 + v0) + sea.current[f, 0]
-            u_field[3 * f + 1] = (h1 + v1) + sea.current[f, 1]
-            u_field[3 * f + 2] = (h2 + v2) + sea.current[f, 2]
-            big_u0 = big_u0 + weight[f] * u_field[3 * f]
-            big_u1 = big_u1 + weight[f] * u_field[3 * f + 1]
-            big_u2 = big_u2 + weight[f] * u_field[3 * f + 2]
+            d = _field_sums(terms, sea.paired, decay, start, stop, x0, x1, z, t, phased,
+                            cos, sin)
+            row = 15 * f
+            for k in range(15):
+                sums[row + k] = d[k]
+            for k in range(3):
+                sums[row + k] += sea.current[f, k]
+            big_u0 = big_u0 + weight[f] * sums[row]
+            big_u1 = big_u1 + weight[f] * sums[row + 1]
+            big_u2 = big_u2 + weight[f] * sums[row + 2]
         a0 = a1 = a2 = 0.0
         for f in range(n_fields):
             if wet[f] == 0.0:
                 continue
-            # Along U each term's phase changes at kappa . U_h - Omega and its depth
-            # function at K U_z: D(p cos)/Dt = (Omega - kappa . U_h) p sin + K U_z q cos,
-            # D(q sin)/Dt = -(Omega - kappa . U_h) q cos + K U_z p sin, (W5) and (W7).
-            f0 = f1 = f2 = 0.0
-            for j in range(start_of[f], start_of[f + 1]):
-                phase_rate = terms[j, _OMEGA] - (big_u0 * terms[j, _KX]
-                                                 + big_u1 * terms[j, _KY])
-                lift = big_u2 * terms[j, _K]
-                ps = p[j] * sin[j]
-                qc = q[j] * cos[j]
-                along_h = phase_rate * ps + lift * qc
-                along_v = lift * ps - phase_rate * qc
-                f0 = f0 + (along_h * terms[j, _HORIZONTAL] + along_v * terms[j, _VERTICAL])
-                f1 = f1 + (along_h * terms[j, _HORIZONTAL + 1]
-                           + along_v * terms[j, _VERTICAL + 1])
-                f2 = f2 + (along_h * terms[j, _HORIZONTAL + 2]
-                           + along_v * terms[j, _VERTICAL + 2])
-            a0 = a0 + (weight[f] * f0 + rate[f] * u_field[3 * f])
-            a1 = a1 + (weight[f] * f1 + rate[f] * u_field[3 * f + 1])
-            a2 = a2 + (weight[f] * f2 + rate[f] * u_field[3 * f + 2])
+            row = 15 * f
+            f0 = (sums[row + 3] - big_u0 * sums[row + 6] - big_u1 * sums[row + 9]
+                  + big_u2 * sums[row + 12])
+            f1 = (sums[row + 4] - big_u0 * sums[row + 7] - big_u1 * sums[row + 10]
+                  + big_u2 * sums[row + 13])
+            f2 = (sums[row + 5] - big_u0 * sums[row + 8] - big_u1 * sums[row + 11]
+                  + big_u2 * sums[row + 14])
+            a0 = a0 + (weight[f] * f0 + rate[f] * sums[row])
+            a1 = a1 + (weight[f] * f1 + rate[f] * sums[row + 1])
+            a2 = a2 + (weight[f] * f2 + rate[f] * sums[row + 2])
         u[i, 0] = big_u0
         u[i, 1] = big_u1
         u[i, 2] = big_u2
@@ -402,7 +459,7 @@ def write_elevation(sea: Sea, x: np.ndarray, t: float, out: np.ndarray,
         for f in range(n_fields):
             if weight[f] == 0.0:
                 continue
-            eta = eta + weight[f] * _phases(sea.terms, sea.harmonic, sea.field_start[f],
+            eta = eta + weight[f] * _phases(sea.terms, sea.paired, sea.field_start[f],
                                             sea.field_start[f + 1], x[i, 0], x[i, 1], t,
                                             cos, sin)
         out[i] = eta

@@ -45,7 +45,8 @@ u = grad phi:
   a = du/dt + (U . grad) u, where grad u is the Hessian of phi (analytic, symmetric and
   trace-free because phi is harmonic).  The kernel :func:`kinematics` evaluates it
   term by term as the rate of change along U (phase rate Omega - kappa . U, depth rate
-  K U_z), which is the same sum without forming grad u.
+  K U_z), which is the same sum without forming grad u; being linear in U, those rates
+  are summed over the terms first and applied to U once per point.
 
 Every term of phi has the form B cosh(K z)/cosh(K h) sin(kappa . x - Omega t + Psi) with
 |kappa| = K: one term per linear component, two for a Stokes wave (the second with

@@ -80,6 +80,8 @@ class Field(Protocol):
 _KX, _KY, _KZ, _K, _KH, _OMEGA, _PSI, _ETA, _BKX, _BKY, _BK = range(11)
 TERM_COLUMNS = 11
 """Number of columns of :attr:`Sea.terms`."""
+_SUMS = 15          # per point: u, then A, X, Y, Z of _add_term (three components each)
+_POINT_ARRAYS = 7   # per point: z, theta, cos, sin, up, down, the field's weight there
 
 
 class Sea(NamedTuple):
@@ -176,9 +178,14 @@ def _ramp_weight(t_start: float, duration: float, t: float) -> Tuple[float, floa
 
 
 @kernel
-def scratch_size(sea: Sea) -> int:
-    """Return the scratch length of :func:`write_kinematics` and :func:`write_elevation`."""
-    return 3 * sea.terms.shape[0] + 18 * sea.current.shape[0] + 2 * sea.ramps.shape[0]
+def scratch_size(sea: Sea, n_points: int) -> int:
+    """
+    Return the scratch length of :func:`write_kinematics` at ``n_points`` points.
+
+    :func:`write_elevation` takes the same scratch (it needs less).
+    """
+    return (2 * sea.terms.shape[0] + 2 * sea.current.shape[0] + 2 * sea.ramps.shape[0]
+            + (_POINT_ARRAYS + 2 * _SUMS) * n_points)
 
 
 @helper
@@ -239,85 +246,97 @@ def _phases(terms: np.ndarray, paired: np.ndarray, start: int, stop: int, x0: fl
     return eta
 
 
-@helper(inline='always')
-def _term(terms: np.ndarray, j: int, c: float, s: float, up: float, down: float) -> Tuple:
+@helper(counted=False)
+def _add_term(terms: np.ndarray, j: int, harmonic: bool, trig: np.ndarray,
+              sums: np.ndarray) -> None:
     """
-    Return the 15 sums of :func:`_field_sums` of term j alone, at cos, sin theta = c, s.
+    Add term j's velocity and rates at every point to ``sums`` (15, n), (W4)-(W5).
 
-    ``up`` = exp(K z - K h) and ``down`` = exp(-K z - K h), so that p = up + down and
-    q = up - down are cosh(K z)/cosh(K h) and sinh(K z)/cosh(K h) times 1 + exp(-2 K h),
-    which the weights b of the table divide out.
+    ``trig`` (4, n) holds cos theta, sin theta, exp(K z - K h) and exp(-K z - K h) of the
+    term (of the first term of a Stokes pair for its ``harmonic``, whose cos, sin and
+    exponentials are their double angle and squares).  With p = up + down and
+    q = up - down (cosh(K z)/cosh(K h) and sinh(K z)/cosh(K h) times 1 + exp(-2 K h),
+    which the weights b of the table divide out), the velocity is (b kappa p cos theta,
+    b K q sin theta) and (W5) advected by a velocity U is A - U_x X - U_y Y + U_z Z:
+    D(p cos)/Dt = (Omega - kappa . U_h) p sin + K U_z q cos and D(q sin)/Dt =
+    -(Omega - kappa . U_h) q cos + K U_z p sin, the parts in U kept apart because U is
+    known only once every field is summed.
     """
-    p = up + down
-    q = up - down
-    ps = p * s
-    qc = q * c
     bkx = terms[j, _BKX]
     bky = terms[j, _BKY]
     bk = terms[j, _BK]
-    # (W5) along U: D(p cos)/Dt = (Omega - kappa . U_h) p sin + K U_z q cos and
-    # D(q sin)/Dt = -(Omega - kappa . U_h) q cos + K U_z p sin, with the weights b kappa
-    # (horizontal) and b K (vertical); the parts of kappa . U_h and U_z kept apart.
-    along = (ps * bkx, ps * bky, -qc * bk)
-    lift = (qc * bkx, qc * bky, ps * bk)
     omega = terms[j, _OMEGA]
     kx = terms[j, _KX]
     ky = terms[j, _KY]
     k = terms[j, _K]
-    return (p * c * bkx, p * c * bky, q * s * bk,
-            omega * along[0], omega * along[1], omega * along[2],
-            kx * along[0], kx * along[1], kx * along[2],
-            ky * along[0], ky * along[1], ky * along[2],
-            k * lift[0], k * lift[1], k * lift[2])
+    for i in range(sums.shape[1]):
+        c, s, up, down = trig[0, i], trig[1, i], trig[2, i], trig[3, i]
+        if harmonic:
+            c, s = (c - s) * (c + s), 2.0 * s * c
+            up = up * up
+            down = down * down
+        p = up + down
+        q = up - down
+        ps = p * s
+        qc = q * c
+        along0, along1, along2 = ps * bkx, ps * bky, -qc * bk
+        lift0, lift1, lift2 = qc * bkx, qc * bky, ps * bk
+        sums[0, i] += p * c * bkx
+        sums[1, i] += p * c * bky
+        sums[2, i] += q * s * bk
+        sums[3, i] += omega * along0
+        sums[4, i] += omega * along1
+        sums[5, i] += omega * along2
+        sums[6, i] += kx * along0
+        sums[7, i] += kx * along1
+        sums[8, i] += kx * along2
+        sums[9, i] += ky * along0
+        sums[10, i] += ky * along1
+        sums[11, i] += ky * along2
+        sums[12, i] += k * lift0
+        sums[13, i] += k * lift1
+        sums[14, i] += k * lift2
 
 
-@helper(inline='always')
-def _field_sums(terms: np.ndarray, paired: np.ndarray, decay: np.ndarray, start: int,
-                stop: int, x0: float, x1: float, z: float, t: float, phased: bool,
-                cos: np.ndarray, sin: np.ndarray) -> Tuple:
+@helper(counted=False)
+def _field_sums(terms: np.ndarray, paired: np.ndarray, start: int, stop: int,
+                x: np.ndarray, z: np.ndarray, t: float, theta: np.ndarray,
+                trig: np.ndarray, sums: np.ndarray) -> None:
     """
-    Return the wave velocity of terms[start:stop] and its rates, 15 sums, at one point.
+    Write the 15 sums of :func:`_add_term` of terms[start:stop] at every point (15, n).
 
-    At (x0, x1) [m] and height z [m] (already clipped), time t [s]: the velocity u (3,)
-    [m/s] of (W4) and the three-vectors A, X, Y, Z [m/s^2, m/s] such that the
-    terms' (W5) advected by a velocity U is A - U_x X - U_y Y + U_z Z (the phase rate
-    Omega - kappa . U_h and the depth rate K U_z are linear in U, which is not known
-    until every field is summed).  ``phased``: cos and sin of the terms' theta are
-    already in ``cos`` and ``sin`` (:func:`_phases`); ``decay`` holds exp(-2 K h), 0
-    where it underflows.
+    ``x`` (n, 3) the points [m], ``z`` (n,) their heights clipped to the seabed [m], t [s];
+    ``theta`` (n,) and ``trig`` (4, n) are scratch.  Term by term over all points, so
+    that the arithmetic runs over contiguous arrays (vectorized) apart from the sine,
+    cosine and exponential.
     """
-    u0 = u1 = u2 = a0 = a1 = a2 = x_0 = x_1 = x_2 = y0 = y1 = y2 = z0 = z1 = z2 = 0.0
+    n = x.shape[0]
+    for m in range(_SUMS):
+        for i in range(n):
+            sums[m, i] = 0.0
     j = start
     while j < stop:
-        if phased:
-            c = cos[j]
-            s = sin[j]
-        else:
-            theta = (x0 * terms[j, _KX] + x1 * terms[j, _KY]) + (
-                terms[j, _PSI] - terms[j, _OMEGA] * t)
-            c = math.cos(theta)
-            s = math.sin(theta)
-        # exp(-K z - K h) as exp(-2 K h) / exp(K z - K h) where that does not underflow.
-        up = math.exp(z * terms[j, _K] - terms[j, _KH])
-        if decay[j] > 0.0:
-            down = decay[j] / up
-        else:
-            down = math.exp(-z * terms[j, _K] - terms[j, _KH])
-        d = _term(terms, j, c, s, up, down)
-        if paired[j]:       # theta, K and K h doubled: cos, sin and the exp from term j's
-            e = _term(terms, j + 1, (c - s) * (c + s), 2.0 * s * c, up * up, down * down)
-            d = (d[0] + e[0], d[1] + e[1], d[2] + e[2], d[3] + e[3], d[4] + e[4],
-                 d[5] + e[5], d[6] + e[6], d[7] + e[7], d[8] + e[8], d[9] + e[9],
-                 d[10] + e[10], d[11] + e[11], d[12] + e[12], d[13] + e[13], d[14] + e[14])
+        kx, ky, k, kh = terms[j, _KX], terms[j, _KY], terms[j, _K], terms[j, _KH]
+        phase = terms[j, _PSI] - terms[j, _OMEGA] * t
+        decay = math.exp(-2.0 * kh)
+        for i in range(n):
+            theta[i] = (x[i, 0] * kx + x[i, 1] * ky) + phase
+        for i in range(n):
+            trig[0, i] = math.cos(theta[i])
+            trig[1, i] = math.sin(theta[i])
+            trig[2, i] = math.exp(z[i] * k - kh)
+        if decay > 0.0:     # exp(-K z - K h) as exp(-2 K h) / exp(K z - K h)
+            for i in range(n):
+                trig[3, i] = decay / trig[2, i]
+        else:               # where exp(-2 K h) underflows
+            for i in range(n):
+                trig[3, i] = math.exp(-z[i] * k - kh)
+        _add_term(terms, j, False, trig, sums)
+        if paired[j]:       # theta, K and K h doubled: from term j's, (W3)
+            _add_term(terms, j + 1, True, trig, sums)
             j += 2
         else:
             j += 1
-        u0, u1, u2 = u0 + d[0], u1 + d[1], u2 + d[2]
-        a0, a1, a2 = a0 + d[3], a1 + d[4], a2 + d[5]
-        x_0, x_1, x_2 = x_0 + d[6], x_1 + d[7], x_2 + d[8]
-        y0, y1, y2 = y0 + d[9], y1 + d[10], y2 + d[11]
-        z0, z1, z2 = z0 + d[12], z1 + d[13], z2 + d[14]
-    return (u0, u1, u2, a0, a1, a2, x_0, x_1, x_2, y0, y1, y2, z0, z1, z2)
 
 
 @kernel
@@ -327,10 +346,10 @@ def kinematics(sea: Sea, x: np.ndarray, t: float, u: np.ndarray, a: np.ndarray) 
 
     :func:`write_kinematics` with a scratch array of its own.
     """
-    write_kinematics(sea, x, t, u, a, np.empty(scratch_size(sea)))
+    write_kinematics(sea, x, t, u, a, np.empty(scratch_size(sea, x.shape[0])))
 
 
-@kernel
+@kernel(counted=False)
 def write_kinematics(sea: Sea, x: np.ndarray, t: float, u: np.ndarray, a: np.ndarray,
                      scratch: np.ndarray) -> None:
     """
@@ -338,13 +357,15 @@ def write_kinematics(sea: Sea, x: np.ndarray, t: float, u: np.ndarray, a: np.nda
 
     (W4)-(W7) and eq. (8.1), world frame, time ``t`` [s]: the blended velocity, waves plus
     current, and its material acceleration with the blended velocity advecting; each
-    field's share is zero above that field's surface and z is clipped to [0, h + eta_f]
-    (a point below the seabed sees z = 0).  A point at or below a field's lowest
-    possible surface (:attr:`Sea.lowest`) needs no elevation, so its terms are summed in
-    one pass (:func:`_field_sums`); above it the phases come first (:func:`_phases`).
+    field's share is zero above that field's surface (a point below the seabed sees
+    z = 0).  Field by field, the terms are summed over all points
+    (:func:`_field_sums`); a point at or below the field's lowest possible surface
+    (:attr:`Sea.lowest`) is under it whatever the phases, above it the field's elevation
+    there decides (:func:`_phases`).  The blend (W7) is linear in the fields' sums: U is
+    the weighted sum of the velocities, and the acceleration A - U_x X - U_y Y + U_z Z
+    of the weighted sums of A, X, Y, Z (the rate terms dw_f/dt u_f added to A).
     ``x``, ``u`` and ``a`` float64, shape (n, 3); ``u`` and ``a`` are written, not read.
-    ``scratch`` float64 (:func:`scratch_size`,) is overwritten (allocating its arrays
-    cost about 0.8 us a call, a fifth of the kinematics of §11's 36 points).
+    ``scratch`` float64 (:func:`scratch_size` of n,) is overwritten.
     """
     n = x.shape[0]
     if sea.calm:
@@ -354,73 +375,60 @@ def write_kinematics(sea: Sea, x: np.ndarray, t: float, u: np.ndarray, a: np.nda
                 a[i, d] = 0.0
         return
     terms = sea.terms
-    start_of = sea.field_start
     n_fields = sea.current.shape[0]
     n_terms = terms.shape[0]
     n_ramps = sea.ramps.shape[0]
     weight = scratch[:n_fields]
     rate = scratch[n_fields:2 * n_fields]
-    wet = scratch[2 * n_fields:3 * n_fields]        # 1: the point is below field f's surface
-    sums = scratch[3 * n_fields:18 * n_fields]      # (F, 15) of _field_sums, current added
-    at = 18 * n_fields
-    decay = scratch[at:at + n_terms]                # exp(-2 K h): see _field_sums
-    cos = scratch[at + n_terms:at + 2 * n_terms]
-    sin = scratch[at + 2 * n_terms:at + 3 * n_terms]
-    at += 3 * n_terms
+    cos = scratch[2 * n_fields:2 * n_fields + n_terms]     # of _phases
+    sin = scratch[2 * n_fields + n_terms:2 * n_fields + 2 * n_terms]
+    at = 2 * n_fields + 2 * n_terms
     _field_weights(sea, t, weight, rate, scratch[at:at + n_ramps],
                    scratch[at + n_ramps:at + 2 * n_ramps])
-    for j in range(n_terms):
-        decay[j] = math.exp(-2.0 * terms[j, _KH])
+    at += 2 * n_ramps
+    z = scratch[at:at + n]
+    theta = scratch[at + n:at + 2 * n]
+    trig = scratch[at + 2 * n:at + 6 * n].reshape((4, n))
+    wet = scratch[at + 6 * n:at + 7 * n]        # the field's weight at each point, or 0
+    at += _POINT_ARRAYS * n
+    field = scratch[at:at + _SUMS * n].reshape((_SUMS, n))
+    total = scratch[at + _SUMS * n:at + 2 * _SUMS * n].reshape((_SUMS, n))
     for i in range(n):
-        x0, x1, x2 = x[i, 0], x[i, 1], x[i, 2]
-        big_u0 = 0.0
-        big_u1 = 0.0
-        big_u2 = 0.0
-        for f in range(n_fields):
-            wet[f] = 0.0
-            if weight[f] == 0.0 and rate[f] == 0.0:
+        z[i] = max(x[i, 2], 0.0)
+    for m in range(_SUMS):
+        for i in range(n):
+            total[m, i] = 0.0
+    for f in range(n_fields):
+        w, dw = weight[f], rate[f]
+        if w == 0.0 and dw == 0.0:
+            continue
+        start, stop = sea.field_start[f], sea.field_start[f + 1]
+        for i in range(n):
+            x2 = x[i, 2]
+            if x2 <= sea.lowest[f]:
+                wet[i] = 1.0
+            elif x2 <= sea.depth + _phases(terms, sea.paired, start, stop, x[i, 0],
+                                           x[i, 1], t, cos, sin):
+                wet[i] = 1.0
+            else:                       # above this field's surface (or not a number)
+                wet[i] = 0.0
+        _field_sums(terms, sea.paired, start, stop, x, z, t, theta, trig, field)
+        current = sea.current[f]
+        for i in range(n):
+            if wet[i] == 0.0:
                 continue
-            start, stop = start_of[f], start_of[f + 1]
-            phased = not x2 <= sea.lowest[f]        # near the surface (or not a number)
-            if phased:
-                surface = _phases(terms, sea.paired, start, stop, x0, x1, t, cos,
-                                  sin) + sea.depth
-                if not x2 <= surface:       # above this field's surface (or not a number)
-                    continue
-                z = min(max(x2, 0.0), surface)
-            else:
-                z = max(x2, 0.0)
-            wet[f] = 1.0
-            d = _field_sums(terms, sea.paired, decay, start, stop, x0, x1, z, t, phased,
-                            cos, sin)
-            row = 15 * f
-            for k in range(15):
-                sums[row + k] = d[k]
-            for k in range(3):
-                sums[row + k] += sea.current[f, k]
-            big_u0 = big_u0 + weight[f] * sums[row]
-            big_u1 = big_u1 + weight[f] * sums[row + 1]
-            big_u2 = big_u2 + weight[f] * sums[row + 2]
-        a0 = a1 = a2 = 0.0
-        for f in range(n_fields):
-            if wet[f] == 0.0:
-                continue
-            row = 15 * f
-            f0 = (sums[row + 3] - big_u0 * sums[row + 6] - big_u1 * sums[row + 9]
-                  + big_u2 * sums[row + 12])
-            f1 = (sums[row + 4] - big_u0 * sums[row + 7] - big_u1 * sums[row + 10]
-                  + big_u2 * sums[row + 13])
-            f2 = (sums[row + 5] - big_u0 * sums[row + 8] - big_u1 * sums[row + 11]
-                  + big_u2 * sums[row + 14])
-            a0 = a0 + (weight[f] * f0 + rate[f] * sums[row])
-            a1 = a1 + (weight[f] * f1 + rate[f] * sums[row + 1])
-            a2 = a2 + (weight[f] * f2 + rate[f] * sums[row + 2])
-        u[i, 0] = big_u0
-        u[i, 1] = big_u1
-        u[i, 2] = big_u2
-        a[i, 0] = a0
-        a[i, 1] = a1
-        a[i, 2] = a2
+            for d in range(3):
+                velocity = field[d, i] + current[d]
+                total[d, i] += w * velocity
+                total[3 + d, i] += w * field[3 + d, i] + dw * velocity
+            for m in range(6, _SUMS):
+                total[m, i] += w * field[m, i]
+    for i in range(n):
+        big_u0, big_u1, big_u2 = total[0, i], total[1, i], total[2, i]
+        for d in range(3):
+            u[i, d] = total[d, i]
+            a[i, d] = (total[3 + d, i] - big_u0 * total[6 + d, i] - big_u1 * total[9 + d, i]
+                       + big_u2 * total[12 + d, i])
 
 
 @kernel
@@ -430,7 +438,7 @@ def elevation(sea: Sea, x: np.ndarray, t: float, out: np.ndarray) -> None:
 
     :func:`write_elevation` with a scratch array of its own.
     """
-    write_elevation(sea, x, t, out, np.empty(scratch_size(sea)))
+    write_elevation(sea, x, t, out, np.empty(scratch_size(sea, 0)))
 
 
 @kernel(counted=False)

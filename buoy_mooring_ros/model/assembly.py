@@ -92,7 +92,7 @@ class Inputs(NamedTuple):
     sea: waves.Sea              # waves and current
     winches: np.ndarray         # (nu, 4) length ramps (L_a m, t_a s, rate m/s, t_b s), winch.py
     buoy_motion: prescribed.Motion  # the host-driven buoy's motion (inactive: free buoy)
-    wave_scratch: np.ndarray    # (waves.scratch_size(sea, points),) of waves.write_kinematics
+    wave_scratch: np.ndarray    # (waves.scratch_size(sea),) scratch of waves.write_kinematics
 
 
 class Workspace(NamedTuple):
@@ -676,8 +676,7 @@ class MooringModel:
                       end_times=times, end_velocities=velocities, end_knots=knots,
                       sea=self.fluid.sea, winches=self._winch_ramps.copy(),
                       buoy_motion=self._buoy_motion,
-                      wave_scratch=np.empty(waves.scratch_size(
-                          self.fluid.sea, self.work.world.shape[0])))
+                      wave_scratch=np.empty(waves.scratch_size(self.fluid.sea)))
 
     def end_points(self, t: float) -> tuple:
         """Return positions and velocities (nu, 3) of all end points at ``t``, world."""

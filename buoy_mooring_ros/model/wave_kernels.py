@@ -81,7 +81,9 @@ _KX, _KY, _KZ, _K, _KH, _OMEGA, _PSI, _ETA, _BKX, _BKY, _BK = range(11)
 TERM_COLUMNS = 11
 """Number of columns of :attr:`Sea.terms`."""
 _SUMS = 15          # per point: u, then A, X, Y, Z of _add_term (three components each)
-_POINT_ARRAYS = 7   # per point: z, theta, cos, sin, up, down, the field's weight there
+_POINT_ARRAYS = 7   # per point: z, theta, cos, sin, up, down, whether under the surface
+CHUNK = 64
+"""Points the kinematics take at a time: their 37 arrays of a value per point, 19 kB."""
 
 
 class Sea(NamedTuple):
@@ -178,14 +180,10 @@ def _ramp_weight(t_start: float, duration: float, t: float) -> Tuple[float, floa
 
 
 @kernel
-def scratch_size(sea: Sea, n_points: int) -> int:
-    """
-    Return the scratch length of :func:`write_kinematics` at ``n_points`` points.
-
-    :func:`write_elevation` takes the same scratch (it needs less).
-    """
+def scratch_size(sea: Sea) -> int:
+    """Return the scratch length of :func:`write_kinematics` and :func:`write_elevation`."""
     return (2 * sea.terms.shape[0] + 2 * sea.current.shape[0] + 2 * sea.ramps.shape[0]
-            + (_POINT_ARRAYS + 2 * _SUMS) * n_points)
+            + (_POINT_ARRAYS + 2 * _SUMS) * CHUNK)
 
 
 @helper
@@ -248,9 +246,9 @@ def _phases(terms: np.ndarray, paired: np.ndarray, start: int, stop: int, x0: fl
 
 @helper(counted=False)
 def _add_term(terms: np.ndarray, j: int, harmonic: bool, trig: np.ndarray,
-              sums: np.ndarray) -> None:
+              sums: np.ndarray, n: int) -> None:
     """
-    Add term j's velocity and rates at every point to ``sums`` (15, n), (W4)-(W5).
+    Add term j's velocity and rates at the first n points to ``sums`` (15, >= n), (W4)-(W5).
 
     ``trig`` (4, n) holds cos theta, sin theta, exp(K z - K h) and exp(-K z - K h) of the
     term (of the first term of a Stokes pair for its ``harmonic``, whose cos, sin and
@@ -269,7 +267,7 @@ def _add_term(terms: np.ndarray, j: int, harmonic: bool, trig: np.ndarray,
     kx = terms[j, _KX]
     ky = terms[j, _KY]
     k = terms[j, _K]
-    for i in range(sums.shape[1]):
+    for i in range(n):
         c, s, up, down = trig[0, i], trig[1, i], trig[2, i], trig[3, i]
         if harmonic:
             c, s = (c - s) * (c + s), 2.0 * s * c
@@ -303,12 +301,12 @@ def _field_sums(terms: np.ndarray, paired: np.ndarray, start: int, stop: int,
                 x: np.ndarray, z: np.ndarray, t: float, theta: np.ndarray,
                 trig: np.ndarray, sums: np.ndarray) -> None:
     """
-    Write the 15 sums of :func:`_add_term` of terms[start:stop] at every point (15, n).
+    Write the 15 sums of :func:`_add_term` of terms[start:stop] at the points (15, >= n).
 
-    ``x`` (n, 3) the points [m], ``z`` (n,) their heights clipped to the seabed [m], t [s];
-    ``theta`` (n,) and ``trig`` (4, n) are scratch.  Term by term over all points, so
-    that the arithmetic runs over contiguous arrays (vectorized) apart from the sine,
-    cosine and exponential.
+    ``x`` (n, 3) the points [m], ``z`` (>= n,) their heights clipped to the seabed [m],
+    t [s]; ``theta`` (>= n,) and ``trig`` (4, >= n) are scratch.  Term by term over the
+    points, so that the arithmetic runs over contiguous arrays (vectorized) apart from
+    the sine, cosine and exponential.
     """
     n = x.shape[0]
     for m in range(_SUMS):
@@ -331,9 +329,9 @@ def _field_sums(terms: np.ndarray, paired: np.ndarray, start: int, stop: int,
         else:               # where exp(-2 K h) underflows
             for i in range(n):
                 trig[3, i] = math.exp(-z[i] * k - kh)
-        _add_term(terms, j, False, trig, sums)
+        _add_term(terms, j, False, trig, sums, n)
         if paired[j]:       # theta, K and K h doubled: from term j's, (W3)
-            _add_term(terms, j + 1, True, trig, sums)
+            _add_term(terms, j + 1, True, trig, sums, n)
             j += 2
         else:
             j += 1
@@ -346,7 +344,7 @@ def kinematics(sea: Sea, x: np.ndarray, t: float, u: np.ndarray, a: np.ndarray) 
 
     :func:`write_kinematics` with a scratch array of its own.
     """
-    write_kinematics(sea, x, t, u, a, np.empty(scratch_size(sea, x.shape[0])))
+    write_kinematics(sea, x, t, u, a, np.empty(scratch_size(sea)))
 
 
 @kernel(counted=False)
@@ -358,14 +356,10 @@ def write_kinematics(sea: Sea, x: np.ndarray, t: float, u: np.ndarray, a: np.nda
     (W4)-(W7) and eq. (8.1), world frame, time ``t`` [s]: the blended velocity, waves plus
     current, and its material acceleration with the blended velocity advecting; each
     field's share is zero above that field's surface (a point below the seabed sees
-    z = 0).  Field by field, the terms are summed over all points
-    (:func:`_field_sums`); a point at or below the field's lowest possible surface
-    (:attr:`Sea.lowest`) is under it whatever the phases, above it the field's elevation
-    there decides (:func:`_phases`).  The blend (W7) is linear in the fields' sums: U is
-    the weighted sum of the velocities, and the acceleration A - U_x X - U_y Y + U_z Z
-    of the weighted sums of A, X, Y, Z (the rate terms dw_f/dt u_f added to A).
-    ``x``, ``u`` and ``a`` float64, shape (n, 3); ``u`` and ``a`` are written, not read.
-    ``scratch`` float64 (:func:`scratch_size` of n,) is overwritten.
+    z = 0).  :func:`_chunk_kinematics` on :data:`CHUNK` points at a time, so that its
+    arrays of a value per point stay in the fastest cache.  ``x``, ``u`` and ``a``
+    float64, shape (n, 3); ``u`` and ``a`` are written, not read.  ``scratch`` float64
+    (:func:`scratch_size`,) is overwritten.
     """
     n = x.shape[0]
     if sea.calm:
@@ -374,25 +368,50 @@ def write_kinematics(sea: Sea, x: np.ndarray, t: float, u: np.ndarray, a: np.nda
                 u[i, d] = 0.0
                 a[i, d] = 0.0
         return
+    n_fields = sea.current.shape[0]
+    n_terms = sea.terms.shape[0]
+    n_ramps = sea.ramps.shape[0]
+    weight = scratch[:n_fields]
+    rate = scratch[n_fields:2 * n_fields]
+    at = 2 * n_fields + 2 * n_terms
+    _field_weights(sea, t, weight, rate, scratch[at:at + n_ramps],
+                   scratch[at + n_ramps:at + 2 * n_ramps])
+    points = scratch[at + 2 * n_ramps:]
+    for start in range(0, n, CHUNK):
+        stop = min(n, start + CHUNK)
+        _chunk_kinematics(sea, x[start:stop], t, scratch, points, u[start:stop],
+                          a[start:stop])
+
+
+@helper(counted=False)
+def _chunk_kinematics(sea: Sea, x: np.ndarray, t: float, scratch: np.ndarray,
+                      points: np.ndarray, u: np.ndarray, a: np.ndarray) -> None:
+    """
+    Write u [m/s] and a [m/s^2] (n, 3) at n <= :data:`CHUNK` points x (n, 3) [m], t [s].
+
+    Field by field, the terms are summed over the points (:func:`_field_sums`); a point
+    at or below the field's lowest possible surface (:attr:`Sea.lowest`) is under it
+    whatever the phases, above it the field's elevation there decides (:func:`_phases`).
+    The blend (W7) is linear in the fields' sums: U is the weighted sum of the
+    velocities, and the acceleration A - U_x X - U_y Y + U_z Z of the weighted sums of A,
+    X, Y, Z (the rate terms dw_f/dt u_f added to A).  ``scratch`` holds the fields'
+    weights and rates (:func:`_field_weights`) and room for the phases; ``points`` the
+    arrays of a value per point.
+    """
+    n = x.shape[0]
     terms = sea.terms
     n_fields = sea.current.shape[0]
     n_terms = terms.shape[0]
-    n_ramps = sea.ramps.shape[0]
     weight = scratch[:n_fields]
     rate = scratch[n_fields:2 * n_fields]
     cos = scratch[2 * n_fields:2 * n_fields + n_terms]     # of _phases
     sin = scratch[2 * n_fields + n_terms:2 * n_fields + 2 * n_terms]
-    at = 2 * n_fields + 2 * n_terms
-    _field_weights(sea, t, weight, rate, scratch[at:at + n_ramps],
-                   scratch[at + n_ramps:at + 2 * n_ramps])
-    at += 2 * n_ramps
-    z = scratch[at:at + n]
-    theta = scratch[at + n:at + 2 * n]
-    trig = scratch[at + 2 * n:at + 6 * n].reshape((4, n))
-    wet = scratch[at + 6 * n:at + 7 * n]        # the field's weight at each point, or 0
-    at += _POINT_ARRAYS * n
-    field = scratch[at:at + _SUMS * n].reshape((_SUMS, n))
-    total = scratch[at + _SUMS * n:at + 2 * _SUMS * n].reshape((_SUMS, n))
+    z = points[:CHUNK]
+    theta = points[CHUNK:2 * CHUNK]
+    trig = points[2 * CHUNK:6 * CHUNK].reshape((4, CHUNK))
+    wet = points[6 * CHUNK:7 * CHUNK]           # 1: the point is under the field's surface
+    field = points[7 * CHUNK:(7 + _SUMS) * CHUNK].reshape((_SUMS, CHUNK))
+    total = points[(7 + _SUMS) * CHUNK:(7 + 2 * _SUMS) * CHUNK].reshape((_SUMS, CHUNK))
     for i in range(n):
         z[i] = max(x[i, 2], 0.0)
     for m in range(_SUMS):
@@ -438,7 +457,7 @@ def elevation(sea: Sea, x: np.ndarray, t: float, out: np.ndarray) -> None:
 
     :func:`write_elevation` with a scratch array of its own.
     """
-    write_elevation(sea, x, t, out, np.empty(scratch_size(sea, 0)))
+    write_elevation(sea, x, t, out, np.empty(scratch_size(sea)))
 
 
 @kernel(counted=False)

@@ -51,8 +51,8 @@ u = grad phi:
 Every term of phi has the form B cosh(K z)/cosh(K h) sin(kappa . x - Omega t + Psi) with
 |kappa| = K: one term per linear component, two for a Stokes wave (the second with
 K = 2k, Omega = 2 omega, Psi = 2 psi).  The terms are stacked into a table
-(:attr:`Sea.terms`) evaluated point by point and term by term; the depth ratios are
-computed from exponentials so that they stay finite for k h >> 1.
+(:attr:`Sea.terms`) evaluated term by term over a few dozen points at a time; the depth
+ratios are computed from exponentials so that they stay finite for k h >> 1.
 
 Which theory applies (the ``waves`` topic of docs/interface.md, "Subscribed topics"): with
 ``theory='stokes2'`` one component is a Stokes second-order wave and several components

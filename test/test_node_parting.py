@@ -202,23 +202,26 @@ def run_p11(*ros_args, topics=()):
     from geometry_msgs.msg import PoseStamped
 
     recorded = {'/p11/buoy/pose': PoseStamped, **dict(topics)}
-    with ros_context() as probe, running_node(PAPER_11, *P11_ARGS, *ros_args) as process:
+    # Subscribed before the node starts: as fast as possible the node publishes the
+    # events' history depth (EVENTS_DEPTH messages) within seconds past the break, so a
+    # subscription that matched late got only the newest of them (in two fresh-clone CI
+    # runs, 04d0811 and b01939e, none of those up to CUT).
+    with ros_context() as probe:
         recorder = Recorder(probe, recorded, 100)
         events = []
         subscription = probe.create_subscription(DiagnosticArray, '/p11/mooring_events',
                                                  events.append, events_qos())
-        poses = recorder.messages['/p11/buoy/pose']
-        recorder.wait(lambda: poses and stamp_seconds(poses[-1].header) >= REACHED, WAIT,
-                      process, f'simulated time {REACHED} s')
-        # The events' history (transient local) comes when the subscription matches; once,
-        # in a fresh-clone CI run (04d0811), none had come by then: wait for it (§11's
-        # release from straight lines has slack starts at t = 0 in every run).
-        recorder.wait(lambda: events, WAIT, process, '/p11/mooring_events')
-        parted = get_parameter(probe, recorder, 'line.a1.parted', '/p11/buoy_mooring')
-        recorder.spin(0.2)     # what was on its way
-        probe.destroy_subscription(subscription)
-        recorder.close()
-        assert process.running(), process.output()
+        with running_node(PAPER_11, *P11_ARGS, *ros_args) as process:
+            poses = recorder.messages['/p11/buoy/pose']
+            recorder.wait(lambda: poses and stamp_seconds(poses[-1].header) >= REACHED,
+                          WAIT, process, f'simulated time {REACHED} s')
+            # §11's release from straight lines has slack starts at t = 0 in every run.
+            recorder.wait(lambda: events, WAIT, process, '/p11/mooring_events')
+            parted = get_parameter(probe, recorder, 'line.a1.parted', '/p11/buoy_mooring')
+            recorder.spin(0.2)     # what was on its way
+            probe.destroy_subscription(subscription)
+            recorder.close()
+            assert process.running(), process.output()
     return events, recorder.messages, parted
 
 

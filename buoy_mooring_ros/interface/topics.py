@@ -53,15 +53,17 @@ FIXED_QOS = Qos(RELIABLE, TRANSIENT_LOCAL, 1)
 TF_QOS = Qos(RELIABLE, VOLATILE, 100)
 """``/tf``: tf2_ros' TransformBroadcaster's QoS."""
 
-EVENTS_DEPTH = 1000
+EVENTS_DEPTH = 10000
 """History depth (messages) of ``mooring_events``: the node's publisher (reliable,
 transient local, keep last) and the offered QoS of the offline bag.  One tick publishes at
 most 1 + (ticks in a snap window) messages: one for the tick's own time (starts, ends,
 snaps peaking at it) and one per earlier peak time of the windows it closes, which lie
-within ``events.snap_window`` (<= 1 s) before it.  At the default 50 Hz that is at most
-51; 1000 covers the burst of one tick up to ``publish_rate`` 999 Hz at the largest
-window, and a subscriber that falls behind by up to 1000 messages (§11 publishes about
-11 a simulated second) loses none."""
+within ``events.snap_window`` (<= 1 s) before it.  As fast as possible the node publishes
+thousands a wall second where lines chatter (§11 after a1's break), before a subscriber
+started beside it has matched: 1000 held about 0.6 s of that, and such a subscriber got
+none of the first events (test_node_parting); 10000 holds several seconds.  A subscriber
+that falls behind by up to 10000 messages (§11 publishes about 11 a simulated second
+before the break) loses none."""
 
 EVENTS_QOS = Qos(RELIABLE, TRANSIENT_LOCAL, EVENTS_DEPTH)
 """``mooring_events``: keep last :data:`EVENTS_DEPTH`, transient local (a late

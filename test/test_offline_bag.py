@@ -233,7 +233,7 @@ def test_the_events_are_those_of_the_events_csv(tmp_path):
     messages, connections = read_bag(bag_path)
     (qos,) = connections['/mooring_events'].ext.offered_qos_profiles
     assert (qos.history, qos.depth, qos.reliability, qos.durability) == (
-        QosHistory.KEEP_LAST, 1000, QosReliability.RELIABLE, QosDurability.TRANSIENT_LOCAL)
+        QosHistory.KEEP_LAST, 10000, QosReliability.RELIABLE, QosDurability.TRANSIENT_LOCAL)
     outputs = [ns for ns, _ in messages['/clock']]
     received, closing = [], []
     for (ns, message), before in zip(messages['/mooring_events'],

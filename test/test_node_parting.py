@@ -202,10 +202,11 @@ def run_p11(*ros_args, topics=()):
     from geometry_msgs.msg import PoseStamped
 
     recorded = {'/p11/buoy/pose': PoseStamped, **dict(topics)}
-    # Subscribed before the node starts: as fast as possible the node publishes the
-    # events' history depth (EVENTS_DEPTH messages) within seconds past the break, so a
-    # subscription that matched late got only the newest of them (in two fresh-clone CI
-    # runs, 04d0811 and b01939e, none of those up to CUT).
+    # Subscribed before the node starts, which is the earliest a subscription can match.
+    # The node does not wait for it: as fast as possible it publishes thousands of events
+    # a wall second past the break, so the history (EVENTS_DEPTH messages) must hold
+    # those of the time discovery takes (with 1000, none up to CUT came in the
+    # fresh-clone CI of 04d0811, b01939e and ff9caae).
     with ros_context() as probe:
         recorder = Recorder(probe, recorded, 100)
         events = []

@@ -101,7 +101,7 @@ class Sea(NamedTuple):
     of :func:`write_kinematics`).
     """
 
-    terms: np.ndarray        # (n_terms, 14) float64, columns as above
+    terms: np.ndarray        # (n_terms, 11) float64, columns as above
     field_start: np.ndarray  # (F + 1,) int64: field f is terms[field_start[f]:field_start[f + 1]]
     current: np.ndarray      # (F, 3) float64, uniform current of each field, m/s, world frame
     ramps: np.ndarray        # (R, 2) float64: start time (s) and duration (s) of each blend
@@ -182,7 +182,7 @@ def _ramp_weight(t_start: float, duration: float, t: float) -> Tuple[float, floa
 @kernel
 def scratch_size(sea: Sea) -> int:
     """Return the scratch length of :func:`write_kinematics` and :func:`write_elevation`."""
-    return (2 * sea.terms.shape[0] + 2 * sea.current.shape[0] + 2 * sea.ramps.shape[0]
+    return (2 * sea.current.shape[0] + 2 * sea.ramps.shape[0]
             + (_POINT_ARRAYS + 2 * _SUMS) * CHUNK)
 
 
@@ -216,15 +216,14 @@ def _field_weights(sea: Sea, t: float, weight: np.ndarray, rate: np.ndarray,
 
 
 @helper(inline='always')
-def _phases(terms: np.ndarray, paired: np.ndarray, start: int, stop: int, x0: float,
-            x1: float, t: float, cos: np.ndarray, sin: np.ndarray) -> float:
+def _field_elevation(terms: np.ndarray, paired: np.ndarray, start: int, stop: int,
+                     x0: float, x1: float, t: float) -> float:
     """
-    Return eta [m] of terms[start:stop] at (x0, x1) [m], t [s]; write cos and sin of theta.
+    Return eta [m] of terms[start:stop] at (x0, x1) [m], t [s], (W2)-(W3).
 
-    theta = kappa . x - Omega t + Psi (the table's kappa_z is 0), eta the elevation above
-    the SWL of those terms, (W2)-(W3); cos and sin are written for the terms that are not
-    a second harmonic (``paired``, :func:`_pairs`), whose own are those of twice the
-    first term's theta, by the double-angle formulas.
+    eta the elevation above the SWL of those terms, with theta = kappa . x - Omega t + Psi
+    (the table's kappa_z is 0); a second harmonic (``paired``, :func:`_pairs`) by the
+    double-angle formula from its first term's theta.
     """
     eta = 0.0
     j = start
@@ -232,11 +231,9 @@ def _phases(terms: np.ndarray, paired: np.ndarray, start: int, stop: int, x0: fl
         theta = (x0 * terms[j, _KX] + x1 * terms[j, _KY]) + (
             terms[j, _PSI] - terms[j, _OMEGA] * t)
         c = math.cos(theta)
-        s = math.sin(theta)
-        cos[j] = c
-        sin[j] = s
         eta = eta + c * terms[j, _ETA]
         if paired[j]:
+            s = math.sin(theta)
             eta = eta + ((c - s) * (c + s)) * terms[j + 1, _ETA]
             j += 2
         else:
@@ -369,11 +366,10 @@ def write_kinematics(sea: Sea, x: np.ndarray, t: float, u: np.ndarray, a: np.nda
                 a[i, d] = 0.0
         return
     n_fields = sea.current.shape[0]
-    n_terms = sea.terms.shape[0]
     n_ramps = sea.ramps.shape[0]
     weight = scratch[:n_fields]
     rate = scratch[n_fields:2 * n_fields]
-    at = 2 * n_fields + 2 * n_terms
+    at = 2 * n_fields
     _field_weights(sea, t, weight, rate, scratch[at:at + n_ramps],
                    scratch[at + n_ramps:at + 2 * n_ramps])
     points = scratch[at + 2 * n_ramps:]
@@ -391,21 +387,18 @@ def _chunk_kinematics(sea: Sea, x: np.ndarray, t: float, scratch: np.ndarray,
 
     Field by field, the terms are summed over the points (:func:`_field_sums`); a point
     at or below the field's lowest possible surface (:attr:`Sea.lowest`) is under it
-    whatever the phases, above it the field's elevation there decides (:func:`_phases`).
+    whatever the phases, above it the field's elevation there decides (:func:`_field_elevation`).
     The blend (W7) is linear in the fields' sums: U is the weighted sum of the
     velocities, and the acceleration A - U_x X - U_y Y + U_z Z of the weighted sums of A,
     X, Y, Z (the rate terms dw_f/dt u_f added to A).  ``scratch`` holds the fields'
-    weights and rates (:func:`_field_weights`) and room for the phases; ``points`` the
-    arrays of a value per point.
+    weights and rates (:func:`_field_weights`); ``points`` the arrays of a value per
+    point.
     """
     n = x.shape[0]
     terms = sea.terms
     n_fields = sea.current.shape[0]
-    n_terms = terms.shape[0]
     weight = scratch[:n_fields]
     rate = scratch[n_fields:2 * n_fields]
-    cos = scratch[2 * n_fields:2 * n_fields + n_terms]     # of _phases
-    sin = scratch[2 * n_fields + n_terms:2 * n_fields + 2 * n_terms]
     z = points[:CHUNK]
     theta = points[CHUNK:2 * CHUNK]
     trig = points[2 * CHUNK:6 * CHUNK].reshape((4, CHUNK))
@@ -426,8 +419,8 @@ def _chunk_kinematics(sea: Sea, x: np.ndarray, t: float, scratch: np.ndarray,
             x2 = x[i, 2]
             if x2 <= sea.lowest[f]:
                 wet[i] = 1.0
-            elif x2 <= sea.depth + _phases(terms, sea.paired, start, stop, x[i, 0],
-                                           x[i, 1], t, cos, sin):
+            elif x2 <= sea.depth + _field_elevation(terms, sea.paired, start, stop,
+                                                    x[i, 0], x[i, 1], t):
                 wet[i] = 1.0
             else:                       # above this field's surface (or not a number)
                 wet[i] = 0.0
@@ -472,13 +465,10 @@ def write_elevation(sea: Sea, x: np.ndarray, t: float, out: np.ndarray,
     (:func:`scratch_size`,), as :func:`write_kinematics`'s, is overwritten.
     """
     n_fields = sea.current.shape[0]
-    n_terms = sea.terms.shape[0]
     n_ramps = sea.ramps.shape[0]
     weight = scratch[:n_fields]
     rate = scratch[n_fields:2 * n_fields]
-    cos = scratch[2 * n_fields:2 * n_fields + n_terms]
-    sin = scratch[2 * n_fields + n_terms:2 * n_fields + 2 * n_terms]
-    at = 2 * n_fields + 2 * n_terms
+    at = 2 * n_fields
     _field_weights(sea, t, weight, rate, scratch[at:at + n_ramps],
                    scratch[at + n_ramps:at + 2 * n_ramps])
     for i in range(x.shape[0]):
@@ -486,9 +476,10 @@ def write_elevation(sea: Sea, x: np.ndarray, t: float, out: np.ndarray,
         for f in range(n_fields):
             if weight[f] == 0.0:
                 continue
-            eta = eta + weight[f] * _phases(sea.terms, sea.paired, sea.field_start[f],
-                                            sea.field_start[f + 1], x[i, 0], x[i, 1], t,
-                                            cos, sin)
+            eta = eta + weight[f] * _field_elevation(sea.terms, sea.paired,
+                                                     sea.field_start[f],
+                                                     sea.field_start[f + 1], x[i, 0],
+                                                     x[i, 1], t)
         out[i] = eta
 
 
